@@ -1,0 +1,6 @@
+find_package(benchmark REQUIRED)
+file(GLOB _srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+if(_srcs)
+  add_executable(stratadem_bench ${_srcs})
+  target_link_libraries(stratadem_bench PRIVATE stratadem_app benchmark::benchmark)
+endif()

@@ -1,0 +1,710 @@
+//! \file scene_reader.cpp  Scene TOML reader: overrides, validation, defaults, and the TOML writer.
+#include "scene_reader.hpp"
+
+#include <toml++/toml.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+#include <sstream>
+
+namespace stratadem {
+namespace {
+
+namespace fs = std::filesystem;
+
+const std::vector<std::string> kCohesionNames{"cap", "spring"};          // CohesionMode order
+const std::vector<std::string> kBondNames{"none", "all", "within_layer"};  // BondRule order
+const std::vector<std::string> kSourceNames{"pack", "hex", "file"};        // ParticleSource order
+const std::vector<std::string> kBondAtNames{"start", "after_settle"};
+constexpr std::int64_t kIntMax = std::numeric_limits<int>::max();
+constexpr std::int64_t kInt64Max = std::numeric_limits<std::int64_t>::max();
+
+// ---- literals: used both in error messages and by to_toml ------------------------------------------
+
+//! `v` with the fewest significant digits from `first` on that read back exactly.
+std::string exact(double v, int first) {
+    char buf[40];
+    for (int digits = first; digits <= 17; ++digits) {
+        std::snprintf(buf, sizeof buf, "%.*g", digits, v);
+        if (std::strtod(buf, nullptr) == v) break;
+    }
+    return buf;
+}
+
+//! Short decimal text that reads back to exactly `v` ("1e+09", "2600.0", "0.35"), a TOML float literal.
+std::string num(double v) {
+    const std::string with_exponent = exact(v, 1), plain = exact(v, 15);  // plain: no exponent below 1e15
+    std::string s = with_exponent.size() < plain.size() ? with_exponent : plain;
+    if (s.find_first_of(".en") == std::string::npos) s += ".0";  // "2" -> "2.0"; "1e+09", "inf" stay
+    return s;
+}
+
+//! A TOML basic string.
+std::string str(const std::string& s) {
+    std::string out = "\"";
+    for (unsigned char c : s) {
+        if (c == '"' || c == '\\') {
+            out += '\\';
+            out += char(c);
+        } else if (c < 0x20 || c == 0x7f) {
+            char buf[8];
+            std::snprintf(buf, sizeof buf, "\\u%04x", c);
+            out += buf;
+        } else {
+            out += char(c);
+        }
+    }
+    return out + "\"";
+}
+
+std::string vec(std::initializer_list<double> xs) {
+    std::string out = "[";
+    for (double x : xs) out += (out.size() > 1 ? ", " : "") + num(x);
+    return out + "]";
+}
+
+std::string join(const std::vector<std::string>& xs, const std::string& sep = ", ") {
+    std::string out;
+    for (const auto& x : xs) out += (out.empty() ? "" : sep) + x;
+    return out;
+}
+
+//! One-line text of a TOML value for error messages (long ones cut at 80 characters).
+std::string show(const toml::node& n) {
+    std::vector<std::string> items;
+    std::string s;
+    if (auto v = n.as_string()) s = str(v->get());
+    else if (auto v = n.as_floating_point()) s = num(v->get());
+    else if (auto v = n.as_integer()) s = std::to_string(v->get());
+    else if (auto v = n.as_boolean()) s = v->get() ? "true" : "false";
+    else if (auto a = n.as_array()) {
+        for (auto&& e : *a) items.push_back(show(e));
+        s = "[" + join(items) + "]";
+    } else if (auto t = n.as_table()) {
+        for (auto&& [k, e] : *t) items.push_back(std::string(k.str()) + " = " + show(e));
+        s = "{" + join(items) + "}";
+    } else {
+        std::ostringstream os;  // dates and times
+        n.visit([&](auto&& x) { os << x; });
+        s = os.str();
+    }
+    return s.size() > 80 ? s.substr(0, 77) + "..." : s;
+}
+
+//! "file:line" when the node was read from `file`, else "file" (defaults, --set values).
+std::string where(const std::string& file, const toml::node* n) {
+    if (n && n->source().path && *n->source().path == file && n->source().begin.line > 0)
+        return file + ":" + std::to_string(n->source().begin.line);
+    return file;
+}
+
+[[noreturn]] void fail_at(const std::string& file, const std::string& key, const toml::node* n,
+                          const std::string& expected) {
+    throw ConfigError(where(file, n), key, n ? show(*n) : "(missing)", expected);
+}
+
+// ---- typed, range-checked access to one TOML table ----------------------------------------------------
+
+//! What a number must satisfy; kBoundText says it in words.
+enum class Bound { finite, non_negative, positive, fraction };
+const char* const kBoundText[] = {"a finite number", "a number >= 0", "a number > 0", "a number in (0, 1]"};
+
+//! A TOML table (possibly absent: every key then reads as missing) with its dotted path for messages.
+class Tab {
+public:
+    Tab(const std::string& file, std::string path, const toml::table* t)
+        : file_(file), path_(std::move(path)), t_(t) {}
+
+    std::string key(std::string_view k) const { return path_.empty() ? std::string(k) : path_ + "." + std::string(k); }
+    const toml::node* get(std::string_view k) const { return t_ ? t_->get(k) : nullptr; }
+    bool has(std::string_view k) const { return get(k) != nullptr; }
+
+    [[noreturn]] void fail(std::string_view k, const std::string& expected) const {
+        const toml::node* n = get(k);
+        if (n) fail_at(file_, key(k), n, expected);
+        throw ConfigError(where(file_, path_.empty() ? nullptr : t_), key(k), "(missing)", expected);
+    }
+
+    //! Refuses any key not in `keys`.
+    void allow(const std::vector<std::string>& keys) const {
+        if (!t_) return;
+        for (auto&& [k, n] : *t_)
+            if (std::find(keys.begin(), keys.end(), k.str()) == keys.end())
+                fail_at(file_, key(k.str()), &n, "a known key (allowed here: " + join(keys) + ")");
+    }
+
+    //! A number (an integer is accepted) within `b`; `unit` names its SI unit; no default = required.
+    double number(std::string_view k, std::optional<double> def, Bound b, const std::string& unit,
+                  const std::string& alt = "") const {
+        const std::string expected = kBoundText[int(b)] + (" (" + unit + ")") + alt;
+        const toml::node* n = get(k);
+        if (!n) return def ? *def : required<double>(k, expected);
+        double v = 0;
+        if (auto i = n->as_integer()) v = double(i->get());
+        else if (auto f = n->as_floating_point()) v = f->get();
+        else fail(k, expected);
+        const bool ok = std::isfinite(v) && (b == Bound::finite || (b == Bound::non_negative && v >= 0) ||
+                                             (b == Bound::positive && v > 0) ||
+                                             (b == Bound::fraction && v > 0 && v <= 1));
+        if (!ok) fail(k, expected);
+        return v;
+    }
+
+    //! An integer in [min, max]; no default = required.
+    std::int64_t integer(std::string_view k, std::optional<std::int64_t> def, std::int64_t min,
+                         std::int64_t max = kIntMax) const {
+        const toml::node* n = get(k);
+        const std::string expected = "an integer >= " + std::to_string(min);
+        if (!n) return def ? *def : required<std::int64_t>(k, expected);
+        auto i = n->as_integer();
+        if (!i || i->get() < min) fail(k, expected);
+        if (i->get() > max) fail(k, expected + " and <= " + std::to_string(max));
+        return i->get();
+    }
+
+    //! A string; with no default the key is required and must not be empty.
+    std::string text(std::string_view k, std::optional<std::string> def) const {
+        const toml::node* n = get(k);
+        if (!n) return def ? *def : required<std::string>(k, "a non-empty string");
+        auto s = n->as_string();
+        if (!s || (!def && s->get().empty())) fail(k, def ? "a string" : "a non-empty string");
+        return s->get();
+    }
+
+    //! Index of the string value in `options`; no default = required.
+    std::size_t choice(std::string_view k, std::optional<std::size_t> def,
+                       const std::vector<std::string>& options) const {
+        std::vector<std::string> quoted;
+        for (const auto& o : options) quoted.push_back(str(o));
+        const std::string expected = "one of " + join(quoted, " | ");
+        const toml::node* n = get(k);
+        if (!n) return def ? *def : required<std::size_t>(k, expected);
+        auto s = n->as_string();
+        const auto it = s ? std::find(options.begin(), options.end(), s->get()) : options.end();
+        if (it == options.end()) fail(k, expected);
+        return std::size_t(it - options.begin());
+    }
+
+    bool flag(std::string_view k, bool def) const {
+        const toml::node* n = get(k);
+        if (!n) return def;
+        auto b = n->as_boolean();
+        if (!b) fail(k, "true or false");
+        return b->get();
+    }
+
+    //! An array of `count` finite numbers; `what` describes it with its unit, e.g. "[x, y] (m)".
+    std::vector<double> numbers(std::string_view k, std::optional<std::vector<double>> def, std::size_t count,
+                                const std::string& what) const {
+        const std::string expected = "an array " + what + " of " + std::to_string(count) + " finite numbers";
+        const toml::node* n = get(k);
+        if (!n) return def ? *def : required<std::vector<double>>(k, expected);
+        auto a = n->as_array();
+        if (!a || a->size() != count) fail(k, expected);
+        std::vector<double> out;
+        for (auto&& e : *a) {
+            auto i = e.as_integer();
+            auto f = e.as_floating_point();
+            out.push_back(i ? double(i->get()) : f ? f->get() : 0.0);
+            if (!(i || f) || !std::isfinite(out.back())) fail(k, expected);
+        }
+        return out;
+    }
+
+    Vec2 vec2(std::string_view k, std::optional<Vec2> def, const std::string& what) const {
+        std::optional<std::vector<double>> d;
+        if (def) d = std::vector<double>{def->x, def->y};
+        const auto v = numbers(k, d, 2, what);
+        return {v[0], v[1]};
+    }
+
+    //! A box [x0, y0, x1, y1] in m with x1 > x0 and y1 > y0 (required).
+    void box(std::string_view k, double& x0, double& y0, double& x1, double& y1) const {
+        const auto b = numbers(k, {}, 4, "[x0, y0, x1, y1] (m)");
+        if (!(b[2] > b[0] && b[3] > b[1])) fail(k, "a box [x0, y0, x1, y1] (m) with x1 > x0 and y1 > y0");
+        x0 = b[0], y0 = b[1], x1 = b[2], y1 = b[3];
+    }
+
+    //! The sub-table `k` (absent if missing).
+    Tab table(std::string_view k) const {
+        const toml::node* n = get(k);
+        if (n && !n->is_table()) fail(k, "a table [" + key(k) + "]");
+        return Tab(file_, key(k), n ? n->as_table() : nullptr);
+    }
+
+    //! The array of tables `k` ([[k]]); empty if missing.
+    std::vector<Tab> tables(std::string_view k) const {
+        const toml::node* n = get(k);
+        if (!n) return {};
+        if (!n->is_array()) fail(k, "an array of tables [[" + key(k) + "]]");
+        std::vector<Tab> out;
+        for (auto&& e : *n->as_array()) {
+            const std::string name = key(k) + "[" + std::to_string(out.size()) + "]";
+            if (!e.is_table()) fail_at(file_, name, &e, "a table");
+            out.emplace_back(file_, name, e.as_table());
+        }
+        return out;
+    }
+
+    const std::string& file() const { return file_; }
+
+private:
+    //! Fails for a missing required key; typed so that it fits in `def ? *def : required<T>(...)`.
+    template <class T>
+    [[noreturn]] T required(std::string_view k, const std::string& expected) const {
+        fail(k, expected + "; the key is required");
+    }
+
+    const std::string& file_;
+    std::string path_;
+    const toml::table* t_;
+};
+
+template <class T>
+std::vector<std::string> names_of(const std::vector<T>& xs) {
+    std::vector<std::string> out;
+    for (const auto& x : xs) out.push_back(x.name);
+    return out;
+}
+
+//! Refuses `name` (at key k of t) unless it is one of `names` (a `what`, e.g. "[[material]]").
+void require_name(const Tab& t, std::string_view k, const std::string& name, const std::vector<std::string>& names,
+                  const std::string& what) {
+    if (std::find(names.begin(), names.end(), name) == names.end())
+        t.fail(k, "the name of a defined " + what + " (" + (names.empty() ? "none defined" : join(names)) + ")");
+}
+
+//! Refuses `name` if it is already one of `names`.
+void require_unique(const Tab& t, std::string_view k, const std::string& name, const std::vector<std::string>& names,
+                    const std::string& what) {
+    if (std::find(names.begin(), names.end(), name) != names.end())
+        t.fail(k, "a name not used by another " + what);
+}
+
+const MaterialSpec& material_named(const SceneSpec& s, const std::string& name) {
+    return *std::find_if(s.materials.begin(), s.materials.end(), [&](const auto& m) { return m.name == name; });
+}
+
+// ---- the sections of a scene --------------------------------------------------------------------------
+
+void read_header(const Tab& root, SceneSpec& s) {
+    const Tab t = root.table("scene");
+    t.allow({"name", "seed", "gravity", "damping", "cohesion"});
+    s.name = t.text("name", {});                                           // scene name (required)
+    s.seed = std::uint64_t(t.integer("seed", 1, 0, kInt64Max));            // random seed, integer >= 0
+    s.gravity = t.vec2("gravity", Vec2{0.0, -9.81}, "[gx, gy] (m/s^2)");  // m/s^2
+    s.damping = t.number("damping", 0.5, Bound::non_negative, "1/s");      // drag alpha, 1/s
+    s.cohesion = CohesionMode(t.choice("cohesion", 0, kCohesionNames));   // where C0 sits, no unit
+}
+
+void read_materials(const Tab& root, SceneSpec& s) {
+    const MaterialSpec d;
+    const auto list = root.tables("material");
+    if (list.empty()) root.fail("material", "at least one [[material]] table");
+    for (const Tab& t : list) {
+        t.allow({"name", "density", "kn", "ks", "mu", "c0", "eps_b", "bond"});
+        MaterialSpec m;
+        m.name = t.text("name", {});  // material name (required, unique)
+        require_unique(t, "name", m.name, names_of(s.materials), "[[material]]");
+        m.density = t.number("density", d.density, Bound::positive, "kg/m^3");  // kg/m^3
+        m.kn = t.number("kn", d.kn, Bound::positive, "N/m");                    // normal stiffness, N/m
+        m.ks = t.number("ks", d.ks, Bound::non_negative, "N/m");                // shear stiffness, N/m
+        m.mu = t.number("mu", d.mu, Bound::non_negative, "dimensionless");      // friction coefficient
+        m.c0 = t.number("c0", d.c0, Bound::non_negative, "N");                  // cohesion, N
+        m.eps_b = t.number("eps_b", d.eps_b, Bound::positive, "dimensionless"); // bond breaking strain
+        m.bond = BondRule(t.choice("bond", 0, kBondNames));                     // bonding rule, no unit
+        s.materials.push_back(m);
+    }
+}
+
+void read_pair_rules(const Tab& root, SceneSpec& s) {
+    const MaterialSpec d;
+    const auto materials = names_of(s.materials);
+    for (const Tab& t : root.tables("pair_rule")) {
+        t.allow({"a", "b", "kn", "ks", "mu", "c0", "eps_b", "bond", "within_layer"});
+        PairRuleSpec p;
+        p.a = t.text("a", {});  // material name (required)
+        require_name(t, "a", p.a, materials, "[[material]]");
+        p.b = t.text("b", {});  // material name (required, differs from a)
+        require_name(t, "b", p.b, materials, "[[material]]");
+        if (p.a == p.b) t.fail("b", "a material other than a = " + str(p.a));
+        for (const auto& q : s.pair_rules)
+            if ((q.a == p.a && q.b == p.b) || (q.a == p.b && q.b == p.a))
+                t.fail("b", "a pair of materials without another [[pair_rule]]");
+        const double kn = std::min(material_named(s, p.a).kn, material_named(s, p.b).kn);
+        p.kn = t.number("kn", kn, Bound::positive, "N/m");                       // N/m, default the softer kn
+        p.ks = t.number("ks", d.ks, Bound::non_negative, "N/m");                 // N/m
+        p.mu = t.number("mu", d.mu, Bound::non_negative, "dimensionless");       // friction coefficient
+        p.c0 = t.number("c0", d.c0, Bound::non_negative, "N");                   // N
+        p.eps_b = t.number("eps_b", d.eps_b, Bound::positive, "dimensionless");  // bond breaking strain
+        p.bond = t.flag("bond", false);                                          // a-b pairs may bond
+        p.within_layer = t.flag("within_layer", false);                          // ... only in one layer
+        if (p.within_layer && !p.bond) t.fail("within_layer", "false unless bond = true");
+        s.pair_rules.push_back(p);
+    }
+}
+
+//! `path` made absolute, relative to the folder of `scene_file`; it must name an existing file.
+std::string resolve_file(const Tab& t, std::string_view k, const std::string& path, const std::string& scene_file) {
+    fs::path p(path);
+    if (p.is_relative()) p = fs::path(scene_file).parent_path() / p;
+    p = fs::absolute(p).lexically_normal();
+    std::error_code ec;
+    if (fs::is_directory(p, ec)) t.fail(k, "a file, not a directory (" + p.string() + ")");
+    if (!fs::exists(p, ec)) t.fail(k, "an existing file (" + p.string() + " does not exist)");
+    return p.string();
+}
+
+void read_particles(const Tab& root, SceneSpec& s) {
+    const Tab t = root.table("particles");
+    t.allow({"source", "pack", "hex", "file"});
+    const std::size_t source = t.choice("source", {}, kSourceNames);  // particle source, no unit
+    s.particles.source = ParticleSource(source);
+    const std::string& chosen = kSourceNames[source];
+    const std::string because = " because particles.source = " + str(chosen);
+    if (!t.has(chosen)) t.fail(chosen, "a table [particles." + chosen + "]" + because);
+    for (const std::string& name : kSourceNames)
+        if (name != chosen && t.has(name)) t.fail(name, "no table [particles." + name + "]" + because);
+    const auto materials = names_of(s.materials);
+    if (s.particles.source == ParticleSource::pack) {
+        const Tab p = t.table("pack");
+        PackSpec& k = s.particles.pack;
+        p.allow({"box", "radius_min", "radius_max", "radius_classes", "layer_thickness", "material"});
+        p.box("box", k.x0, k.y0, k.x1, k.y1);                                  // m (required)
+        k.radius_min = p.number("radius_min", {}, Bound::positive, "m");       // m (required)
+        k.radius_max = p.number("radius_max", {}, Bound::positive, "m");       // m (required)
+        if (k.radius_min > k.radius_max) p.fail("radius_min", "at most radius_max = " + num(k.radius_max));
+        k.radius_classes = int(p.integer("radius_classes", k.radius_classes, 0));  // count, 0 = continuous
+        k.layer_thickness = p.number("layer_thickness", k.layer_thickness, Bound::non_negative, "m");  // m
+        k.material = p.text("material", {});                                   // material name (required)
+        require_name(p, "material", k.material, materials, "[[material]]");
+    } else if (s.particles.source == ParticleSource::hex) {
+        const Tab h = t.table("hex");
+        HexSpec& k = s.particles.hex;
+        h.allow({"rows", "cols", "radius", "origin", "material"});
+        k.rows = int(h.integer("rows", {}, 1));                               // count (required)
+        k.cols = int(h.integer("cols", {}, 1));                               // count (required)
+        k.radius = h.number("radius", {}, Bound::positive, "m");              // m (required)
+        k.origin = h.vec2("origin", Vec2{}, "[x, y] (m)");                    // first disc centre, m
+        k.material = h.text("material", {});                                  // material name (required)
+        require_name(h, "material", k.material, materials, "[[material]]");
+    } else {
+        const Tab f = t.table("file");
+        FileSpec& k = s.particles.file;
+        f.allow({"path", "material"});
+        k.path = resolve_file(f, "path", f.text("path", {}), f.file());  // CSV path, relative to the scene
+        k.material = f.text("material", "");  // material name for rows without a material column
+        if (!k.material.empty()) require_name(f, "material", k.material, materials, "[[material]]");
+    }
+}
+
+void read_bodies(const Tab& root, SceneSpec& s) {
+    for (const Tab& t : root.tables("body")) {
+        t.allow({"name", "velocity"});
+        BodySpec b;
+        b.name = t.text("name", {});  // body name (required, unique)
+        require_unique(t, "name", b.name, names_of(s.bodies), "[[body]]");
+        b.velocity = t.vec2("velocity", Vec2{}, "[vx, vy] (m/s)");  // m/s
+        s.bodies.push_back(b);
+    }
+    const auto bodies = names_of(s.bodies);
+    for (const Tab& t : root.tables("wall")) {
+        t.allow({"name", "from", "to", "kn", "body"});
+        WallSpec w;
+        w.name = t.text("name", {});  // wall name (required, unique)
+        require_unique(t, "name", w.name, names_of(s.walls), "[[wall]]");
+        w.from = t.vec2("from", {}, "[x, y] (m)");  // end point, m (required)
+        w.to = t.vec2("to", {}, "[x, y] (m)");      // end point, m (required, differs from `from`)
+        if (w.from.x == w.to.x && w.from.y == w.to.y)
+            t.fail("to", "a point other than from = " + vec({w.from.x, w.from.y}));
+        w.kn = t.number("kn", 0.0, Bound::non_negative, "N/m");  // N/m, 0 = the stiffest material kn
+        w.body = t.text("body", "");                             // body name, "" = fixed
+        if (!w.body.empty()) require_name(t, "body", w.body, bodies, "[[body]]");
+        s.walls.push_back(w);
+    }
+    for (const Tab& t : root.tables("kinematic")) {
+        t.allow({"body", "box"});
+        KinematicSpec k;
+        k.body = t.text("body", {});  // body name (required)
+        require_name(t, "body", k.body, bodies, "[[body]]");
+        t.box("box", k.x0, k.y0, k.x1, k.y1);  // selection box, m (required)
+        s.kinematic.push_back(k);
+    }
+}
+
+void read_run(const Tab& root, SceneSpec& s) {
+    const Tab t = root.table("time");
+    t.allow({"dt", "safety", "min_coordination"});
+    const toml::node* dt = t.get("dt");  // time step, s, or "auto"
+    s.time.dt_auto = !dt || (dt->is_string() && dt->as_string()->get() == "auto");
+    if (!s.time.dt_auto) s.time.dt = t.number("dt", {}, Bound::positive, "s", " or \"auto\"");
+    s.time.safety = t.number("safety", s.time.safety, Bound::fraction, "dimensionless");  // of the critical step
+    s.time.min_coordination = int(t.integer("min_coordination", s.time.min_coordination, 1));  // contacts
+
+    const Tab g = root.table("stages");
+    StagesSpec& st = s.stages;
+    g.allow({"settle_time", "settle_max_speed", "bond_at", "bond_tolerance", "run_time"});
+    st.settle_time = g.number("settle_time", 0.0, Bound::non_negative, "s");            // s of model time
+    st.settle_max_speed = g.number("settle_max_speed", 0.0, Bound::non_negative, "m/s");  // m/s
+    st.bond_at = kBondAtNames[g.choice("bond_at", 0, kBondAtNames)];                    // when bonds form
+    st.bond_tolerance = g.number("bond_tolerance", 0.0, Bound::non_negative, "m");      // m
+    st.run_time = g.number("run_time", 0.0, Bound::non_negative, "s");                  // s of model time
+    if (st.bond_at == "after_settle" && st.settle_time == 0)
+        g.fail("bond_at", "\"start\" when stages.settle_time = 0 (there is no settling stage)");
+
+    const Tab n = root.table("neighbour");
+    n.allow({"skin", "reorder_every"});
+    s.neighbour.skin = n.number("skin", 0.0, Bound::non_negative, "m");                    // m, 0 = auto
+    s.neighbour.reorder_every = int(n.integer("reorder_every", s.neighbour.reorder_every, 0));  // rebuilds
+
+    const Tab u = root.table("guard");
+    u.allow({"max_speed", "check_every"});
+    s.guard.max_speed = u.number("max_speed", s.guard.max_speed, Bound::positive, "m/s");  // m/s
+    s.guard.check_every = int(u.integer("check_every", s.guard.check_every, 1));           // steps
+
+    const Tab o = root.table("output");
+    o.allow({"snapshot_every", "progress_every"});
+    s.output.snapshot_every = o.number("snapshot_every", 0.0, Bound::non_negative, "s");   // s of model time
+    s.output.progress_every = o.number("progress_every", s.output.progress_every, Bound::non_negative, "s");  // wall s
+}
+
+// ---- --set overrides ------------------------------------------------------------------------------------
+
+std::string trim(const std::string& s) {
+    const auto b = s.find_first_not_of(" \t"), e = s.find_last_not_of(" \t");
+    return b == std::string::npos ? "" : s.substr(b, e - b + 1);
+}
+
+bool is_index(const std::string& s) {
+    return !s.empty() && s.size() < 10 && std::all_of(s.begin(), s.end(), [](char c) { return c >= '0' && c <= '9'; });
+}
+
+//! "material[0].kn" or "material.0.kn" -> {"material", "0", "kn"}; empty if malformed.
+std::vector<std::string> split_key(const std::string& dotted) {
+    std::string flat;  // with "[n]" turned into ".n"
+    for (std::size_t i = 0; i < dotted.size(); ++i) {
+        if (dotted[i] != '[') {
+            flat += dotted[i];
+            continue;
+        }
+        const auto close = dotted.find(']', i);
+        if (close == std::string::npos || !is_index(dotted.substr(i + 1, close - i - 1))) return {};
+        flat += "." + dotted.substr(i + 1, close - i - 1);
+        i = close;
+    }
+    std::vector<std::string> parts;
+    for (std::size_t b = 0;; ) {
+        const auto e = flat.find('.', b);
+        parts.push_back(flat.substr(b, e == std::string::npos ? std::string::npos : e - b));
+        if (parts.back().empty()) return {};
+        if (e == std::string::npos) return parts;
+        b = e + 1;
+    }
+}
+
+void apply_override(toml::table& root, const std::string& file, const std::string& item) {
+    const auto eq = item.find('=');
+    if (eq == std::string::npos)
+        throw ConfigError(file, trim(item), "(missing)", "key=value (in --set " + str(item) + ")");
+    const std::string dotted = trim(item.substr(0, eq)), text = trim(item.substr(eq + 1));
+    const auto parts = split_key(dotted);
+    if (parts.empty())
+        throw ConfigError(file, dotted, str(text), "a dotted key such as time.dt or material[0].kn (in --set)");
+
+    toml::table parsed;
+    try {
+        parsed = toml::parse("v = " + text, std::string_view("--set"));
+    } catch (const toml::parse_error&) {
+        parsed.clear();
+    }
+    toml::table holder;  // the value to assign sits in holder["v"]
+    if (parsed.size() == 1 && parsed.get("v")) holder.insert_or_assign("v", std::move(*parsed.get("v")));
+    else holder.insert_or_assign("v", text);
+    toml::node& value = *holder.get("v");
+
+    toml::node* cur = &root;
+    std::string at;  // the key path walked so far, for messages
+    for (std::size_t i = 0; i < parts.size(); ++i) {
+        const std::string& part = parts[i];
+        const bool last = i + 1 == parts.size();
+        if (auto* t = cur->as_table()) {
+            at += (at.empty() ? "" : ".") + part;
+            if (last) t->insert_or_assign(part, std::move(value));
+            else cur = &t->emplace<toml::table>(part).first->second;
+        } else if (auto* a = cur->as_array(); a && is_index(part)) {
+            const std::size_t idx = std::stoul(part);
+            if (idx >= a->size())
+                throw ConfigError(file, at + "[" + part + "]", "(missing)",
+                                  "an index below " + std::to_string(a->size()) + " (in --set " + dotted + ")");
+            at += "[" + part + "]";
+            if (last) a->replace(a->cbegin() + std::ptrdiff_t(idx), std::move(value));
+            else cur = a->get(idx);
+        } else {
+            throw ConfigError(file, at, show(*cur), "a table that can hold '" + part + "' (in --set " + dotted + ")");
+        }
+    }
+}
+
+// ---- to_toml ---------------------------------------------------------------------------------------------
+
+class Writer {
+public:
+    void section(const std::string& header) { os_ << (os_.tellp() > 0 ? "\n" : "") << header << "\n"; }
+    void put(const char* key, const std::string& literal) { os_ << key << " = " << literal << "\n"; }
+    std::string text() const { return os_.str(); }
+
+private:
+    std::ostringstream os_;
+};
+
+std::string whole(std::int64_t v) { return std::to_string(v); }
+std::string flag(bool v) { return v ? "true" : "false"; }
+std::string pair(Vec2 v) { return vec({v.x, v.y}); }
+
+} // namespace
+
+SceneSpec parse_scene(const std::string& toml_text, const std::string& name_for_errors,
+                      const std::vector<std::string>& overrides, std::optional<std::uint64_t> seed) {
+    toml::table root;
+    try {
+        root = toml::parse(toml_text, std::string_view(name_for_errors));
+    } catch (const toml::parse_error& e) {
+        const auto& at = e.source().begin;
+        throw ConfigError(name_for_errors + ":" + std::to_string(at.line) + ":" + std::to_string(at.column) +
+                          ": TOML syntax error: " + std::string(e.description()));
+    }
+    for (const auto& o : overrides) apply_override(root, name_for_errors, o);
+
+    SceneSpec s;
+    s.source_file = name_for_errors;
+    const Tab top(name_for_errors, "", &root);
+    top.allow({"scene", "material", "pair_rule", "particles", "body", "wall", "kinematic", "time", "stages",
+               "neighbour", "guard", "output"});
+    read_header(top, s);
+    read_materials(top, s);
+    read_pair_rules(top, s);
+    read_particles(top, s);
+    read_bodies(top, s);
+    read_run(top, s);
+    if (seed) {
+        if (*seed > std::uint64_t(kInt64Max))
+            throw ConfigError(name_for_errors, "scene.seed", std::to_string(*seed),
+                              "an integer >= 0 and <= " + std::to_string(kInt64Max) + " (from --seed)");
+        s.seed = *seed;
+    }
+    s.resolved_toml = to_toml(s);
+    return s;
+}
+
+SceneSpec read_scene(const std::string& path, const std::vector<std::string>& overrides,
+                     std::optional<std::uint64_t> seed) {
+    std::error_code ec;
+    if (fs::is_directory(path, ec)) throw ConfigError(path + ": is a directory, expected a scene TOML file");
+    if (!fs::exists(path, ec)) throw ConfigError(path + ": scene file does not exist");
+    std::ifstream in(path, std::ios::binary);
+    std::ostringstream text;
+    text << in.rdbuf();
+    if (!in) throw ConfigError(path + ": cannot read the scene file");
+    return parse_scene(text.str(), path, overrides, seed);
+}
+
+std::string to_toml(const SceneSpec& s) {
+    Writer w;
+    w.section("# stratadem scene, resolved: every key written, SI units\n[scene]");
+    w.put("name", str(s.name));
+    w.put("seed", whole(std::int64_t(s.seed)));
+    w.put("gravity", pair(s.gravity));
+    w.put("damping", num(s.damping));
+    w.put("cohesion", str(kCohesionNames[std::size_t(s.cohesion)]));
+    for (const auto& m : s.materials) {
+        w.section("[[material]]");
+        w.put("name", str(m.name));
+        w.put("density", num(m.density));
+        w.put("kn", num(m.kn));
+        w.put("ks", num(m.ks));
+        w.put("mu", num(m.mu));
+        w.put("c0", num(m.c0));
+        w.put("eps_b", num(m.eps_b));
+        w.put("bond", str(kBondNames[std::size_t(m.bond)]));
+    }
+    for (const auto& p : s.pair_rules) {
+        w.section("[[pair_rule]]");
+        w.put("a", str(p.a));
+        w.put("b", str(p.b));
+        w.put("kn", num(p.kn));
+        w.put("ks", num(p.ks));
+        w.put("mu", num(p.mu));
+        w.put("c0", num(p.c0));
+        w.put("eps_b", num(p.eps_b));
+        w.put("bond", flag(p.bond));
+        w.put("within_layer", flag(p.within_layer));
+    }
+    const std::string& source = kSourceNames[std::size_t(s.particles.source)];
+    w.section("[particles]");
+    w.put("source", str(source));
+    w.section("[particles." + source + "]");
+    if (s.particles.source == ParticleSource::pack) {
+        const PackSpec& k = s.particles.pack;
+        w.put("box", vec({k.x0, k.y0, k.x1, k.y1}));
+        w.put("radius_min", num(k.radius_min));
+        w.put("radius_max", num(k.radius_max));
+        w.put("radius_classes", whole(k.radius_classes));
+        w.put("layer_thickness", num(k.layer_thickness));
+        w.put("material", str(k.material));
+    } else if (s.particles.source == ParticleSource::hex) {
+        const HexSpec& k = s.particles.hex;
+        w.put("rows", whole(k.rows));
+        w.put("cols", whole(k.cols));
+        w.put("radius", num(k.radius));
+        w.put("origin", pair(k.origin));
+        w.put("material", str(k.material));
+    } else {
+        w.put("path", str(s.particles.file.path));
+        w.put("material", str(s.particles.file.material));
+    }
+    for (const auto& b : s.bodies) {
+        w.section("[[body]]");
+        w.put("name", str(b.name));
+        w.put("velocity", pair(b.velocity));
+    }
+    for (const auto& x : s.walls) {
+        w.section("[[wall]]");
+        w.put("name", str(x.name));
+        w.put("from", pair(x.from));
+        w.put("to", pair(x.to));
+        w.put("kn", num(x.kn));
+        w.put("body", str(x.body));
+    }
+    for (const auto& k : s.kinematic) {
+        w.section("[[kinematic]]");
+        w.put("body", str(k.body));
+        w.put("box", vec({k.x0, k.y0, k.x1, k.y1}));
+    }
+    w.section("[time]");
+    w.put("dt", s.time.dt_auto ? str("auto") : num(s.time.dt));
+    w.put("safety", num(s.time.safety));
+    w.put("min_coordination", whole(s.time.min_coordination));
+    w.section("[stages]");
+    w.put("settle_time", num(s.stages.settle_time));
+    w.put("settle_max_speed", num(s.stages.settle_max_speed));
+    w.put("bond_at", str(s.stages.bond_at));
+    w.put("bond_tolerance", num(s.stages.bond_tolerance));
+    w.put("run_time", num(s.stages.run_time));
+    w.section("[neighbour]");
+    w.put("skin", num(s.neighbour.skin));
+    w.put("reorder_every", whole(s.neighbour.reorder_every));
+    w.section("[guard]");
+    w.put("max_speed", num(s.guard.max_speed));
+    w.put("check_every", whole(s.guard.check_every));
+    w.section("[output]");
+    w.put("snapshot_every", num(s.output.snapshot_every));
+    w.put("progress_every", num(s.output.progress_every));
+    return w.text();
+}
+
+} // namespace stratadem

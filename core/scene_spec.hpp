@@ -1,0 +1,149 @@
+#pragma once
+//! \file scene_spec.hpp  The typed, validated description of a scene (SI units, defaults filled).
+//! Produced by read_scene() from a TOML file; consumed by build_scene(). Every field names its unit.
+#include "vec2.hpp"
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace stratadem {
+
+//! Which pairs of a material may carry bonds.
+enum class BondRule {
+    none,         //!< never bonded (repulsion only, plus friction if mu, ks or c0 are set)
+    all,          //!< any two touching elements of this material bond
+    within_layer  //!< only elements with the same layer id bond (flexural slip)
+};
+
+//! Where the cohesion C0 of eq. 2 sits (the paper's text allows two readings).
+enum class CohesionMode {
+    cap,    //!< |Fs| <= C0 + mu*max(Fn,0), spring increments dFs = Ks*vt*dt (SCIENCE.md §2, recommended)
+    spring  //!< Fs = Ks*Xs + C0*sign(Xs), capped at mu*max(Fn,0) (eq. 2 as printed)
+};
+
+//! One material: micro-parameters of the elements that carry its id.
+struct MaterialSpec {
+    std::string name;
+    double density = 2500.0;  //!< kg/m^3; disc mass = density*pi*r^2 per metre of thickness
+    double kn = 2.0e9;        //!< normal spring stiffness, N/m (force on a 1 m thick disc per metre)
+    double ks = 0.0;          //!< tangential spring stiffness, N/m
+    double mu = 0.0;          //!< inter-particle friction coefficient, dimensionless
+    double c0 = 0.0;          //!< cohesion force, N
+    double eps_b = 0.01;      //!< bond breaking strain: breaks at r0 = (1+eps_b)(r_i+r_j), dimensionless
+    BondRule bond = BondRule::none;
+};
+
+//! Explicit rule for a pair of different materials (default: unbonded, weaker of the two).
+struct PairRuleSpec {
+    std::string a, b;         //!< material names
+    double kn = 0.0, ks = 0.0, mu = 0.0, c0 = 0.0, eps_b = 0.0;  //!< as MaterialSpec (SI)
+    bool bond = false;        //!< whether a-b pairs may bond
+    bool within_layer = false;//!< ... only within one layer
+};
+
+enum class ParticleSource { pack, hex, file };
+
+//! A dense random polydisperse pack generated in a box (then settled under gravity).
+struct PackSpec {
+    double x0 = 0, y0 = 0, x1 = 0, y1 = 0;  //!< box corners, m
+    double radius_min = 0, radius_max = 0;  //!< m
+    int radius_classes = 4;                 //!< number of equally spaced radius sizes; 0 = continuous uniform
+    double layer_thickness = 0;             //!< m; layer id = floor((y - y0)/thickness) after settling; 0 = one layer
+    std::string material;
+};
+
+//! A regular hexagonal block of equal discs (rows along x, touching, at rest length).
+struct HexSpec {
+    int rows = 0, cols = 0;
+    double radius = 0;  //!< m
+    Vec2 origin;        //!< centre of the first disc, m
+    std::string material;
+};
+
+//! Particles read from CSV with header x,y,r[,material][,layer] (m; material by name or index).
+struct FileSpec {
+    std::string path;      //!< resolved relative to the scene file's folder
+    std::string material;  //!< used when the file has no material column
+};
+
+struct ParticlesSpec {
+    ParticleSource source = ParticleSource::pack;
+    PackSpec pack;
+    HexSpec hex;
+    FileSpec file;
+};
+
+//! A rigid body translating at a prescribed velocity; walls and kinematic particles belong to one.
+struct BodySpec {
+    std::string name;
+    Vec2 velocity;  //!< m/s, applied during the run stage only (paused while settling)
+};
+
+//! A straight, frictionless, two-sided wall segment (repulsive linear spring).
+struct WallSpec {
+    std::string name;
+    Vec2 from, to;     //!< end points, m
+    double kn = 0;     //!< N/m; 0 = the stiffest material kn
+    std::string body;  //!< "" = fixed
+};
+
+//! Particles whose centres lie in a box become kinematic members of a body.
+struct KinematicSpec {
+    std::string body;
+    double x0 = 0, y0 = 0, x1 = 0, y1 = 0;  //!< selection box, m
+};
+
+struct TimeSpec {
+    bool dt_auto = true;
+    double dt = 0;             //!< s, used when dt_auto is false; refused above the critical step
+    double safety = 0.35;      //!< dt = safety * critical step when auto
+    int min_coordination = 6;  //!< coordination assumed at least, for the critical-step estimate
+};
+
+//! The run: optional settling (bodies paused), bond creation, then the loading stage.
+struct StagesSpec {
+    double settle_time = 0;       //!< s of model time; 0 = no settling stage
+    double settle_max_speed = 0;  //!< m/s; settling ends early when every particle is slower; 0 = never early
+    std::string bond_at = "start";//!< "start" or "after_settle" (only for scenes with bonding materials)
+    double bond_tolerance = 0;    //!< m; pairs with r - (r_i+r_j) < tolerance bond
+    double run_time = 0;          //!< s of model time with the bodies moving
+};
+
+struct NeighbourSpec {
+    double skin = 0;        //!< m; 0 = 0.2 * smallest radius
+    int reorder_every = 10; //!< reorder particles by cell every this many rebuilds; 0 = never
+};
+
+struct GuardSpec {
+    double max_speed = 1000.0;  //!< m/s; any faster particle stops the run
+    int check_every = 100;      //!< steps between guard checks
+};
+
+struct OutputSpec {
+    double snapshot_every = 0;  //!< s of model time between snapshots; 0 = first and last only
+    double progress_every = 2;  //!< s of wall time between progress lines; 0 = quiet
+};
+
+struct SceneSpec {
+    std::string source_file;   //!< the TOML file it came from
+    std::string name;
+    std::uint64_t seed = 1;
+    Vec2 gravity{0.0, -9.81};  //!< m/s^2
+    double damping = 0.5;      //!< alpha in 1/s: drag force = -alpha * m * v
+    CohesionMode cohesion = CohesionMode::cap;
+    std::vector<MaterialSpec> materials;
+    std::vector<PairRuleSpec> pair_rules;
+    ParticlesSpec particles;
+    std::vector<BodySpec> bodies;
+    std::vector<WallSpec> walls;
+    std::vector<KinematicSpec> kinematic;
+    TimeSpec time;
+    StagesSpec stages;
+    NeighbourSpec neighbour;
+    GuardSpec guard;
+    OutputSpec output;
+    std::string resolved_toml;  //!< the full configuration with defaults, as TOML text (provenance)
+};
+
+} // namespace stratadem

@@ -1,0 +1,40 @@
+#include "experiments/app/cli.hpp"
+
+#include "experiments/app/run_command.hpp"
+
+#include <CLI/CLI.hpp>
+#include <Kokkos_Core.hpp>
+
+namespace stratadem {
+
+int cli_main(int argc, char** argv)
+{
+    std::string command_line;
+    for (int i = 0; i < argc; ++i) command_line += (i ? " " : "") + std::string(argv[i]);
+    // Kokkos takes its own --kokkos-* options (e.g. --kokkos-num-threads) out of argv
+    Kokkos::ScopeGuard kokkos(argc, argv);
+
+    CLI::App app{"stratadem: 2D lattice-solid DEM for structural geology (Hardy 2019 fault-propagation folds)"};
+    app.require_subcommand(1);
+
+    RunOptions run;
+    run.command_line = command_line;
+    std::uint64_t seed = 0;
+    auto* run_cmd = app.add_subcommand("run", "Run a scene given in TOML (see docs/scenes.md)");
+    run_cmd->add_option("scene", run.scene_file, "Scene file (TOML)")->required();
+    run_cmd->add_option("--set", run.overrides, "Override a key: --set time.safety=0.2 (repeatable)");
+    auto* seed_opt = run_cmd->add_option("--seed", seed, "Random seed (replaces scene.seed)");
+    run_cmd->add_option("--out", run.out, "Run directory to create (default runs/<name>-seed<seed>); must not exist");
+    run_cmd->add_flag("--quiet", run.quiet, "No progress lines");
+
+    try {
+        app.parse(argc, argv);
+    } catch (const CLI::ParseError& e) {
+        return app.exit(e) == 0 ? 0 : 2;
+    }
+    if (*seed_opt) run.seed = seed;
+    if (*run_cmd) return run_scene_command(run);
+    return 2;
+}
+
+} // namespace stratadem

@@ -1,0 +1,31 @@
+#pragma once
+//! \file progress.hpp  A one-line progress report for long runs: done/total, rate, elapsed, ETA.
+#include <chrono>
+#include <cstdio>
+#include <string>
+
+namespace stratadem {
+
+class Progress {
+public:
+    //! every_s: wall seconds between lines (0 = silent). out: where lines go (stderr by default).
+    explicit Progress(double every_s, std::FILE* out = stderr) : every_(every_s), out_(out) { restart(); }
+    void restart()
+    {
+        start_ = last_ = std::chrono::steady_clock::now();
+        steps_at_start_ = -1;
+    }
+    //! Report `stage`, progress `done` of `total` (in `unit`), at `steps` steps; prints at most every every_s.
+    void update(const std::string& stage, double done, double total, const char* unit, long steps, bool force = false);
+    //! Seconds since restart().
+    double elapsed() const;
+    static std::string clock(double seconds);
+
+private:
+    double every_;
+    std::FILE* out_;
+    std::chrono::steady_clock::time_point start_, last_;
+    long steps_at_start_ = -1;
+};
+
+} // namespace stratadem

@@ -1,0 +1,40 @@
+#pragma once
+//! \file run_directory.hpp  The output folder of one run: created only once the scene has been
+//! validated and built, filled through atomic writes, so nothing half-written is ever left behind.
+#include "core/provenance.hpp"
+#include "core/snapshot_io.hpp"
+
+#include <cstdio>
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace stratadem {
+
+class RunDirectory {
+public:
+    //! Refuses (std::runtime_error naming the path) an existing path or an unwritable parent.
+    //! The folder is prepared under a temporary name with config.resolved.toml, then renamed.
+    RunDirectory(const std::string& path, const std::string& resolved_config);
+    ~RunDirectory();
+    RunDirectory(const RunDirectory&) = delete;
+    RunDirectory& operator=(const RunDirectory&) = delete;
+
+    const std::string& path() const { return path_; }
+    //! Appends a line to log.txt (flushed at once).
+    void log(const std::string& line);
+    //! Writes snapshots/snap_NNNN.h5 atomically and rewrites snapshots.xdmf. Returns the file path.
+    std::string write_snapshot(const Frame& frame, const Provenance& prov);
+    //! Writes a file inside the folder atomically.
+    void write_file(const std::string& name, const std::string& text);
+    const std::vector<std::string>& snapshot_files() const { return files_; }
+
+private:
+    std::string path_;
+    std::FILE* log_ = nullptr;
+    std::vector<std::string> files_;
+    std::vector<std::pair<std::string, double>> xdmf_entries_;
+    std::vector<std::int64_t> counts_;
+};
+
+} // namespace stratadem

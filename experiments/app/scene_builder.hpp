@@ -1,0 +1,39 @@
+#pragma once
+//! \file scene_builder.hpp  SceneSpec -> a ready Engine: particles, materials and pair rules,
+//! walls, bodies, kinematic particles, and the time step (auto, or checked against the critical one).
+#include "core/scene_spec.hpp"
+#include "core/snapshot_io.hpp"
+#include "kernels/engine.hpp"
+
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace stratadem {
+
+struct Scene {
+    SceneSpec spec;
+    std::unique_ptr<Engine> engine;
+    std::vector<std::string> material_names;
+    CriticalStep critical;  //!< estimate used for the time step
+    double dt = 0;          //!< s
+};
+
+//! Pair-rule table (nmat x nmat) from the materials and explicit pair rules.
+std::vector<PairRule> pair_rule_table(const SceneSpec& spec);
+
+//! Builds the engine. Throws ConfigError for problems only visible now (e.g. an explicit dt above
+//! the critical step, an empty particle set).
+Scene build_scene(const SceneSpec& spec);
+
+//! Choose dt for the current configuration: safety * critical when auto; an explicit dt above the
+//! critical step is refused with a ConfigError naming the key. `when` says at which stage.
+void choose_time_step(Scene& scene, const std::string& when);
+
+//! Layer ids by height for a generated pack: floor((y - y0) / thickness) for free particles.
+void assign_layers_by_height(Engine& engine, double y0, double thickness);
+
+//! Host frame of the current engine state, for snapshots.
+Frame frame_of(const Scene& scene, const std::string& label);
+
+} // namespace stratadem

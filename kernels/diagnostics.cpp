@@ -1,0 +1,79 @@
+#include "kernels/diagnostics.hpp"
+
+#include <climits>
+
+namespace stratadem {
+
+double kinetic_energy(const State& s)
+{
+    const auto v = s.v;
+    const auto m = s.mass;
+    const auto body = s.body;
+    return deterministic_sum("dem::diag::ke", s.n, KOKKOS_LAMBDA(int i) {
+        return body(i) >= 0 ? 0.0 : 0.5 * m(i) * (v(i, 0) * v(i, 0) + v(i, 1) * v(i, 1));
+    });
+}
+
+FastestParticle fastest_particle(const State& s)
+{
+    const auto v = s.v;
+    const auto body = s.body;
+    using Loc = Kokkos::MaxLoc<double, int>;
+    typename Loc::value_type best;
+    Kokkos::parallel_reduce(
+        "dem::diag::fastest", RangePolicy(0, s.n),
+        KOKKOS_LAMBDA(int i, typename Loc::value_type& m) {
+            const double v2 = body(i) >= 0 ? 0.0 : v(i, 0) * v(i, 0) + v(i, 1) * v(i, 1);
+            // ties resolved to the lowest slot so the answer is order-independent
+            if (v2 > m.val || (v2 == m.val && i < m.loc)) {
+                m.val = v2;
+                m.loc = i;
+            }
+        },
+        Loc(best));
+    return {std::sqrt(best.val > 0 ? best.val : 0.0), best.loc};
+}
+
+int first_non_finite(const State& s)
+{
+    const auto x = s.x, v = s.v, f = s.f;
+    int first = INT_MAX;
+    Kokkos::parallel_reduce(
+        "dem::diag::non_finite", RangePolicy(0, s.n),
+        KOKKOS_LAMBDA(int i, int& m) {
+            const double sum = x(i, 0) + x(i, 1) + v(i, 0) + v(i, 1) + f(i, 0) + f(i, 1);
+            if (!(sum - sum == 0.0) && i < m) m = i;  // NaN or Inf make sum - sum NaN
+        },
+        Kokkos::Min<int>(first));
+    return first == INT_MAX ? -1 : first;
+}
+
+void body_reaction(const State& s, int b, double& fx, double& fy)
+{
+    const auto f = s.f;
+    const auto body = s.body;
+    fx = deterministic_sum("dem::diag::body_fx", s.n, KOKKOS_LAMBDA(int i) { return body(i) == b ? f(i, 0) : 0.0; });
+    fy = deterministic_sum("dem::diag::body_fy", s.n, KOKKOS_LAMBDA(int i) { return body(i) == b ? f(i, 1) : 0.0; });
+}
+
+void wall_reaction(const State& s, const View1<WallSegment>& walls, int w, double& fx, double& fy)
+{
+    const auto x = s.x;
+    const auto r = s.radius;
+    auto wall_fx = KOKKOS_LAMBDA(int i)
+    {
+        double a = 0, c = 0;
+        walls(w).add_force(x(i, 0), x(i, 1), r(i), a, c);
+        return -a;
+    };
+    auto wall_fy = KOKKOS_LAMBDA(int i)
+    {
+        double a = 0, c = 0;
+        walls(w).add_force(x(i, 0), x(i, 1), r(i), a, c);
+        return -c;
+    };
+    fx = deterministic_sum("dem::diag::wall_fx", s.n, wall_fx);
+    fy = deterministic_sum("dem::diag::wall_fy", s.n, wall_fy);
+}
+
+} // namespace stratadem

@@ -1,0 +1,212 @@
+#include "kernels/engine.hpp"
+
+#include "kernels/diagnostics.hpp"
+#include "kernels/forces.hpp"
+#include "kernels/integrator.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+
+namespace stratadem {
+
+Engine::Engine(const EngineParams& params, const HostState& particles, const std::vector<PairRule>& rules, int nmat,
+               const std::vector<WallSegment>& walls, const std::vector<Body>& bodies)
+    : params_(params), rules_host_(rules), nmat_(nmat), walls_host_(walls), bodies_(bodies)
+{
+    if (static_cast<int>(rules.size()) != nmat * nmat) throw std::invalid_argument("pair-rule table is not nmat x nmat");
+    rules_ = View1<PairRule>("dem::rules", rules.size());
+    auto hr = Kokkos::create_mirror_view(rules_);
+    double eps_max = 0;
+    for (std::size_t k = 0; k < rules.size(); ++k) {
+        hr(k) = rules[k];
+        friction_ = friction_ || rules[k].frictional();
+        if (rules[k].bond != 0) eps_max = std::max(eps_max, rules[k].eps_b);
+    }
+    Kokkos::deep_copy(rules_, hr);
+    cutoff_scale_ = 1.0 + eps_max;  // the list must hold every intact bond (r < r0)
+    walls_ = View1<WallSegment>("dem::walls", walls.size());
+    auto hw = Kokkos::create_mirror_view(walls_);
+    for (std::size_t w = 0; w < walls.size(); ++w) hw(w) = walls[w];
+    Kokkos::deep_copy(walls_, hw);
+    body_velocity_ = VecView("dem::body_velocity", std::max<std::size_t>(bodies.size(), 1));
+    set_particles(particles);
+}
+
+void Engine::set_particles(const HostState& particles)
+{
+    from_host(particles, state_);
+    if (params_.skin <= 0) {
+        double rmin = 1e300;
+        for (int i = 0; i < particles.n; ++i) rmin = std::min(rmin, particles.radius(i));
+        params_.skin = 0.2 * rmin;
+    }
+    nl_ = NeighbourList{};  // history cannot be matched across an external change of particle slots
+    history_ = View1<double>();
+    rebuild();
+    refresh_forces();
+}
+
+void Engine::set_body_velocity(int b, double vx, double vy)
+{
+    bodies_.at(b).vx = vx;
+    bodies_.at(b).vy = vy;
+}
+
+int Engine::create_bonds(double tolerance)
+{
+    if (nl_.n != state_.n) rebuild();
+    const int added = stratadem::create_bonds(state_, nl_, rules_, nmat_, tolerance, bonds_);
+    pair_bond_ = bonds_of_pairs(state_, nl_, bonds_);
+    return added;
+}
+
+CriticalStep Engine::critical_step(int min_coordination) const
+{
+    const int z = max_coordination(state_, nl_, pair_bond_, bonds_.broken, walls_, static_cast<int>(walls_host_.size()));
+    return stratadem::critical_step(state_, z, min_coordination, rules_host_, walls_host_);
+}
+
+void Engine::rebuild()
+{
+    Kokkos::Profiling::pushRegion("dem::rebuild");
+    const NeighbourList old = nl_;
+    View1<int> perm;
+    const bool same_particles = old.n == state_.n && old.x_at_build.data() != nullptr;
+    if (params_.reorder_every > 0 && rebuilds_ % params_.reorder_every == 0)
+        perm = reorder_by_cell(state_, cell_size(state_, params_.skin, cutoff_scale_));
+    build_neighbour_list(state_, params_.skin, cutoff_scale_, nl_);
+    if (friction_) {
+        View1<double> fresh("dem::tangential_history", nl_.npairs);
+        if (same_particles && history_.data() != nullptr) {
+            const auto match = match_old_pairs(old, nl_, perm);
+            const auto old_h = history_;
+            Kokkos::parallel_for(
+                "dem::rebuild::remap_history", RangePolicy(0, nl_.npairs),
+                KOKKOS_LAMBDA(int p) { fresh(p) = match(p) >= 0 ? old_h(match(p)) : 0.0; });
+        }
+        history_ = fresh;
+    }
+    if (bonds_.count > 0) {
+        pair_bond_ = bonds_of_pairs(state_, nl_, bonds_);
+        break_unlisted_bonds(nl_, pair_bond_, bonds_);
+    }
+    fpair_ = VecView("dem::pair_force", nl_.npairs);
+    ++rebuilds_;
+    Kokkos::Profiling::popRegion();
+}
+
+template <bool Bonded, bool Friction>
+void Engine::compute_forces()
+{
+    PairForceData d;
+    d.x = state_.x;
+    d.v = state_.v;
+    d.radius = state_.radius;
+    d.material = state_.material;
+    d.pair_i = nl_.pair_i;
+    d.pair_j = nl_.pair_j;
+    d.rules = rules_;
+    d.nmat = nmat_;
+    d.pair_bond = pair_bond_;
+    d.bond_broken = bonds_.broken;
+    d.history = history_;
+    d.fpair = fpair_;
+    d.dt = params_.dt;
+    d.cohesion_in_cap = params_.cohesion_in_cap;
+    compute_pair_forces<Bonded, Friction>(d, nl_.npairs);
+    gather_forces(state_.f, state_.x, state_.radius, state_.mass, nl_, fpair_, walls_,
+                  static_cast<int>(walls_host_.size()), params_.gx, params_.gy);
+}
+
+void Engine::dispatch_forces()
+{
+    // the instantiation is chosen here, once per step, from what the scene has
+    const bool b = bonds_.count > 0;
+    if (b && friction_)
+        compute_forces<true, true>();
+    else if (b)
+        compute_forces<true, false>();
+    else if (friction_)
+        compute_forces<false, true>();
+    else
+        compute_forces<false, false>();
+}
+
+void Engine::refresh_forces() { dispatch_forces(); }
+
+void Engine::move_bodies()
+{
+    if (bodies_.empty()) return;
+    auto hv = Kokkos::create_mirror_view(body_velocity_);
+    for (std::size_t b = 0; b < bodies_.size(); ++b) {
+        const double s = bodies_moving_ ? 1.0 : 0.0;
+        hv(b, 0) = s * bodies_[b].vx;
+        hv(b, 1) = s * bodies_[b].vy;
+        bodies_[b].dx += hv(b, 0) * params_.dt;
+        bodies_[b].dy += hv(b, 1) * params_.dt;
+    }
+    Kokkos::deep_copy(body_velocity_, hv);
+    if (!bodies_moving_) return;
+    bool any_wall_moves = false;
+    for (auto& w : walls_host_) {
+        if (w.body < 0) continue;
+        const double dx = hv(w.body, 0) * params_.dt, dy = hv(w.body, 1) * params_.dt;
+        w.ax += dx;
+        w.bx += dx;
+        w.ay += dy;
+        w.by += dy;
+        any_wall_moves = true;
+    }
+    if (any_wall_moves) {
+        auto hw = Kokkos::create_mirror_view(walls_);
+        for (std::size_t w = 0; w < walls_host_.size(); ++w) hw(w) = walls_host_[w];
+        Kokkos::deep_copy(walls_, hw);
+    }
+}
+
+void Engine::step()
+{
+    if (!(params_.dt > 0)) throw std::logic_error("Engine::step: time step not set");
+    move_bodies();
+    kick_drift(state_, body_velocity_, params_.dt, params_.damping);
+    if (needs_rebuild(state_, nl_)) rebuild();
+    dispatch_forces();
+    kick(state_, params_.dt, params_.damping);
+    ++steps_;
+    time_ += params_.dt;
+    if (params_.guard_every > 0 && steps_ % params_.guard_every == 0) check_guard();
+}
+
+void Engine::run(long nsteps)
+{
+    for (long k = 0; k < nsteps; ++k) step();
+}
+
+void Engine::check_guard() const
+{
+    const int bad = first_non_finite(state_);
+    auto describe = [&](int slot) {
+        auto id = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), state_.id);
+        auto x = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), state_.x);
+        std::ostringstream os;
+        os << "particle id " << id(slot) << " at (" << x(slot, 0) << ", " << x(slot, 1) << ") m";
+        return os.str();
+    };
+    std::ostringstream msg;
+    msg << "stability guard at step " << steps_ << " (t = " << time_ << " s, dt = " << params_.dt << " s): ";
+    if (bad >= 0) {
+        msg << "non-finite position, velocity or force of " << describe(bad)
+            << "; the time step is probably above the critical step or the input is broken";
+        throw GuardError(msg.str());
+    }
+    const FastestParticle fast = fastest_particle(state_);
+    if (fast.speed > params_.guard_max_speed) {
+        msg << "runaway kinetic energy: " << describe(fast.slot) << " moves at " << fast.speed
+            << " m/s > guard.max_speed = " << params_.guard_max_speed
+            << " m/s; the time step is probably above the critical step";
+        throw GuardError(msg.str());
+    }
+}
+
+} // namespace stratadem

@@ -1,0 +1,112 @@
+#pragma once
+//! \file engine.hpp  The stepper: owns the state, neighbour list, bonds, walls and bodies, and
+//! advances them with velocity-Verlet. Host code; every per-particle or per-pair loop is a kernel.
+#include "kernels/bonds.hpp"
+#include "kernels/contact_law.hpp"
+#include "kernels/neighbour_list.hpp"
+#include "kernels/state.hpp"
+#include "kernels/time_step.hpp"
+
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace stratadem {
+
+//! Raised by the stability guard: the run cannot go on (NaN/Inf, runaway speed).
+struct GuardError : std::runtime_error {
+    using std::runtime_error::runtime_error;
+};
+
+struct EngineParams {
+    double gx = 0.0, gy = -9.81;  //!< gravity, m/s^2
+    double damping = 0.0;         //!< alpha, 1/s (drag -alpha m v)
+    bool cohesion_in_cap = true;  //!< see CoulombSpring
+    double dt = 0.0;              //!< s (set_time_step may change it)
+    double skin = 0.0;            //!< m; 0 = 0.2 * smallest radius
+    int reorder_every = 10;       //!< reorder by cell every this many rebuilds (0 = never)
+    double guard_max_speed = 1e3; //!< m/s
+    int guard_every = 100;        //!< steps
+};
+
+//! A rigid body translating at a prescribed velocity (m/s); walls and kinematic particles follow it.
+struct Body {
+    double vx = 0, vy = 0;
+    double dx = 0, dy = 0;  //!< displacement so far, m
+};
+
+class Engine {
+public:
+    //! rules: nmat x nmat row-major pair-rule table (symmetric).
+    Engine(const EngineParams& params, const HostState& particles, const std::vector<PairRule>& rules, int nmat,
+           const std::vector<WallSegment>& walls, const std::vector<Body>& bodies);
+
+    //! Bond the pairs that are closer than tolerance (m) and allowed by their rule. Returns how many.
+    int create_bonds(double tolerance);
+    //! Critical step estimate for the current configuration.
+    CriticalStep critical_step(int min_coordination) const;
+    void set_time_step(double dt) { params_.dt = dt; }
+    //! Bodies move (true) or are paused (false, e.g. while settling).
+    void set_bodies_moving(bool moving) { bodies_moving_ = moving; }
+    void set_body_velocity(int b, double vx, double vy);
+
+    //! Advance n steps; throws GuardError when the guard trips.
+    void run(long nsteps);
+    void step();
+    //! The guard now (also run every guard_every steps by step()).
+    void check_guard() const;
+
+    const State& state() const { return state_; }
+    State& state() { return state_; }
+    const NeighbourList& neighbours() const { return nl_; }
+    const Bonds& bonds() const { return bonds_; }
+    const std::vector<Body>& bodies() const { return bodies_; }
+    const std::vector<WallSegment>& walls() const { return walls_host_; }
+    const View1<WallSegment>& wall_view() const { return walls_; }
+    const EngineParams& params() const { return params_; }
+    bool frictional() const { return friction_; }
+    bool bonded() const { return bonds_.count > 0; }
+    long step_count() const { return steps_; }
+    double time() const { return time_; }
+    int rebuild_count() const { return rebuilds_; }
+    //! Tangential history per listed pair (empty when no rule has friction).
+    const View1<double>& tangential_history() const { return history_; }
+    //! Force on pair_i of each listed pair from the last evaluation, N.
+    const VecView& pair_forces() const { return fpair_; }
+    const View1<int>& pair_bond() const { return pair_bond_; }
+
+    //! Replace particles (growth) and rebuild everything that depends on them.
+    void set_particles(const HostState& particles);
+    //! Recompute forces from the current positions (after an external change).
+    void refresh_forces();
+
+private:
+    template <bool Bonded, bool Friction>
+    void compute_forces();
+    void dispatch_forces();
+    void rebuild();
+    void move_bodies();
+
+    EngineParams params_;
+    State state_;
+    NeighbourList nl_;
+    Bonds bonds_;
+    std::vector<PairRule> rules_host_;
+    View1<PairRule> rules_;
+    int nmat_ = 1;
+    bool friction_ = false;
+    double cutoff_scale_ = 1.0;
+    std::vector<WallSegment> walls_host_;
+    View1<WallSegment> walls_;
+    std::vector<Body> bodies_;
+    VecView body_velocity_;
+    bool bodies_moving_ = true;
+    View1<double> history_;
+    View1<int> pair_bond_;
+    VecView fpair_;
+    long steps_ = 0;
+    double time_ = 0;
+    int rebuilds_ = 0;
+};
+
+} // namespace stratadem

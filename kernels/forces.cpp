@@ -1,0 +1,30 @@
+#include "kernels/forces.hpp"
+
+namespace stratadem {
+
+void gather_forces(const VecView& f, const VecView& x, const View1<double>& radius, const View1<double>& mass,
+                   const NeighbourList& nl, const VecView& fpair, const View1<WallSegment>& walls, int nwalls,
+                   double gx, double gy)
+{
+    const auto row = nl.row_offset;
+    const auto slot_pair = nl.slot_pair;
+    Kokkos::parallel_for(
+        "dem::contact::gather", RangePolicy(0, nl.n), KOKKOS_LAMBDA(int i) {
+            // gravity
+            double fx = mass(i) * gx, fy = mass(i) * gy;
+            // pair forces, in the row's fixed order: + when stored as (i, j), - when as (j, i)
+            for (int k = row(i); k < row(i + 1); ++k) {
+                const int sp = slot_pair(k);
+                const int p = sp > 0 ? sp - 1 : -sp - 1;
+                const double sign = sp > 0 ? 1.0 : -1.0;
+                fx += sign * fpair(p, 0);
+                fy += sign * fpair(p, 1);
+            }
+            // walls
+            for (int w = 0; w < nwalls; ++w) walls(w).add_force(x(i, 0), x(i, 1), radius(i), fx, fy);
+            f(i, 0) = fx;
+            f(i, 1) = fy;
+        });
+}
+
+} // namespace stratadem

@@ -1,0 +1,93 @@
+#pragma once
+//! \file forces.hpp  Force kernels: a flat loop over pairs writing one force per pair (the pair owns
+//! its bond flag and tangential history), then a per-particle gather in a fixed order plus walls
+//! and gravity. No atomics: every kernel writes only what its own index owns.
+#include "kernels/contact_law.hpp"
+#include "kernels/neighbour_list.hpp"
+
+namespace stratadem {
+
+//! Everything the pair kernel reads and writes (Views are shallow handles).
+struct PairForceData {
+    VecView x, v;
+    View1<double> radius;
+    View1<int> material;
+    View1<int> pair_i, pair_j;
+    View1<PairRule> rules;
+    int nmat = 1;
+    View1<int> pair_bond;     //!< bond index of a pair or -1 (Bonded only)
+    View1<int> bond_broken;   //!< per bond (Bonded only)
+    View1<double> history;    //!< tangential spring force per pair, N (Friction only)
+    VecView fpair;            //!< force on pair_i from pair_j, N; pair_j feels the opposite
+    double dt = 0;
+    bool cohesion_in_cap = true;
+};
+
+//! Pair forces for npairs pairs. Bonded / Friction select the instantiation on the host: a scene
+//! without bonds or friction never runs (or allocates) that code.
+template <bool Bonded, bool Friction>
+void compute_pair_forces(const PairForceData& d, int npairs)
+{
+    const auto x = d.x;
+    const auto v = d.v;
+    const auto rad = d.radius;
+    const auto mat = d.material;
+    const auto pi = d.pair_i;
+    const auto pj = d.pair_j;
+    const auto rules = d.rules;
+    const int nmat = d.nmat;
+    const auto pair_bond = d.pair_bond;
+    const auto broken = d.bond_broken;
+    const auto hist = d.history;
+    const auto fp = d.fpair;
+    const double dt = d.dt;
+    const bool in_cap = d.cohesion_in_cap;
+    Kokkos::parallel_for(
+        "dem::contact::pair_forces", RangePolicy(0, npairs), KOKKOS_LAMBDA(int p) {
+            const int i = pi(p), j = pj(p);
+            // geometry: n from i to j, t = (-n_y, n_x)
+            const double dx = x(j, 0) - x(i, 0), dy = x(j, 1) - x(i, 1);
+            const double r = dem_sqrt(dx * dx + dy * dy);
+            const double nx = dx / r, ny = dy / r;
+            const double R = rad(i) + rad(j);
+            const PairRule rule = rules(mat(i) * nmat + mat(j));
+            // bond state: an intact bond breaks irreversibly at r >= (1 + eps_b) R
+            bool bonded = false;
+            if constexpr (Bonded) {
+                const int b = pair_bond(p);
+                if (b >= 0 && !broken(b)) {
+                    if (NormalSpring::breaks(r, R, rule.eps_b))
+                        broken(b) = 1;
+                    else
+                        bonded = true;
+                }
+            }
+            // eq. 1: normal force, compressive positive
+            const double fn = NormalSpring::force(rule.kn, r, R, bonded);
+            double fx = -fn * nx, fy = -fn * ny;
+            // eq. 2: tangential spring with Coulomb cap; all forces vanish once contact is lost
+            if constexpr (Friction) {
+                double h = hist(p);
+                double fs = 0.0;
+                if (bonded || r < R) {
+                    const double vt = -(v(j, 0) - v(i, 0)) * ny + (v(j, 1) - v(i, 1)) * nx;
+                    fs = CoulombSpring::force(h, rule.ks, vt, dt, rule.mu, rule.c0, fn, in_cap);
+                } else {
+                    h = 0.0;
+                }
+                hist(p) = h;
+                fx += -fs * ny;
+                fy += fs * nx;
+            }
+            fp(p, 0) = fx;
+            fp(p, 1) = fy;
+        });
+}
+
+//! f(i) = sum of its pair forces (fixed CSR order) + walls + m g. Kinematic particles get their
+//! force too (it is the reaction their body feels).
+void gather_forces(const VecView& f, const VecView& x, const View1<double>& radius, const View1<double>& mass,
+                   const NeighbourList& nl, const VecView& fpair, const View1<WallSegment>& walls, int nwalls,
+                   double gx, double gy);
+
+} // namespace stratadem

@@ -1,0 +1,18 @@
+#pragma once
+//! \file particles.hpp  Turning host-side disc lists into particle state.
+#include "core/packing.hpp"
+#include "kernels/state.hpp"
+
+#include <vector>
+
+namespace stratadem {
+
+//! Host state for discs: id = index, mass = density[material] * pi * r^2 (1 m thick), at rest,
+//! free (body -1), layer 0, package 0. material: one entry per disc, or empty for all 0.
+HostState make_particles(const std::vector<Disc>& discs, const std::vector<double>& density_of_material,
+                         const std::vector<int>& material = {});
+
+//! Discs (centre, radius) of a state, in slot order.
+std::vector<Disc> discs_of(const HostState& h);
+
+} // namespace stratadem

@@ -1,0 +1,15 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+# One executable per test folder; each test is discovered and run by ctest.
+foreach(dir unit physics scenes)
+  file(GLOB _srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/*.cpp)
+  if(_srcs)
+    add_executable(test_${dir} ${_srcs} ${CMAKE_CURRENT_SOURCE_DIR}/kokkos_main.cpp)
+    target_link_libraries(test_${dir} PRIVATE stratadem_app GTest::gtest GTest::gmock)
+    target_compile_definitions(test_${dir} PRIVATE
+      STRATADEM_SOURCE_DIR="${CMAKE_SOURCE_DIR}" STRATADEM_BINARY="$<TARGET_FILE:stratadem>")
+    add_dependencies(test_${dir} stratadem)
+    gtest_discover_tests(test_${dir} WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR} DISCOVERY_TIMEOUT 60
+                         PROPERTIES ENVIRONMENT "OMP_PROC_BIND=false")
+  endif()
+endforeach()
