@@ -14,6 +14,39 @@ double draw_radius(Random& rng, double rmin, double rmax, int classes)
     return rmin + (rmax - rmin) * static_cast<double>(k) / (classes - 1);
 }
 
+std::vector<double> radius_sizes(double rmin, double rmax, int classes)
+{
+    const int n = classes == 0 ? 8 : classes;
+    std::vector<double> sizes;
+    for (int k = 0; k < n; ++k) sizes.push_back(n == 1 ? rmin : rmin + (rmax - rmin) * k / (n - 1));
+    return sizes;
+}
+
+RadiusDraw::RadiusDraw(double rmin, double rmax, int classes) : sizes_(radius_sizes(rmin, rmax, classes))
+{
+    double total = 0;
+    for (double r : sizes_) cumulative_.push_back(total += 1.0 / r);
+    for (double& c : cumulative_) c /= total;
+}
+
+std::size_t RadiusDraw::next(Random& rng) const
+{
+    const double u = rng.uniform();
+    std::size_t k = 0;
+    while (k + 1 < cumulative_.size() && u >= cumulative_[k]) ++k;
+    return k;
+}
+
+double RadiusDraw::mean() const
+{
+    double m = 0, prev = 0;
+    for (std::size_t k = 0; k < sizes_.size(); ++k) {
+        m += (cumulative_[k] - prev) * sizes_[k];
+        prev = cumulative_[k];
+    }
+    return m;
+}
+
 std::vector<Disc> loose_pack(double x0, double y0, double x1, double y1, double rmin, double rmax, int classes,
                              double fill, Random& rng)
 {

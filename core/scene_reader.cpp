@@ -21,6 +21,9 @@ const std::vector<std::string> kCohesionNames{"cap", "spring"};          // Cohe
 const std::vector<std::string> kBondNames{"none", "all", "within_layer"};  // BondRule order
 const std::vector<std::string> kSourceNames{"pack", "hex", "file"};        // ParticleSource order
 const std::vector<std::string> kBondAtNames{"start", "after_settle"};
+const std::vector<std::string> kResolutionNames{"paper", "medium", "coarse"};  // FaultFoldSpec::scale 1, 2, 4
+const std::vector<std::string> kSideNames{"right", "left"};                    // hanging-wall side
+const std::vector<std::string> kGrowthNames{"none", "weak", "lithified"};
 constexpr std::int64_t kIntMax = std::numeric_limits<int>::max();
 constexpr std::int64_t kInt64Max = std::numeric_limits<std::int64_t>::max();
 
@@ -473,6 +476,55 @@ void read_run(const Tab& root, SceneSpec& s) {
     s.output.progress_every = o.number("progress_every", s.output.progress_every, Bound::non_negative, "s");  // wall s
 }
 
+void read_fault_fold(const Tab& root, SceneSpec& s) {
+    if (!root.has("fault_fold")) return;
+    for (const char* k : {"particles", "body", "wall", "kinematic", "stages"})
+        if (root.has(k)) root.fail(k, std::string("no [") + k + "] in a [fault_fold] scene (the fault-fold builder makes it)");
+    const Tab t = root.table("fault_fold");
+    FaultFoldSpec& f = s.fault_fold;
+    t.allow({"resolution", "width", "height", "dip", "tip_x", "hanging_wall", "slip", "slip_rate", "radius_min",
+             "radius_max", "radius_classes", "layer_thickness", "cover", "growth", "growth_material",
+             "growth_interval", "sea_level_offset", "early_late_slip", "bond_tolerance", "grip_eps_b", "settle_time",
+             "settle_max_speed", "deposit_settle_time", "deposit_settle_speed", "snapshot_every", "frame_every"});
+    const FaultFoldSpec d;
+    f.enabled = true;
+    f.resolution = kResolutionNames[t.choice("resolution", 2, kResolutionNames)];  // radii x1, x2, x4
+    f.width = t.number("width", d.width, Bound::positive, "m");                      // section width, m
+    f.height = t.number("height", d.height, Bound::positive, "m");                   // cover thickness, m
+    f.dip = t.number("dip", d.dip, Bound::positive, "degrees");                      // fault dip, degrees
+    if (f.dip >= 90) t.fail("dip", "a dip in (0, 90) degrees");
+    f.tip_x = t.number("tip_x", f.width / 2, Bound::positive, "m");                  // fault tip, m from the left
+    if (f.tip_x >= f.width) t.fail("tip_x", "a position inside the section (< width = " + num(f.width) + " m)");
+    f.hanging_wall_right = t.choice("hanging_wall", 0, kSideNames) == 0;             // side of the hanging wall
+    f.slip = t.number("slip", d.slip, Bound::positive, "m");                         // total fault slip, m
+    f.slip_rate = t.number("slip_rate", d.slip_rate, Bound::positive, "m/s");        // m/s of model time
+    f.radius_min = t.number("radius_min", d.radius_min, Bound::positive, "m at paper resolution");
+    f.radius_max = t.number("radius_max", d.radius_max, Bound::positive, "m at paper resolution");
+    if (f.radius_min > f.radius_max) t.fail("radius_min", "at most radius_max = " + num(f.radius_max));
+    f.radius_classes = int(t.integer("radius_classes", d.radius_classes, 0));        // count, 0 = continuous
+    f.layer_thickness = t.number("layer_thickness", d.layer_thickness, Bound::positive, "m at paper resolution");
+    const auto materials = names_of(s.materials);
+    f.cover = t.text("cover", {});                                                   // pregrowth material name
+    require_name(t, "cover", f.cover, materials, "[[material]]");
+    f.growth = kGrowthNames[t.choice("growth", 1, kGrowthNames)];                    // growth strata style
+    f.growth_material = t.text("growth_material", "");                               // weak growth material
+    if (f.growth == "weak") {
+        if (f.growth_material.empty()) t.fail("growth_material", "a [[material]] name when growth = \"weak\"");
+        require_name(t, "growth_material", f.growth_material, materials, "[[material]]");
+    }
+    f.growth_interval = t.number("growth_interval", d.growth_interval, Bound::positive, "m of slip");
+    f.sea_level_offset = t.number("sea_level_offset", d.sea_level_offset, Bound::finite, "m");  // above the top
+    f.early_late_slip = t.number("early_late_slip", d.early_late_slip, Bound::non_negative, "m of slip");
+    f.bond_tolerance = t.number("bond_tolerance", d.bond_tolerance, Bound::non_negative, "m at paper resolution");
+    f.grip_eps_b = t.number("grip_eps_b", d.grip_eps_b, Bound::positive, "dimensionless");  // basement grip
+    f.settle_time = t.number("settle_time", d.settle_time, Bound::non_negative, "s");        // s of model time
+    f.settle_max_speed = t.number("settle_max_speed", d.settle_max_speed, Bound::non_negative, "m/s");
+    f.deposit_settle_time = t.number("deposit_settle_time", d.deposit_settle_time, Bound::non_negative, "s");
+    f.deposit_settle_speed = t.number("deposit_settle_speed", d.deposit_settle_speed, Bound::non_negative, "m/s");
+    f.snapshot_every = t.number("snapshot_every", d.snapshot_every, Bound::positive, "m of slip");
+    f.frame_every = t.number("frame_every", d.frame_every, Bound::positive, "m of slip");
+}
+
 // ---- --set overrides ------------------------------------------------------------------------------------
 
 std::string trim(const std::string& s) {
@@ -584,11 +636,12 @@ SceneSpec parse_scene(const std::string& toml_text, const std::string& name_for_
     s.source_file = name_for_errors;
     const Tab top(name_for_errors, "", &root);
     top.allow({"scene", "material", "pair_rule", "particles", "body", "wall", "kinematic", "time", "stages",
-               "neighbour", "guard", "output"});
+               "neighbour", "guard", "output", "fault_fold"});
     read_header(top, s);
     read_materials(top, s);
     read_pair_rules(top, s);
-    read_particles(top, s);
+    read_fault_fold(top, s);
+    if (!s.fault_fold.enabled) read_particles(top, s);
     read_bodies(top, s);
     read_run(top, s);
     if (seed) {
@@ -644,7 +697,38 @@ std::string to_toml(const SceneSpec& s) {
         w.put("bond", flag(p.bond));
         w.put("within_layer", flag(p.within_layer));
     }
+    if (s.fault_fold.enabled) {
+        const FaultFoldSpec& f = s.fault_fold;
+        w.section("[fault_fold]");
+        w.put("resolution", str(f.resolution));
+        w.put("width", num(f.width));
+        w.put("height", num(f.height));
+        w.put("dip", num(f.dip));
+        w.put("tip_x", num(f.tip_x));
+        w.put("hanging_wall", str(f.hanging_wall_right ? "right" : "left"));
+        w.put("slip", num(f.slip));
+        w.put("slip_rate", num(f.slip_rate));
+        w.put("radius_min", num(f.radius_min));
+        w.put("radius_max", num(f.radius_max));
+        w.put("radius_classes", whole(f.radius_classes));
+        w.put("layer_thickness", num(f.layer_thickness));
+        w.put("cover", str(f.cover));
+        w.put("growth", str(f.growth));
+        w.put("growth_material", str(f.growth_material));
+        w.put("growth_interval", num(f.growth_interval));
+        w.put("sea_level_offset", num(f.sea_level_offset));
+        w.put("early_late_slip", num(f.early_late_slip));
+        w.put("bond_tolerance", num(f.bond_tolerance));
+        w.put("grip_eps_b", num(f.grip_eps_b));
+        w.put("settle_time", num(f.settle_time));
+        w.put("settle_max_speed", num(f.settle_max_speed));
+        w.put("deposit_settle_time", num(f.deposit_settle_time));
+        w.put("deposit_settle_speed", num(f.deposit_settle_speed));
+        w.put("snapshot_every", num(f.snapshot_every));
+        w.put("frame_every", num(f.frame_every));
+    }
     const std::string& source = kSourceNames[std::size_t(s.particles.source)];
+    if (!s.fault_fold.enabled) {
     w.section("[particles]");
     w.put("source", str(source));
     w.section("[particles." + source + "]");
@@ -666,6 +750,7 @@ std::string to_toml(const SceneSpec& s) {
     } else {
         w.put("path", str(s.particles.file.path));
         w.put("material", str(s.particles.file.material));
+    }
     }
     for (const auto& b : s.bodies) {
         w.section("[[body]]");
@@ -689,12 +774,14 @@ std::string to_toml(const SceneSpec& s) {
     w.put("dt", s.time.dt_auto ? str("auto") : num(s.time.dt));
     w.put("safety", num(s.time.safety));
     w.put("min_coordination", whole(s.time.min_coordination));
+    if (!s.fault_fold.enabled) {
     w.section("[stages]");
     w.put("settle_time", num(s.stages.settle_time));
     w.put("settle_max_speed", num(s.stages.settle_max_speed));
     w.put("bond_at", str(s.stages.bond_at));
     w.put("bond_tolerance", num(s.stages.bond_tolerance));
     w.put("run_time", num(s.stages.run_time));
+    }
     w.section("[neighbour]");
     w.put("skin", num(s.neighbour.skin));
     w.put("reorder_every", whole(s.neighbour.reorder_every));

@@ -29,7 +29,7 @@ struct MaterialSpec {
     double kn = 2.0e9;        //!< normal spring stiffness, N/m (force on a 1 m thick disc per metre)
     double ks = 0.0;          //!< tangential spring stiffness, N/m
     double mu = 0.0;          //!< inter-particle friction coefficient, dimensionless
-    double c0 = 0.0;          //!< cohesion force, N
+    double c0 = 0.0;          //!< cohesion force, N (fault_fold scenes: at paper resolution, scaled with the radii)
     double eps_b = 0.01;      //!< bond breaking strain: breaks at r0 = (1+eps_b)(r_i+r_j), dimensionless
     BondRule bond = BondRule::none;
 };
@@ -125,6 +125,41 @@ struct OutputSpec {
     double progress_every = 2;  //!< s of wall time between progress lines; 0 = quiet
 };
 
+//! The paper's experiment (SCIENCE.md §1-3): a layered cover above a rigid basement normal fault.
+//! Lengths scale with the resolution: radii, layer thickness and bond tolerance are given at
+//! `paper` resolution and multiplied by 1 (paper), 2 (medium) or 4 (coarse).
+struct FaultFoldSpec {
+    bool enabled = false;            //!< true when the scene has a [fault_fold] table
+    std::string resolution = "coarse";  //!< "paper" | "medium" | "coarse"
+    double width = 6250.0;           //!< section width, m
+    double height = 2770.0;          //!< cover thickness above the basement, m
+    double dip = 70.0;               //!< basement fault dip, degrees
+    double tip_x = -1.0;             //!< m from the left wall; < 0 = width / 2
+    bool hanging_wall_right = true;  //!< hanging wall to the right of the fault
+    double slip = 1500.0;            //!< total slip on the basement fault, m
+    double slip_rate = 0.25;         //!< m/s of model time
+    double radius_min = 6.25;        //!< m at paper resolution
+    double radius_max = 15.625;      //!< m at paper resolution
+    int radius_classes = 4;          //!< equally spaced radius sizes
+    double layer_thickness = 55.0;   //!< m at paper resolution (about 3 elements)
+    std::string cover;               //!< material of the pregrowth cover (required)
+    std::string growth = "weak";     //!< "none" | "weak" | "lithified"
+    std::string growth_material;     //!< material of weak growth strata (required when growth = "weak")
+    double growth_interval = 58.5;   //!< m of slip between depositions (55 m / sin 70 = one layer)
+    double sea_level_offset = 0.0;   //!< sea level above the initial top of the cover, m
+    double early_late_slip = 475.0;  //!< slip at which the late growth package starts, m
+    double bond_tolerance = 0.5;     //!< m at paper resolution: pairs with gap below it bond
+    double grip_eps_b = 0.5;         //!< breaking strain of the cover-basement grip bonds
+    double settle_time = 100.0;      //!< s of gravity settling before faulting (upper bound)
+    double settle_max_speed = 0.02;  //!< m/s: settling ends once every particle is slower
+    double deposit_settle_time = 20.0;   //!< s of settling after each deposition (upper bound)
+    double deposit_settle_speed = 0.01;  //!< m/s: ... ends once every particle is slower
+    double snapshot_every = 250.0;   //!< m of slip between full snapshots
+    double frame_every = 25.0;       //!< m of slip between light frames
+    //! Length scale factor of the resolution: 1, 2 or 4.
+    double scale() const { return resolution == "paper" ? 1.0 : (resolution == "medium" ? 2.0 : 4.0); }
+};
+
 struct SceneSpec {
     std::string source_file;   //!< the TOML file it came from
     std::string name;
@@ -143,6 +178,7 @@ struct SceneSpec {
     NeighbourSpec neighbour;
     GuardSpec guard;
     OutputSpec output;
+    FaultFoldSpec fault_fold;
     std::string resolved_toml;  //!< the full configuration with defaults, as TOML text (provenance)
 };
 

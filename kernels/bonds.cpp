@@ -46,7 +46,7 @@ void set_bonds(const std::vector<std::int64_t>& a, const std::vector<std::int64_
 }
 
 int create_bonds(const State& s, const NeighbourList& nl, const View1<PairRule>& rules, int nmat, double tolerance,
-                 Bonds& bonds)
+                 Bonds& bonds, std::int64_t min_id)
 {
     auto h = to_host(s);
     auto pi = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), nl.pair_i);
@@ -71,6 +71,7 @@ int create_bonds(const State& s, const NeighbourList& nl, const View1<PairRule>&
         const PairRule& rule = hr(h.material(i) * nmat + h.material(j));
         if (rule.bond == 0 || (rule.bond == 2 && h.layer(i) != h.layer(j))) continue;
         if (h.body(i) >= 0 && h.body(j) >= 0) continue;
+        if (h.id(i) < min_id && h.id(j) < min_id) continue;
         const double dx = h.x(j, 0) - h.x(i, 0), dy = h.x(j, 1) - h.x(i, 1);
         if (std::sqrt(dx * dx + dy * dy) - (h.radius(i) + h.radius(j)) < tolerance) {
             a.push_back(h.id(i));

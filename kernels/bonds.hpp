@@ -17,9 +17,10 @@ struct Bonds {
 
 //! Bond every listed pair with r - (r_i + r_j) < tolerance whose pair rule allows it (rule.bond 1,
 //! or 2 and same layer), and whose two particles are not both kinematic. Existing bonds are kept
-//! with their state. Returns the number of new bonds.
+//! with their state; pairs whose ids are both below min_id are skipped (so growth strata bond
+//! without healing old contacts). Returns the number of new bonds.
 int create_bonds(const State& s, const NeighbourList& nl, const View1<PairRule>& rules, int nmat,
-                 double tolerance, Bonds& bonds);
+                 double tolerance, Bonds& bonds, std::int64_t min_id = 0);
 
 //! Replace the bond list (host vectors of ids; a < b not required; duplicates removed).
 void set_bonds(const std::vector<std::int64_t>& a, const std::vector<std::int64_t>& b,

@@ -47,16 +47,43 @@ void Engine::set_particles(const HostState& particles)
     refresh_forces();
 }
 
+void Engine::append_particles(const HostState& extra)
+{
+    const int n0 = state_.n;
+    State add;
+    from_host(extra, add);
+    state_.resize(n0 + extra.n);
+    for_each_array_pair(state_, add, [&](auto& all, auto& part) {
+        using V = std::decay_t<decltype(all)>;
+        if constexpr (V::rank == 1)
+            Kokkos::deep_copy(Kokkos::subview(all, std::make_pair(n0, n0 + extra.n)), part);
+        else
+            Kokkos::deep_copy(Kokkos::subview(all, std::make_pair(n0, n0 + extra.n), Kokkos::ALL), part);
+    });
+    rebuild();  // old pairs keep their history: new slots are past the old count
+    refresh_forces();
+}
+
+std::int64_t Engine::id_limit() const
+{
+    const auto id = state_.id;
+    std::int64_t m = -1;
+    Kokkos::parallel_reduce(
+        "dem::id_limit", RangePolicy(0, state_.n), KOKKOS_LAMBDA(int i, std::int64_t& v) { v = id(i) > v ? id(i) : v; },
+        Kokkos::Max<std::int64_t>(m));
+    return m + 1;
+}
+
 void Engine::set_body_velocity(int b, double vx, double vy)
 {
     bodies_.at(b).vx = vx;
     bodies_.at(b).vy = vy;
 }
 
-int Engine::create_bonds(double tolerance)
+int Engine::create_bonds(double tolerance, std::int64_t min_id)
 {
     if (nl_.n != state_.n) rebuild();
-    const int added = stratadem::create_bonds(state_, nl_, rules_, nmat_, tolerance, bonds_);
+    const int added = stratadem::create_bonds(state_, nl_, rules_, nmat_, tolerance, bonds_, min_id);
     pair_bond_ = bonds_of_pairs(state_, nl_, bonds_);
     return added;
 }
@@ -72,7 +99,8 @@ void Engine::rebuild()
     Kokkos::Profiling::pushRegion("dem::rebuild");
     const NeighbourList old = nl_;
     View1<int> perm;
-    const bool same_particles = old.n == state_.n && old.x_at_build.data() != nullptr;
+    // history survives a rebuild, also after particles were appended (their slots come after the old ones)
+    const bool same_particles = old.x_at_build.data() != nullptr && old.n <= state_.n;
     if (params_.reorder_every > 0 && rebuilds_ % params_.reorder_every == 0)
         perm = reorder_by_cell(state_, cell_size(state_, params_.skin, cutoff_scale_));
     build_neighbour_list(state_, params_.skin, cutoff_scale_, nl_);

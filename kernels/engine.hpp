@@ -41,8 +41,9 @@ public:
     Engine(const EngineParams& params, const HostState& particles, const std::vector<PairRule>& rules, int nmat,
            const std::vector<WallSegment>& walls, const std::vector<Body>& bodies);
 
-    //! Bond the pairs that are closer than tolerance (m) and allowed by their rule. Returns how many.
-    int create_bonds(double tolerance);
+    //! Bond the pairs that are closer than tolerance (m) and allowed by their rule, skipping pairs
+    //! whose ids are both below min_id. Returns how many.
+    int create_bonds(double tolerance, std::int64_t min_id = 0);
     //! Critical step estimate for the current configuration.
     CriticalStep critical_step(int min_coordination) const;
     void set_time_step(double dt) { params_.dt = dt; }
@@ -75,8 +76,12 @@ public:
     const VecView& pair_forces() const { return fpair_; }
     const View1<int>& pair_bond() const { return pair_bond_; }
 
-    //! Replace particles (growth) and rebuild everything that depends on them.
+    //! Replace all particles and rebuild everything that depends on them (history is reset).
     void set_particles(const HostState& particles);
+    //! Add particles (growth strata) after the existing ones; contact history and bonds are kept.
+    void append_particles(const HostState& extra);
+    //! One more than the largest particle id.
+    std::int64_t id_limit() const;
     //! Recompute forces from the current positions (after an external change).
     void refresh_forces();
 

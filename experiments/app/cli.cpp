@@ -1,5 +1,6 @@
 #include "experiments/app/cli.hpp"
 
+#include "experiments/app/render_command.hpp"
 #include "experiments/app/run_command.hpp"
 
 #include <CLI/CLI.hpp>
@@ -27,6 +28,13 @@ int cli_main(int argc, char** argv)
     run_cmd->add_option("--out", run.out, "Run directory to create (default runs/<name>-seed<seed>); must not exist");
     run_cmd->add_flag("--quiet", run.quiet, "No progress lines");
 
+    RenderCommandOptions render;
+    auto* render_cmd = app.add_subcommand("render", "Re-render the figures of a run directory from its snapshots");
+    render_cmd->add_option("run_dir", render.run_dir, "Run directory (holds snapshots/)")->required();
+    render_cmd->add_flag("--svg", render.svg, "Also write SVG figures");
+    render_cmd->add_flag("--broken-bonds", render.broken_bonds, "Overlay broken bonds");
+    render_cmd->add_option("--width", render.width_px, "Figure width in pixels (default 1600)");
+
     try {
         app.parse(argc, argv);
     } catch (const CLI::ParseError& e) {
@@ -34,6 +42,7 @@ int cli_main(int argc, char** argv)
     }
     if (*seed_opt) run.seed = seed;
     if (*run_cmd) return run_scene_command(run);
+    if (*render_cmd) return render_run_directory(render);
     return 2;
 }
 

@@ -3,6 +3,7 @@
 #include "core/config_error.hpp"
 #include "core/provenance.hpp"
 #include "core/scene_reader.hpp"
+#include "experiments/app/fault_fold.hpp"
 #include "experiments/app/progress.hpp"
 #include "experiments/app/run_directory.hpp"
 #include "experiments/app/scene_builder.hpp"
@@ -122,7 +123,7 @@ int run_scene_command(const RunOptions& o)
     Scene scene;
     try {
         const SceneSpec spec = read_scene(o.scene_file, o.overrides, o.seed);
-        scene = build_scene(spec);
+        scene = spec.fault_fold.enabled ? build_fault_fold(spec) : build_scene(spec);
     } catch (const ConfigError& err) {
         std::fprintf(stderr, "stratadem run: error: %s\n", err.what());
         return 2;
@@ -139,9 +140,11 @@ int run_scene_command(const RunOptions& o)
     if (o.quiet) scene.spec.output.progress_every = 0;
     const Provenance prov = make_provenance(scene.spec.seed, scene.spec.name, scene.spec.resolved_toml, o.command_line);
     dir->log(provenance_text(prov));
-    SceneRunner runner(scene, *dir, prov, o.quiet);
     try {
-        runner.run();
+        if (scene.spec.fault_fold.enabled)
+            run_fault_fold(scene, *dir, prov, o.quiet);
+        else
+            SceneRunner(scene, *dir, prov, o.quiet).run();
     } catch (const GuardError& err) {
         dir->log(std::string("stopped: ") + err.what());
         std::fprintf(stderr, "stratadem run: stopped: %s\n(snapshots written so far are kept in %s)\n", err.what(),

@@ -62,6 +62,16 @@ std::string RunDirectory::write_snapshot(const Frame& frame, const Provenance& p
     return file;
 }
 
+std::string RunDirectory::write_frame(const Frame& frame, const Provenance& prov)
+{
+    char name[64];
+    std::snprintf(name, sizeof name, "frames/frame_%04d.h5", frames_++);
+    const fs::path file = fs::path(path_) / name;
+    fs::create_directories(file.parent_path());
+    stratadem::write_snapshot(file.string(), frame, prov);
+    return file.string();
+}
+
 void RunDirectory::write_file(const std::string& name, const std::string& text)
 {
     write_file_atomically((fs::path(path_) / name).string(), text);

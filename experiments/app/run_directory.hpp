@@ -25,6 +25,8 @@ public:
     void log(const std::string& line);
     //! Writes snapshots/snap_NNNN.h5 atomically and rewrites snapshots.xdmf. Returns the file path.
     std::string write_snapshot(const Frame& frame, const Provenance& prov);
+    //! Writes a light frame frames/frame_NNNN.h5 atomically (for metrics between snapshots).
+    std::string write_frame(const Frame& frame, const Provenance& prov);
     //! Writes a file inside the folder atomically.
     void write_file(const std::string& name, const std::string& text);
     const std::vector<std::string>& snapshot_files() const { return files_; }
@@ -33,6 +35,7 @@ private:
     std::string path_;
     std::FILE* log_ = nullptr;
     std::vector<std::string> files_;
+    int frames_ = 0;
     std::vector<std::pair<std::string, double>> xdmf_entries_;
     std::vector<std::int64_t> counts_;
 };

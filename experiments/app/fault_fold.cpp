@@ -1,0 +1,355 @@
+#include "experiments/app/fault_fold.hpp"
+
+#include "core/config_error.hpp"
+#include "core/deposition.hpp"
+#include "core/packing.hpp"
+#include "core/provenance.hpp"
+#include "core/render.hpp"
+#include "experiments/app/progress.hpp"
+#include "experiments/app/run_directory.hpp"
+#include "kernels/diagnostics.hpp"
+#include "kernels/particles.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <sstream>
+
+namespace stratadem {
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+int material_index(const SceneSpec& spec, const std::string& name)
+{
+    for (std::size_t m = 0; m < spec.materials.size(); ++m)
+        if (spec.materials[m].name == name) return static_cast<int>(m);
+    throw ConfigError(spec.source_file, "fault_fold", "\"" + name + "\"", "the name of a [[material]]");
+}
+
+//! Discs along the segment a -> b, touching (spacing 2 r), centres on the segment.
+void add_row(std::vector<Disc>& discs, double ax, double ay, double bx, double by, double r)
+{
+    const double len = std::hypot(bx - ax, by - ay);
+    const int n = std::max(1, static_cast<int>(std::ceil(len / (2 * r))));
+    for (int k = 0; k <= n; ++k) discs.push_back({ax + (bx - ax) * k / n, ay + (by - ay) * k / n, r});
+}
+
+std::string num(double v)
+{
+    std::ostringstream os;
+    os.precision(6);
+    os << v;
+    return os.str();
+}
+
+} // namespace
+
+FaultFoldGeometry fault_fold_geometry(const SceneSpec& spec)
+{
+    const FaultFoldSpec& f = spec.fault_fold;
+    FaultFoldGeometry g;
+    const double s = f.scale();
+    g.rmin = f.radius_min * s;
+    g.rmax = f.radius_max * s;
+    g.layer_thickness = f.layer_thickness * s;
+    g.bond_tolerance = f.bond_tolerance * s;
+    g.tip_x = f.tip_x;
+    const double dip = f.dip * kPi / 180.0;
+    // the hanging wall moves down the fault, away from the footwall
+    g.slip_dx = (f.hanging_wall_right ? 1.0 : -1.0) * std::cos(dip);
+    g.slip_dy = -std::sin(dip);
+    g.basement_material = static_cast<int>(spec.materials.size());
+    return g;
+}
+
+Scene build_fault_fold(const SceneSpec& spec)
+{
+    const FaultFoldSpec& f = spec.fault_fold;
+    const FaultFoldGeometry g = fault_fold_geometry(spec);
+    Scene scene;
+    scene.spec = spec;
+    for (const auto& m : spec.materials) scene.material_names.push_back(m.name);
+    scene.material_names.push_back("basement");
+
+    // ---- basement: rows of kinematic discs, built for a right-hand hanging wall, mirrored if left
+    const double rb = g.rmin, dip = f.dip * kPi / 180.0;
+    const double xt = f.hanging_wall_right ? f.tip_x : f.width - f.tip_x;
+    const double c = std::cos(dip), sn = std::sin(dip);
+    const double reach = f.slip + 4 * g.rmax;
+    std::vector<Disc> footwall, hanging;
+    add_row(footwall, -4 * g.rmax, -rb, xt - rb, -rb, rb);                         // footwall top
+    add_row(footwall, xt - rb * sn + rb * c, -rb * c - rb * sn,                    // footwall fault face,
+            xt + reach * c - rb * sn, -reach * sn - rb * c, rb);                   // offset into the footwall
+    add_row(hanging, xt + rb, -rb, f.width + f.slip * c + 4 * g.rmax, -rb, rb);    // hanging-wall top
+    auto mirror = [&](std::vector<Disc>& v) {
+        if (!f.hanging_wall_right)
+            for (auto& d : v) d.x = f.width - d.x;
+    };
+    mirror(footwall);
+    mirror(hanging);
+
+    // ---- pregrowth: discs deposited one at a time onto the basement up to the section height
+    // (dense and overlap-free; settled under gravity before faulting)
+    std::vector<Disc> basement = footwall;
+    basement.insert(basement.end(), hanging.begin(), hanging.end());
+    Random rng(spec.seed);
+    DepositionLimits lim;
+    lim.x_left = 0;
+    lim.x_right = f.width;
+    lim.sea_level = f.height;
+    const RadiusDraw draw(g.rmin, g.rmax, f.radius_classes);
+    std::vector<Disc> cover = deposit(basement, lim, draw.sizes(), [&] { return draw.next(rng); });
+
+    std::vector<Disc> all = cover;
+    all.insert(all.end(), footwall.begin(), footwall.end());
+    all.insert(all.end(), hanging.begin(), hanging.end());
+    std::vector<double> density;
+    for (const auto& m : spec.materials) density.push_back(m.density);
+    density.push_back(material_index(spec, f.cover) >= 0 ? spec.materials[material_index(spec, f.cover)].density : 2500);
+    std::vector<int> material(all.size(), material_index(spec, f.cover));
+    for (std::size_t i = cover.size(); i < all.size(); ++i) material[i] = g.basement_material;
+    HostState h = make_particles(all, density, material);
+    for (std::size_t i = cover.size(); i < all.size(); ++i)
+        h.body(i) = i < cover.size() + footwall.size() ? g.footwall : g.hanging_wall;
+
+    // ---- pair rules: the scene's table plus the basement, which grips what it touches (bonds)
+    const int nm = static_cast<int>(spec.materials.size());
+    const std::vector<PairRule> base = pair_rule_table(spec);
+    std::vector<PairRule> rules(static_cast<std::size_t>(nm + 1) * (nm + 1));
+    for (int a = 0; a <= nm; ++a)
+        for (int b = 0; b <= nm; ++b) {
+            PairRule r;
+            if (a < nm && b < nm) {
+                r = base[static_cast<std::size_t>(a) * nm + b];
+                // cohesion is a force per contact: c0 ~ c * 2 r keeps the bulk cohesion c at every resolution
+                r.c0 *= f.scale();
+            } else {
+                const int other = a < nm ? a : b;
+                r.kn = spec.materials[other < nm ? other : 0].kn;
+                r.eps_b = f.grip_eps_b;
+                r.bond = (a == nm && b == nm) ? 0 : 1;
+            }
+            rules[static_cast<std::size_t>(a) * (nm + 1) + b] = r;
+        }
+
+    // ---- walls: smooth sides; the far side moves with the hanging wall
+    const double kn = spec.materials[material_index(spec, f.cover)].kn;
+    const double lo = -f.height, hi = 3 * f.height;
+    std::vector<WallSegment> walls{{0.0, lo, 0.0, hi, kn, f.hanging_wall_right ? -1 : g.hanging_wall},
+                                   {f.width, lo, f.width, hi, kn, f.hanging_wall_right ? g.hanging_wall : -1}};
+    std::vector<Body> bodies{{0, 0, 0, 0}, {0, 0, 0, 0}};  // velocities set when faulting starts
+
+    EngineParams p;
+    p.gx = spec.gravity.x;
+    p.gy = spec.gravity.y;
+    p.damping = spec.damping;
+    p.cohesion_in_cap = spec.cohesion == CohesionMode::cap;
+    p.skin = spec.neighbour.skin;
+    p.reorder_every = spec.neighbour.reorder_every;
+    p.guard_max_speed = spec.guard.max_speed;
+    p.guard_every = spec.guard.check_every;
+    scene.engine = std::make_unique<Engine>(p, h, rules, nm + 1, walls, bodies);
+    choose_time_step(scene, "start");
+    return scene;
+}
+
+namespace {
+
+//! Runs the fault-fold stages; one instance per run.
+class FaultFoldRunner {
+public:
+    FaultFoldRunner(Scene& scene, RunDirectory& dir, const Provenance& prov, bool quiet)
+        : scene_(scene), e_(*scene.engine), f_(scene.spec.fault_fold), g_(fault_fold_geometry(scene.spec)), dir_(dir),
+          prov_(prov), progress_(quiet ? 0.0 : scene.spec.output.progress_every), quiet_(quiet),
+          rng_(scene.spec.seed ^ 0x9e3779b97f4a7c15ULL)
+    {
+    }
+
+    void run()
+    {
+        note("fault-fold scene '" + scene_.spec.name + "', resolution " + f_.resolution + " (radii " + num(g_.rmin) +
+             "-" + num(g_.rmax) + " m, layers " + num(g_.layer_thickness) + " m), " + std::to_string(e_.state().n) +
+             " elements before settling, dt = " + num(scene_.dt) + " s");
+        settle("settle", f_.settle_time, f_.settle_max_speed);
+        assign_layers_by_height(e_, 0.0, g_.layer_thickness);
+        const int bonds = e_.create_bonds(g_.bond_tolerance);
+        choose_time_step(scene_, "after bonding");
+        sea_level_ = surface_height() + f_.sea_level_offset;
+        next_layer_ = static_cast<int>(std::ceil(f_.height / g_.layer_thickness)) + 1;
+        note("pregrowth: " + std::to_string(count_free()) + " elements, " + std::to_string(bonds) +
+             " bonds, sea level " + num(sea_level_) + " m, dt = " + num(scene_.dt) + " s (critical " +
+             num(scene_.critical.dt) + " s)");
+        snapshot();
+        fault();
+        note("done: slip " + num(slip()) + " m, " + std::to_string(count_free()) + " elements, " +
+             std::to_string(count_broken(e_.bonds())) + " of " + std::to_string(e_.bonds().count) +
+             " bonds broken, " + std::to_string(e_.step_count()) + " steps, wall time " +
+             Progress::clock(progress_.elapsed()));
+    }
+
+private:
+    double slip() const
+    {
+        const Body& b = e_.bodies()[g_.hanging_wall];
+        return std::hypot(b.dx, b.dy);
+    }
+
+    int count_free() const
+    {
+        const auto body = e_.state().body;
+        int n = 0;
+        Kokkos::parallel_reduce(
+            "dem::fault::count_free", RangePolicy(0, e_.state().n),
+            KOKKOS_LAMBDA(int i, int& c) { c += body(i) < 0 ? 1 : 0; }, n);
+        return n;
+    }
+
+    void note(const std::string& line)
+    {
+        dir_.log(line);
+        if (!quiet_) std::fprintf(stderr, "%s\n", line.c_str());
+    }
+
+    //! Bodies paused until quasi-static (every free speed < max_speed) or `duration` s.
+    void settle(const std::string& name, double duration, double max_speed)
+    {
+        e_.set_bodies_moving(false);
+        const long nsteps = static_cast<long>(std::ceil(duration / scene_.dt));
+        const double t0 = e_.time();
+        for (long done = 0; done < nsteps; done += 100) {
+            e_.run(std::min(100L, nsteps - done));
+            progress_.update(name, e_.time() - t0, duration, "s", e_.step_count());
+            if (fastest_particle(e_.state()).speed < max_speed) break;
+        }
+        dir_.log(name + ": " + num(e_.time() - t0) + " s, max speed " + num(fastest_particle(e_.state()).speed) +
+                 " m/s");
+    }
+
+    //! Median over columns (2 r_max wide) of the highest disc top of the cover.
+    double surface_height() const
+    {
+        const HostState h = to_host(e_.state());
+        const double w = 2 * g_.rmax;
+        const int nb = std::max(1, static_cast<int>(f_.width / w));
+        std::vector<double> top(nb, -1e300);
+        for (int i = 0; i < h.n; ++i) {
+            if (h.body(i) >= 0) continue;
+            const int b = std::clamp(static_cast<int>(h.x(i, 0) / w), 0, nb - 1);
+            top[b] = std::max(top[b], h.x(i, 1) + h.radius(i));
+        }
+        std::sort(top.begin(), top.end());
+        return top[nb / 2];
+    }
+
+    void snapshot()
+    {
+        Frame fr = frame_of(scene_, "slip " + num(std::round(slip())) + " m");
+        fr.slip = slip();
+        const std::string file = dir_.write_snapshot(fr, prov_);
+        char name[64];
+        std::snprintf(name, sizeof name, "figures/slip_%04d.png", static_cast<int>(std::lround(fr.slip)));
+        const std::filesystem::path fig = std::filesystem::path(dir_.path()) / name;
+        std::filesystem::create_directories(fig.parent_path());
+        RenderOptions opt;
+        opt.title = scene_.spec.name + " (" + f_.resolution + "): slip " + num(std::round(fr.slip)) + " m";
+        render_frame(fr, fig.string(), opt);
+        dir_.log("snapshot " + file + ", figure " + fig.string());
+    }
+
+    void light_frame()
+    {
+        Frame fr = frame_of(scene_, "frame");
+        fr.slip = slip();
+        fr.vx.assign(fr.vx.size(), 0.0);  // light frames: positions, layers and bonds are what metrics need
+        fr.vy.assign(fr.vy.size(), 0.0);
+        dir_.write_frame(fr, prov_);
+    }
+
+    void deposit_growth()
+    {
+        const HostState h = to_host(e_.state());
+        std::vector<Disc> existing = discs_of(h);
+        const auto& walls = e_.walls();
+        DepositionLimits lim;
+        lim.x_left = std::min(walls[0].ax, walls[1].ax);
+        lim.x_right = std::max(walls[0].ax, walls[1].ax);
+        lim.sea_level = sea_level_;
+        const RadiusDraw draw(g_.rmin, g_.rmax, f_.radius_classes);
+        const std::vector<Disc> added = deposit(existing, lim, draw.sizes(), [&] { return draw.next(rng_); });
+        if (added.empty()) return;
+        const bool lithified = f_.growth == "lithified";
+        const int mat = material_index(scene_.spec, lithified ? f_.cover : f_.growth_material);
+        std::vector<double> density;
+        for (const auto& m : scene_.spec.materials) density.push_back(m.density);
+        HostState extra = make_particles(added, density, std::vector<int>(added.size(), mat));
+        const std::int64_t first = e_.id_limit();
+        const int package = slip() < f_.early_late_slip ? 1 : 2;
+        for (int i = 0; i < extra.n; ++i) {
+            extra.id(i) = first + i;
+            extra.layer(i) = next_layer_;
+            extra.package(i) = package;
+        }
+        ++next_layer_;
+        e_.append_particles(extra);
+        int bonds = 0;
+        if (lithified) bonds = e_.create_bonds(g_.bond_tolerance, first);
+        dir_.log("deposited " + std::to_string(extra.n) + " growth elements (layer " + std::to_string(next_layer_ - 1) +
+                 ", package " + std::to_string(package) + ", " + std::to_string(bonds) + " bonds) at slip " +
+                 num(slip()) + " m");
+        settle("settle-growth", f_.deposit_settle_time, f_.deposit_settle_speed);
+        e_.set_bodies_moving(true);
+    }
+
+    void fault()
+    {
+        e_.set_body_velocity(g_.hanging_wall, f_.slip_rate * g_.slip_dx, f_.slip_rate * g_.slip_dy);
+        e_.set_bodies_moving(true);
+        const double ds = f_.slip_rate * scene_.dt;  // slip per step, m
+        double next_snap = f_.snapshot_every, next_frame = f_.frame_every;
+        double next_growth = f_.growth == "none" ? 1e300 : f_.growth_interval;
+        progress_.restart();
+        while (slip() < f_.slip - 0.5 * ds) {
+            const double next = std::min({next_snap, next_frame, next_growth, f_.slip});
+            const long n = std::max(1L, std::min(200L, static_cast<long>(std::ceil((next - slip()) / ds - 1e-9))));
+            e_.run(n);
+            progress_.update("fault", slip(), f_.slip, "m slip", e_.step_count());
+            const double s = slip() + 0.5 * ds;
+            if (s >= next_growth) {
+                deposit_growth();
+                next_growth += f_.growth_interval;
+            }
+            if (s >= next_frame) {
+                light_frame();
+                next_frame += f_.frame_every;
+            }
+            if (s >= next_snap || slip() >= f_.slip - 0.5 * ds) {
+                snapshot();
+                next_snap += f_.snapshot_every;
+            }
+        }
+        progress_.update("fault", slip(), f_.slip, "m slip", e_.step_count(), true);
+    }
+
+    Scene& scene_;
+    Engine& e_;
+    const FaultFoldSpec& f_;
+    FaultFoldGeometry g_;
+    RunDirectory& dir_;
+    const Provenance& prov_;
+    Progress progress_;
+    bool quiet_;
+    Random rng_;
+    double sea_level_ = 0;
+    int next_layer_ = 0;
+};
+
+} // namespace
+
+void run_fault_fold(Scene& scene, RunDirectory& dir, const Provenance& prov, bool quiet)
+{
+    FaultFoldRunner(scene, dir, prov, quiet).run();
+}
+
+} // namespace stratadem
