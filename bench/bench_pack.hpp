@@ -26,7 +26,7 @@ struct PackRecipe {
     double kn = 2e9;        //!< N/m, contacts and walls
     double gy = -9.81;      //!< m/s^2
     double dt_factor = 0.35;  //!< dt = dt_factor * critical_step(6)
-    double fall_damping = 0.5;    //!< 1/s while the pack falls
+    double fall_damping = 0.1;    //!< 1/s while the pack falls
     double quench_damping = 4.0;  //!< 1/s once the fall is over, to stop the bouncing quickly
     double settled_speed = 0.05;  //!< m/s: settled when the fastest disc is slower
     long max_steps = 60000;       //!< give up settling after this many steps (the pack is used anyway)

@@ -21,13 +21,6 @@ namespace {
 
 constexpr double kPi = 3.14159265358979323846;
 
-int material_index(const SceneSpec& spec, const std::string& name)
-{
-    for (std::size_t m = 0; m < spec.materials.size(); ++m)
-        if (spec.materials[m].name == name) return static_cast<int>(m);
-    throw ConfigError(spec.source_file, "fault_fold", "\"" + name + "\"", "the name of a [[material]]");
-}
-
 //! Discs along the segment a -> b, touching (spacing 2 r), centres on the segment.
 void add_row(std::vector<Disc>& discs, double ax, double ay, double bx, double by, double r)
 {
@@ -107,8 +100,9 @@ Scene build_fault_fold(const SceneSpec& spec)
     all.insert(all.end(), hanging.begin(), hanging.end());
     std::vector<double> density;
     for (const auto& m : spec.materials) density.push_back(m.density);
-    density.push_back(material_index(spec, f.cover) >= 0 ? spec.materials[material_index(spec, f.cover)].density : 2500);
-    std::vector<int> material(all.size(), material_index(spec, f.cover));
+    const int cover_material = material_index(spec, f.cover, "fault_fold.cover");
+    density.push_back(spec.materials[cover_material].density);  // basement discs: mass is never used
+    std::vector<int> material(all.size(), cover_material);
     for (std::size_t i = cover.size(); i < all.size(); ++i) material[i] = g.basement_material;
     HostState h = make_particles(all, density, material);
     for (std::size_t i = cover.size(); i < all.size(); ++i)
@@ -135,22 +129,13 @@ Scene build_fault_fold(const SceneSpec& spec)
         }
 
     // ---- walls: smooth sides; the far side moves with the hanging wall
-    const double kn = spec.materials[material_index(spec, f.cover)].kn;
+    const double kn = spec.materials[cover_material].kn;
     const double lo = -f.height, hi = 3 * f.height;
     std::vector<WallSegment> walls{{0.0, lo, 0.0, hi, kn, f.hanging_wall_right ? -1 : g.hanging_wall},
                                    {f.width, lo, f.width, hi, kn, f.hanging_wall_right ? g.hanging_wall : -1}};
     std::vector<Body> bodies{{0, 0, 0, 0}, {0, 0, 0, 0}};  // velocities set when faulting starts
 
-    EngineParams p;
-    p.gx = spec.gravity.x;
-    p.gy = spec.gravity.y;
-    p.damping = spec.damping;
-    p.cohesion_in_cap = spec.cohesion == CohesionMode::cap;
-    p.skin = spec.neighbour.skin;
-    p.reorder_every = spec.neighbour.reorder_every;
-    p.guard_max_speed = spec.guard.max_speed;
-    p.guard_every = spec.guard.check_every;
-    scene.engine = std::make_unique<Engine>(p, h, rules, nm + 1, walls, bodies);
+    scene.engine = std::make_unique<Engine>(engine_params(spec), h, rules, nm + 1, walls, bodies);
     choose_time_step(scene, "start");
     return scene;
 }

@@ -12,13 +12,6 @@
 namespace stratadem {
 namespace {
 
-int material_index(const SceneSpec& spec, const std::string& name)
-{
-    for (std::size_t m = 0; m < spec.materials.size(); ++m)
-        if (spec.materials[m].name == name) return static_cast<int>(m);
-    throw ConfigError(spec.source_file, "material", "\"" + name + "\"", "the name of a [[material]]");
-}
-
 int body_index(const SceneSpec& spec, const std::string& name)
 {
     if (name.empty()) return -1;
@@ -70,6 +63,27 @@ InitialParticles initial_particles(const SceneSpec& spec)
 }
 
 } // namespace
+
+int material_index(const SceneSpec& spec, const std::string& name, const std::string& key)
+{
+    for (std::size_t m = 0; m < spec.materials.size(); ++m)
+        if (spec.materials[m].name == name) return static_cast<int>(m);
+    throw ConfigError(spec.source_file, key, "\"" + name + "\"", "the name of a [[material]]");
+}
+
+EngineParams engine_params(const SceneSpec& spec)
+{
+    EngineParams p;
+    p.gx = spec.gravity.x;
+    p.gy = spec.gravity.y;
+    p.damping = spec.damping;
+    p.cohesion_in_cap = spec.cohesion == CohesionMode::cap;
+    p.skin = spec.neighbour.skin;
+    p.reorder_every = spec.neighbour.reorder_every;
+    p.guard_max_speed = spec.guard.max_speed;
+    p.guard_every = spec.guard.check_every;
+    return p;
+}
 
 std::vector<PairRule> pair_rule_table(const SceneSpec& spec)
 {
@@ -123,16 +137,7 @@ Scene build_scene(const SceneSpec& spec)
     std::vector<Body> bodies;
     for (const BodySpec& b : spec.bodies) bodies.push_back({b.velocity.x, b.velocity.y, 0, 0});
 
-    EngineParams p;
-    p.gx = spec.gravity.x;
-    p.gy = spec.gravity.y;
-    p.damping = spec.damping;
-    p.cohesion_in_cap = spec.cohesion == CohesionMode::cap;
-    p.skin = spec.neighbour.skin;
-    p.reorder_every = spec.neighbour.reorder_every;
-    p.guard_max_speed = spec.guard.max_speed;
-    p.guard_every = spec.guard.check_every;
-    scene.engine = std::make_unique<Engine>(p, h, rules, static_cast<int>(spec.materials.size()), walls, bodies);
+    scene.engine = std::make_unique<Engine>(engine_params(spec), h, rules, static_cast<int>(spec.materials.size()), walls, bodies);
     if (spec.stages.bond_at == "start") scene.engine->create_bonds(spec.stages.bond_tolerance);
     choose_time_step(scene, "start");
     return scene;

@@ -19,6 +19,12 @@ struct Scene {
     double dt = 0;          //!< s
 };
 
+//! Engine parameters (gravity, damping, cohesion mode, neighbour and guard settings) of a scene.
+EngineParams engine_params(const SceneSpec& spec);
+
+//! Index of the material called `name`; ConfigError naming `key` if there is none.
+int material_index(const SceneSpec& spec, const std::string& name, const std::string& key = "material");
+
 //! Pair-rule table (nmat x nmat) from the materials and explicit pair rules.
 std::vector<PairRule> pair_rule_table(const SceneSpec& spec);
 

@@ -23,6 +23,7 @@ struct RunResult {
     int bonds = 0, broken = 0;
     int sticking_pairs = 0;  //!< listed pairs with a nonzero tangential history at the end
     int n = 0;
+    bool reordered = false;  //!< slots no longer in id order at the end
 };
 
 RunResult run_pack(double nudge)
@@ -68,6 +69,8 @@ RunResult run_pack(double nudge)
     const auto& hist = e.tangential_history();
     auto hh = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), hist);
     for (int k = 0; k < static_cast<int>(hh.extent(0)); ++k) r.sticking_pairs += hh(k) != 0.0 ? 1 : 0;
+    const HostState end = to_host(e.state());
+    for (int i = 0; i < end.n; ++i) r.reordered = r.reordered || end.id(i) != i;
     r.hash = hash_engine_state(e);
     return r;
 }
@@ -83,6 +86,7 @@ TEST(Determinism, SameSetUpGivesBitIdenticalState)
                 a.n, a.bonds, a.broken, a.rebuilds, a.sticking_pairs, static_cast<unsigned long long>(a.hash));
     // the run must exercise what can break determinism: rebuilds with reorders, bonds, friction
     EXPECT_GE(a.rebuilds, 8);
+    EXPECT_TRUE(a.reordered) << "the particles were never reordered";
     EXPECT_GT(a.bonds, 20);
     EXPECT_GT(a.sticking_pairs, 20);
     EXPECT_EQ(a.hash, b.hash) << "two identical runs differ";
