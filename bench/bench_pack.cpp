@@ -23,7 +23,7 @@ namespace stratadem::bench {
 namespace {
 
 // Bump when the recipe or the file layout changes: old caches are then rebuilt, never misread.
-constexpr std::uint32_t kFormat = 3;
+constexpr std::uint32_t kFormat = 4;
 constexpr char kMagic[8] = {'S', 'D', 'B', 'P', 'A', 'C', 'K', '\0'};
 
 struct Header {
@@ -127,7 +127,9 @@ void settle(SettledPack& pack, const PackRecipe& rc)
     constexpr long chunk = 500;
     bool quenching = false;
     double ke_peak = 0;
-    long steps = 0;
+    long steps = 0, quench_start = 0;
+    double mass = 0;
+    for (int i = 0; i < particles.n; ++i) mass += particles.mass(i);
     FastestParticle fast;
     while (steps < rc.max_steps) {
         engine->run(chunk);
@@ -135,13 +137,15 @@ void settle(SettledPack& pack, const PackRecipe& rc)
         fast = fastest_particle(engine->state());
         const double ke = kinetic_energy(engine->state());
         ke_peak = std::max(ke_peak, ke);
-        std::fprintf(stderr, "#   step %6ld  max speed %8.3f m/s  KE %.3e J%s\n", steps, fast.speed, ke,
-                     quenching ? "  (quench)" : "");
-        if (quenching && fast.speed < rc.settled_speed) break;
+        if (steps % 2000 == 0 || quenching)
+            std::fprintf(stderr, "#   step %6ld  max speed %8.3f m/s  rms speed %8.4f m/s%s\n", steps, fast.speed,
+                         std::sqrt(2 * ke / mass), quenching ? "  (quench)" : "");
+        if (quenching && steps - quench_start >= rc.min_quench_steps && fast.speed < rc.settled_speed) break;
         if (!quenching && ke < 0.02 * ke_peak) {
             particles = to_host(engine->state());
             engine = repulsion_engine(pack, particles, rc, rc.quench_damping);
             quenching = true;
+            quench_start = steps;
         }
     }
     const HostState settled = to_host(engine->state());

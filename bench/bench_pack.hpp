@@ -5,7 +5,8 @@
 //! Recipe (docs/performance.md): radii 6.25-15.625 m in 4 classes, density 2500 kg/m^3, a box of width
 //! W = 2.5 H where W H * 0.8 holds the disc area (loose_pack fill 0.8), three walls (base, two sides),
 //! gravity -9.81 m/s^2, repulsion-only contacts kn = 2e9 N/m, dt = 0.35 * critical_step(6), settled
-//! until the fastest disc is slower than `settled_speed`.
+//! until the fastest disc is slower than
+//! `settled_speed` (light drag while the pack falls, heavier drag once it has landed).
 #include "core/packing.hpp"
 #include "kernels/contact_law.hpp"
 #include "kernels/engine.hpp"
@@ -26,9 +27,11 @@ struct PackRecipe {
     double kn = 2e9;        //!< N/m, contacts and walls
     double gy = -9.81;      //!< m/s^2
     double dt_factor = 0.35;  //!< dt = dt_factor * critical_step(6)
-    double fall_damping = 0.1;    //!< 1/s while the pack falls
-    double quench_damping = 4.0;  //!< 1/s once the fall is over, to stop the bouncing quickly
-    double settled_speed = 0.05;  //!< m/s: settled when the fastest disc is slower
+    double fall_damping = 0.25;   //!< 1/s while the pack falls
+    double quench_damping = 2.0;  //!< 1/s once the fall is over (KE < 2% of its peak), to stop the bouncing
+    long min_quench_steps = 2000; //!< at least this many steps at quench_damping
+    double settled_speed = 1.0;   //!< m/s: settled when the fastest disc is slower. A frictionless pack
+                                  //!< keeps creeping (rattlers, local slips): the rms speed is then ~0.03 m/s
     long max_steps = 60000;       //!< give up settling after this many steps (the pack is used anyway)
 };
 

@@ -18,6 +18,7 @@
 #include <benchmark/benchmark.h>
 
 #include <chrono>
+#include <ctime>
 #include <cstdio>
 #include <memory>
 #include <sstream>
@@ -34,6 +35,13 @@ constexpr long kWarmup = 200;
 constexpr long kStepsPerIteration = 200;
 constexpr double kDamping = 0.5;        // 1/s
 constexpr double kBondTolerance = 0.5;  // m
+
+double thread_cpu_seconds()
+{
+    timespec ts{};
+    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+    return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+}
 
 enum class Model { repulsion, bonded, frictional };
 
@@ -84,10 +92,11 @@ void BM_Step(benchmark::State& st, Model model, int n)
         return;
     }
     const int rebuilds0 = engine->rebuild_count();
-    double seconds = 0;
+    double seconds = 0, cpu_seconds = 0;
     long steps = 0;
     for (auto _ : st) {
         Kokkos::fence();
+        const double c0 = thread_cpu_seconds();
         const auto t0 = std::chrono::steady_clock::now();
         try {
             engine->run(kStepsPerIteration);
@@ -99,6 +108,7 @@ void BM_Step(benchmark::State& st, Model model, int n)
         const double dt = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
         st.SetIterationTime(dt);
         seconds += dt;
+        cpu_seconds += thread_cpu_seconds() - c0;
         steps += kStepsPerIteration;
     }
     if (steps == 0) return;
@@ -106,12 +116,15 @@ void BM_Step(benchmark::State& st, Model model, int n)
     const double nd = static_cast<double>(n);
     st.counters["particle_steps_per_s"] = Counter(nd * kStepsPerIteration, Counter::kIsIterationInvariantRate);
     st.counters["ns_per_particle_step"] = seconds * 1e9 / (nd * static_cast<double>(steps));
+    // CPU time of this thread over the timed steps (Serial backend): the wall figure above is inflated
+    // when the machine is shared; this one is not (apart from cache and memory contention).
+    st.counters["cpu_ns_per_particle_step"] = cpu_seconds * 1e9 / (nd * static_cast<double>(steps));
     st.counters["contacts_per_particle"] = touching_pairs(*engine) / nd;
     st.counters["pairs_per_particle"] = engine->neighbours().npairs / nd;  // half-list entries
     st.counters["bonds_per_particle"] = intact_listed_bonds(*engine) / nd;
     st.counters["steps_per_rebuild"] =
         static_cast<double>(steps) / std::max(1, engine->rebuild_count() - rebuilds0);
-    st.counters["dt_us"] = engine->params().dt * 1e6;
+    st.counters["dt_ms"] = engine->params().dt * 1e3;
     st.counters["max_speed"] = fastest_particle(engine->state()).speed;
 }
 

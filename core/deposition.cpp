@@ -146,7 +146,9 @@ private:
         const int nbins = static_cast<int>(std::ceil((lim_.x_right - lim_.x_left) / bin)) + 1;
         auto bin_of = [&](double x) { return std::clamp(static_cast<int>((x - lim_.x_left) / bin), 0, nbins - 1); };
         std::vector<double> top(nbins, -std::numeric_limits<double>::infinity());
-        for (const Disc& d : discs_) top[bin_of(d.x)] = std::max(top[bin_of(d.x)], d.y + d.r);
+        // a disc is the top of every column its width covers (centres alone leave gaps in rows)
+        for (const Disc& d : discs_)
+            for (int b = bin_of(d.x - d.r); b <= bin_of(d.x + d.r); ++b) top[b] = std::max(top[b], d.y + d.r);
         const int reach = 4;
         std::vector<int> out;
         for (int i = 0; i < static_cast<int>(discs_.size()); ++i) {

@@ -299,6 +299,10 @@ void read_header(const Tab& root, SceneSpec& s) {
     const Tab t = root.table("scene");
     t.allow({"name", "seed", "gravity", "damping", "cohesion"});
     s.name = t.text("name", {});                                           // scene name (required)
+    // the name becomes the default run directory runs/<name>-seed<seed>: keep it a plain file name
+    const bool plain = s.name.find_first_of("/\\") == std::string::npos && s.name[0] != '.' &&
+                       std::none_of(s.name.begin(), s.name.end(), [](unsigned char c) { return c < 32; });
+    if (!plain) t.fail("name", "a plain file name (no '/', '\\' or control characters, not starting with '.')");
     s.seed = std::uint64_t(t.integer("seed", 1, 0, kInt64Max));            // random seed, integer >= 0
     s.gravity = t.vec2("gravity", Vec2{0.0, -9.81}, "[gx, gy] (m/s^2)");  // m/s^2
     s.damping = t.number("damping", 0.5, Bound::non_negative, "1/s");      // drag alpha, 1/s

@@ -126,8 +126,9 @@ struct OutputSpec {
 };
 
 //! The paper's experiment (SCIENCE.md §1-3): a layered cover above a rigid basement normal fault.
-//! Lengths scale with the resolution: radii, layer thickness and bond tolerance are given at
-//! `paper` resolution and multiplied by 1 (paper), 2 (medium) or 4 (coarse).
+//! Lengths scale with the resolution: radii, layer thickness, growth interval, bond tolerance and
+//! the cohesion force c0 are given at `paper` resolution and multiplied by 1 (paper), 2 (medium) or
+//! 4 (coarse), so every layer stays about 3 elements thick.
 struct FaultFoldSpec {
     bool enabled = false;            //!< true when the scene has a [fault_fold] table
     std::string resolution = "coarse";  //!< "paper" | "medium" | "coarse"
@@ -145,10 +146,12 @@ struct FaultFoldSpec {
     std::string cover;               //!< material of the pregrowth cover (required)
     std::string growth = "weak";     //!< "none" | "weak" | "lithified"
     std::string growth_material;     //!< material of weak growth strata (required when growth = "weak")
-    double growth_interval = 58.5;   //!< m of slip between depositions (55 m / sin 70 = one layer)
+    double growth_interval = 58.5;   //!< m of slip between depositions at paper resolution, scaled with
+                                     //!< the radii (55 m / sin 70: one growth layer as thick as a cover layer)
     double sea_level_offset = 0.0;   //!< sea level above the initial top of the cover, m
     double early_late_slip = 475.0;  //!< slip at which the late growth package starts, m
-    double bond_tolerance = 0.5;     //!< m at paper resolution: pairs with gap below it bond
+    double bond_tolerance = 0.1;     //!< m at paper resolution: pairs with gap below it bond (keep it
+                                     //!< below eps_b (r_i + r_j), or new bonds break at once)
     double grip_eps_b = 0.5;         //!< breaking strain of the cover-basement grip bonds
     double settle_time = 100.0;      //!< s of gravity settling before faulting (upper bound)
     double settle_max_speed = 0.02;  //!< m/s: settling ends once every particle is slower

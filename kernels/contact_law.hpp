@@ -76,10 +76,14 @@ struct WallSegment {
     KOKKOS_INLINE_FUNCTION void add_force(double px, double py, double r, double& fx, double& fy) const
     {
         const double ex = bx - ax, ey = by - ay;
+        const double qx = px - ax, qy = py - ay;
         const double len2 = ex * ex + ey * ey;
-        double s = ((px - ax) * ex + (py - ay) * ey) / len2;
+        // most discs are farther than r from the wall's line: reject them without a division
+        const double cross = qx * ey - qy * ex;
+        if (cross * cross >= r * r * len2) return;
+        double s = (qx * ex + qy * ey) / len2;
         s = s < 0.0 ? 0.0 : (s > 1.0 ? 1.0 : s);
-        const double dx = px - (ax + s * ex), dy = py - (ay + s * ey);
+        const double dx = qx - s * ex, dy = qy - s * ey;
         const double d2 = dx * dx + dy * dy;
         if (d2 < r * r && d2 > 0.0) {
             const double d = dem_sqrt(d2);

@@ -197,8 +197,9 @@ void Engine::step()
 {
     if (!(params_.dt > 0)) throw std::logic_error("Engine::step: time step not set");
     move_bodies();
-    kick_drift(state_, body_velocity_, params_.dt, params_.damping);
-    if (needs_rebuild(state_, nl_)) rebuild();
+    const double moved2 = kick_drift(state_, body_velocity_, params_.dt, params_.damping, nl_.x_at_build);
+    const double half_skin = 0.5 * nl_.skin;
+    if (nl_.n != state_.n || moved2 > half_skin * half_skin) rebuild();
     dispatch_forces();
     kick(state_, params_.dt, params_.damping);
     ++steps_;

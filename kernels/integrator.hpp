@@ -8,7 +8,9 @@
 namespace stratadem {
 
 //! First half-kick and drift. body_velocity(b, :) is the current velocity of body b, m/s.
-void kick_drift(const State& s, const VecView& body_velocity, double dt, double alpha);
+//! Returns the largest squared displacement from x_ref (the positions of the last neighbour-list
+//! build), m^2, so the rebuild check costs no extra pass over the particles.
+double kick_drift(const State& s, const VecView& body_velocity, double dt, double alpha, const VecView& x_ref);
 
 //! Second half-kick with implicit drag (free particles only).
 void kick(const State& s, double dt, double alpha);

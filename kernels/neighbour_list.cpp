@@ -245,24 +245,6 @@ void build_neighbour_list(const State& s, double skin, double scale, NeighbourLi
     Kokkos::Profiling::popRegion();
 }
 
-bool needs_rebuild(const State& s, const NeighbourList& nl)
-{
-    if (nl.n != s.n || nl.x_at_build.data() == nullptr) return true;
-    auto x = s.x;
-    auto x0 = nl.x_at_build;
-    double max_d2 = 0;
-    Kokkos::parallel_reduce(
-        "dem::neigh::displacement", RangePolicy(0, s.n),
-        KOKKOS_LAMBDA(int i, double& m) {
-            const double dx = x(i, 0) - x0(i, 0), dy = x(i, 1) - x0(i, 1);
-            const double d2 = dx * dx + dy * dy;
-            m = d2 > m ? d2 : m;
-        },
-        Kokkos::Max<double>(max_d2));
-    const double half = 0.5 * nl.skin;
-    return max_d2 > half * half;
-}
-
 namespace {
 template <class V>
 void permute_view(V& view, const View1<int>& perm)

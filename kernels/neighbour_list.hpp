@@ -27,9 +27,6 @@ struct NeighbourList {
 //! Build the list from the current positions (cutoff as above). Deterministic.
 void build_neighbour_list(const State& s, double skin, double cutoff_scale, NeighbourList& nl);
 
-//! True when some particle has moved more than half the skin since the last build (or n changed).
-bool needs_rebuild(const State& s, const NeighbourList& nl);
-
 //! Cell size for this state: 2 r_max cutoff_scale + skin.
 double cell_size(const State& s, double skin, double cutoff_scale);
 

@@ -30,10 +30,10 @@ struct State {
 //! Host copy of a State's arrays (for building, I/O and tests).
 struct HostState {
     int n = 0;
-    VecView::HostMirror x, v, f;
-    View1<double>::HostMirror radius, mass, inv_mass;
-    View1<int>::HostMirror material, layer, package, body;
-    View1<std::int64_t>::HostMirror id;
+    VecView::host_mirror_type x, v, f;
+    View1<double>::host_mirror_type radius, mass, inv_mass;
+    View1<int>::host_mirror_type material, layer, package, body;
+    View1<std::int64_t>::host_mirror_type id;
 };
 
 //! Apply fn(array, label) to every per-particle array of a State or HostState, in a fixed order.

@@ -23,7 +23,9 @@ int cli_main(int argc, char** argv)
     std::uint64_t seed = 0;
     auto* run_cmd = app.add_subcommand("run", "Run a scene given in TOML (see docs/scenes.md)");
     run_cmd->add_option("scene", run.scene_file, "Scene file (TOML)")->required();
-    run_cmd->add_option("--set", run.overrides, "Override a key: --set time.safety=0.2 (repeatable)");
+    run_cmd->add_option("--set", run.overrides, "Override a key: --set time.safety=0.2 (repeatable)")
+        ->expected(1)
+        ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
     auto* seed_opt = run_cmd->add_option("--seed", seed, "Random seed (replaces scene.seed)");
     run_cmd->add_option("--out", run.out, "Run directory to create (default runs/<name>-seed<seed>); must not exist");
     run_cmd->add_flag("--quiet", run.quiet, "No progress lines");

@@ -48,6 +48,7 @@ FaultFoldGeometry fault_fold_geometry(const SceneSpec& spec)
     g.rmax = f.radius_max * s;
     g.layer_thickness = f.layer_thickness * s;
     g.bond_tolerance = f.bond_tolerance * s;
+    g.growth_interval = f.growth_interval * s;
     g.tip_x = f.tip_x;
     const double dip = f.dip * kPi / 180.0;
     // the hanging wall moves down the fault, away from the footwall
@@ -233,8 +234,8 @@ private:
         Frame fr = frame_of(scene_, "slip " + num(std::round(slip())) + " m");
         fr.slip = slip();
         const std::string file = dir_.write_snapshot(fr, prov_);
-        char name[64];
-        std::snprintf(name, sizeof name, "figures/slip_%04d.png", static_cast<int>(std::lround(fr.slip)));
+        char name[64];  // the same names as `stratadem render` gives
+        std::snprintf(name, sizeof name, "figures/snap_%04zu.png", dir_.snapshot_files().size() - 1);
         const std::filesystem::path fig = std::filesystem::path(dir_.path()) / name;
         std::filesystem::create_directories(fig.parent_path());
         RenderOptions opt;
@@ -293,7 +294,7 @@ private:
         e_.set_bodies_moving(true);
         const double ds = f_.slip_rate * scene_.dt;  // slip per step, m
         double next_snap = f_.snapshot_every, next_frame = f_.frame_every;
-        double next_growth = f_.growth == "none" ? 1e300 : f_.growth_interval;
+        double next_growth = f_.growth == "none" ? 1e300 : g_.growth_interval;
         progress_.restart();
         while (slip() < f_.slip - 0.5 * ds) {
             const double next = std::min({next_snap, next_frame, next_growth, f_.slip});
@@ -303,7 +304,7 @@ private:
             const double s = slip() + 0.5 * ds;
             if (s >= next_growth) {
                 deposit_growth();
-                next_growth += f_.growth_interval;
+                next_growth += g_.growth_interval;
             }
             if (s >= next_frame) {
                 light_frame();

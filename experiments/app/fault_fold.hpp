@@ -17,7 +17,7 @@ struct Provenance;
 
 //! Geometry of the section at resolution, in metres.
 struct FaultFoldGeometry {
-    double rmin = 0, rmax = 0, layer_thickness = 0, bond_tolerance = 0;
+    double rmin = 0, rmax = 0, layer_thickness = 0, bond_tolerance = 0, growth_interval = 0;
     double tip_x = 0;
     double slip_dx = 0, slip_dy = 0;  //!< unit slip vector of the hanging wall
     int footwall = 0, hanging_wall = 1;  //!< body indices

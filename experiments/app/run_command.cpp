@@ -10,6 +10,7 @@
 #include "kernels/diagnostics.hpp"
 
 #include <cmath>
+#include <filesystem>
 #include <cstdio>
 #include <sstream>
 
@@ -124,7 +125,7 @@ int run_scene_command(const RunOptions& o)
     try {
         const SceneSpec spec = read_scene(o.scene_file, o.overrides, o.seed);
         scene = spec.fault_fold.enabled ? build_fault_fold(spec) : build_scene(spec);
-    } catch (const ConfigError& err) {
+    } catch (const std::exception& err) {  // ConfigError, or a scene that cannot be built
         std::fprintf(stderr, "stratadem run: error: %s\n", err.what());
         return 2;
     }
@@ -151,9 +152,21 @@ int run_scene_command(const RunOptions& o)
                      out.c_str());
         return 3;
     } catch (const ConfigError& err) {
-        dir->log(std::string("stopped: ") + err.what());
+        // refused at a later time-step check (after settling or bonding)
         std::fprintf(stderr, "stratadem run: error: %s\n", err.what());
+        if (dir->snapshot_files().empty()) {
+            dir.reset();
+            std::error_code ec;
+            std::filesystem::remove_all(out, ec);  // nothing finished in it: leave no run directory
+        } else {
+            dir->log(std::string("stopped: ") + err.what());
+        }
         return 2;
+    } catch (const std::exception& err) {
+        dir->log(std::string("failed: ") + err.what());
+        std::fprintf(stderr, "stratadem run: failed: %s\n(snapshots written so far are kept in %s)\n", err.what(),
+                     out.c_str());
+        return 1;
     }
     if (!o.quiet) std::fprintf(stderr, "run directory: %s\n", out.c_str());
     return 0;

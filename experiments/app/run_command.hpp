@@ -17,7 +17,9 @@ struct RunOptions {
 };
 
 //! Runs a scene: settle, bond, load; snapshots and log in the run directory. Exit status: 0 done,
-//! 2 bad input (nothing written), 3 stopped by the stability guard (finished snapshots kept).
+//! 1 failed while running (e.g. a disk error; finished snapshots kept), 2 bad input (no run
+//! directory, unless finished snapshots exist when a later time-step check refuses an explicit dt),
+//! 3 stopped by the stability guard (finished snapshots kept).
 int run_scene_command(const RunOptions& options);
 
 } // namespace stratadem

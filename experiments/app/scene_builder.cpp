@@ -38,6 +38,9 @@ InitialParticles initial_particles(const SceneSpec& spec)
         const PackSpec& k = ps.pack;
         p.discs = loose_pack(k.x0, k.y0, k.x1, k.y1, k.radius_min, k.radius_max, k.radius_classes, 0.8, rng);
         p.material.assign(p.discs.size(), material_index(spec, k.material));
+        // layers by height (again after settling), so bonds made at the start respect them too
+        for (const Disc& d : p.discs)
+            p.layer.push_back(k.layer_thickness > 0 ? static_cast<int>(std::max(0.0, d.y - k.y0) / k.layer_thickness) : 0);
         break;
     }
     case ParticleSource::hex: {

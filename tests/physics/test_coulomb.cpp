@@ -34,6 +34,7 @@ struct Outcome {
     double vy_end = 0;
     bool always_listed = true;
     int steps_at_cap = 0, steps = 0;
+    double max_history_error = 0;  //!< max over sliding steps of ||history| - expected spring part|
 };
 
 Outcome shear(double applied, bool cohesion_in_cap, int nsteps)
@@ -66,7 +67,13 @@ Outcome shear(double applied, bool cohesion_in_cap, int nsteps)
         const double cap = cohesion_in_cap ? kC0 + kMu * std::max(pv.fn, 0.0) : kMu * std::max(pv.fn, 0.0);
         const double excess = std::fabs(pv.fs) - cap;
         o.max_excess = std::max(o.max_excess, excess);
-        if (std::fabs(excess) < 1e-9 * cap) ++o.steps_at_cap;
+        if (std::fabs(excess) < 1e-9 * cap) {
+            ++o.steps_at_cap;
+            // sliding: the stored spring part is the cap (cohesion in the cap) or, as printed,
+            // reset to mu fn - C0 so that spring + C0 sign = the cap
+            const double spring = cohesion_in_cap ? cap : std::max(cap - kC0, 0.0);
+            o.max_history_error = std::max(o.max_history_error, std::fabs(std::fabs(pv.history) - spring));
+        }
         ++o.steps;
         o.fs_end = pv.fs;
         o.fn_end = pv.fn;
@@ -104,6 +111,7 @@ TEST(Coulomb, CohesionInCapSlidesAboveThreshold)
     ASSERT_TRUE(o.always_listed);
     EXPECT_LE(o.max_excess, 1e-9 * threshold) << "|Fs| exceeded C0 + mu fn";
     EXPECT_GT(o.steps_at_cap, o.steps / 2) << "a sliding contact sits at the cap";
+    EXPECT_LT(o.max_history_error, 1e-9 * threshold);
     // steady sliding against drag: m alpha v = S - (C0 + mu N)
     const double v_slide = (S - threshold) / (1.0 * kAlpha);
     EXPECT_NEAR(-o.vy_end, v_slide, 0.05 * v_slide);
@@ -132,6 +140,7 @@ TEST(Coulomb, PrintedModeCapsAtMuN)
         ASSERT_TRUE(o.always_listed);
         EXPECT_LE(o.max_excess, 1e-9 * threshold) << "|Fs| exceeded mu fn";
         EXPECT_GT(o.steps_at_cap, o.steps / 2);
+        EXPECT_LT(o.max_history_error, 1e-9 * threshold) << "spring part after sliding must be mu fn - C0";
         const double v_slide = (S - threshold) / (1.0 * kAlpha);
         EXPECT_NEAR(-o.vy_end, v_slide, 0.05 * v_slide);
         EXPECT_GT(o.drop, 4 * S / kKs);
