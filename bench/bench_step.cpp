@@ -8,6 +8,7 @@
 //! settling), frictional (ks = 0.5 kn, mu = 0.6, tangential history). See docs/performance.md.
 //!
 //! Usage: stratadem_bench [google-benchmark flags], e.g. --benchmark_filter='Step/frictional/.*'.
+//!        stratadem_bench --stratadem_profile[=frictional/50000]   (time per Kokkos kernel instead)
 //! The settled packs are cached in $STRATADEM_BENCH_CACHE or next to the executable.
 #include "bench/bench_pack.hpp"
 
@@ -17,12 +18,15 @@
 #include <Kokkos_Core.hpp>
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
 #include <chrono>
 #include <ctime>
 #include <cstdio>
+#include <map>
 #include <memory>
 #include <sstream>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace {
@@ -35,6 +39,7 @@ constexpr long kWarmup = 200;
 constexpr long kStepsPerIteration = 200;
 constexpr double kDamping = 0.5;        // 1/s
 constexpr double kBondTolerance = 0.5;  // m
+constexpr double kMinTime = 2.0;        // s of timed steps per benchmark (default --benchmark_min_time)
 
 double thread_cpu_seconds()
 {
@@ -122,11 +127,94 @@ void BM_Step(benchmark::State& st, Model model, int n)
     st.counters["contacts_per_particle"] = touching_pairs(*engine) / nd;
     st.counters["pairs_per_particle"] = engine->neighbours().npairs / nd;  // half-list entries
     st.counters["bonds_per_particle"] = intact_listed_bonds(*engine) / nd;
-    st.counters["steps_per_rebuild"] =
-        static_cast<double>(steps) / std::max(1, engine->rebuild_count() - rebuilds0);
+    st.counters["rebuilds_per_1000_steps"] = 1000.0 * (engine->rebuild_count() - rebuilds0) / static_cast<double>(steps);
     st.counters["dt_ms"] = engine->params().dt * 1e3;
     st.counters["max_speed"] = fastest_particle(engine->state()).speed;
 }
+
+
+// ---- --stratadem_profile: time every Kokkos kernel of the step through the Kokkos Tools callbacks ----
+namespace profile {
+
+using Clock = std::chrono::steady_clock;
+struct Total {
+    double seconds = 0;
+    long calls = 0;
+};
+std::map<std::string, Total> kernels, regions;
+std::vector<std::pair<std::string, Clock::time_point>> open_kernels, open_regions;
+
+void begin_kernel(const char* name, std::uint32_t, std::uint64_t* id)
+{
+    *id = open_kernels.size();
+    open_kernels.emplace_back(name, Clock::now());
+}
+void end_kernel(std::uint64_t)
+{
+    const auto t = Clock::now();
+    auto& k = kernels[open_kernels.back().first];
+    k.seconds += std::chrono::duration<double>(t - open_kernels.back().second).count();
+    ++k.calls;
+    open_kernels.pop_back();
+}
+void push_region(const char* name) { open_regions.emplace_back(name, Clock::now()); }
+void pop_region()
+{
+    const auto t = Clock::now();
+    auto& r = regions[open_regions.back().first];
+    r.seconds += std::chrono::duration<double>(t - open_regions.back().second).count();
+    ++r.calls;
+    open_regions.pop_back();
+}
+
+void set_callbacks(bool on)
+{
+    namespace kt = Kokkos::Tools::Experimental;
+    kt::set_begin_parallel_for_callback(on ? begin_kernel : nullptr);
+    kt::set_begin_parallel_reduce_callback(on ? begin_kernel : nullptr);
+    kt::set_begin_parallel_scan_callback(on ? begin_kernel : nullptr);
+    kt::set_end_parallel_for_callback(on ? end_kernel : nullptr);
+    kt::set_end_parallel_reduce_callback(on ? end_kernel : nullptr);
+    kt::set_end_parallel_scan_callback(on ? end_kernel : nullptr);
+    kt::set_push_region_callback(on ? push_region : nullptr);
+    kt::set_pop_region_callback(on ? pop_region : nullptr);
+}
+
+//! Runs kWarmup steps, then `steps` steps with every kernel timed; prints ns per particle-step per kernel.
+void run(Model m, int n, long steps)
+{
+    auto engine = make_engine(m, settled_pack(n, kSeed, default_cache_dir()));
+    engine->run(kWarmup);
+    kernels.clear();
+    regions.clear();
+    const int rebuilds0 = engine->rebuild_count();
+    set_callbacks(true);
+    Kokkos::fence();
+    const auto t0 = Clock::now();
+    engine->run(steps);
+    Kokkos::fence();
+    const double wall = std::chrono::duration<double>(Clock::now() - t0).count();
+    set_callbacks(false);
+    const double per = 1e9 / (static_cast<double>(n) * static_cast<double>(steps));
+    std::vector<std::pair<std::string, Total>> rows(kernels.begin(), kernels.end());
+    std::sort(rows.begin(), rows.end(), [](const auto& a, const auto& b) { return a.second.seconds > b.second.seconds; });
+    double in_kernels = 0;
+    for (const auto& r : rows) in_kernels += r.second.seconds;
+    std::printf("\nprofile Step/%s/%d: %ld steps, %d rebuilds, %.2f ns per particle-step (wall, timers on)\n",
+                model_name(m), n, steps, engine->rebuild_count() - rebuilds0, wall * per);
+    std::printf("  %-44s %8s %12s %7s\n", "kernel", "calls", "ns/(N step)", "share");
+    for (const auto& r : rows)
+        std::printf("  %-44s %8ld %12.3f %6.1f%%\n", r.first.c_str(), r.second.calls, r.second.seconds * per,
+                    100.0 * r.second.seconds / wall);
+    std::printf("  %-44s %8s %12.3f %6.1f%%\n", "(host code between kernels)", "", (wall - in_kernels) * per,
+                100.0 * (wall - in_kernels) / wall);
+    for (const auto& r : regions)
+        std::printf("  region %-37s %8ld %12.3f %6.1f%%  (its kernels included above)\n", r.first.c_str(),
+                    r.second.calls, r.second.seconds * per, 100.0 * r.second.seconds / wall);
+    std::fflush(stdout);
+}
+
+} // namespace profile
 
 } // namespace
 
@@ -147,16 +235,46 @@ int main(int argc, char** argv)
     benchmark::AddCustomContext("kokkos_backend", prov.kokkos_backend);
     benchmark::AddCustomContext("kokkos_concurrency", std::to_string(prov.threads));
 
-    for (int n : {10000, 50000, 100000})
-        for (Model m : {Model::repulsion, Model::bonded, Model::frictional}) {
+    // --stratadem_profile[=SUBSTRING]: instead of the benchmarks, time each kernel of the cases whose
+    // name (e.g. "frictional/50000") contains SUBSTRING, over kProfileSteps steps.
+    bool profiling = false;
+    std::string profile_filter;
+    for (int k = 1; k < argc; ++k) {
+        const std::string a = argv[k];
+        if (a.rfind("--stratadem_profile", 0) != 0) continue;
+        profiling = true;
+        if (a.size() > 19 && a[19] == '=') profile_filter = a.substr(20);
+        for (int j = k; j + 1 < argc; ++j) argv[j] = argv[j + 1];
+        --argc;
+        --k;
+    }
+    constexpr int kSizes[] = {10000, 50000, 100000};
+    constexpr Model kModels[] = {Model::repulsion, Model::bonded, Model::frictional};
+    if (profiling) {
+        for (int n : kSizes)
+            for (Model m : kModels)
+                if ((std::string(model_name(m)) + "/" + std::to_string(n)).find(profile_filter) != std::string::npos)
+                    profile::run(m, n, 2 * kStepsPerIteration);
+        return 0;
+    }
+
+    for (int n : kSizes)
+        for (Model m : kModels) {
             const std::string name = std::string("Step/") + model_name(m) + "/" + std::to_string(n);
             benchmark::RegisterBenchmark(name.c_str(), BM_Step, m, n)
                 ->UseManualTime()
                 ->Unit(benchmark::kMillisecond);
         }
 
-    benchmark::Initialize(&argc, argv);
-    if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
+    // default --benchmark_min_time (a per-benchmark MinTime() would append "/min_time:..." to the names)
+    std::vector<char*> args(argv, argv + argc);
+    std::string min_time_flag = "--benchmark_min_time=" + std::to_string(kMinTime);
+    bool has_min_time = false;
+    for (int k = 1; k < argc; ++k) has_min_time |= std::string(argv[k]).rfind("--benchmark_min_time", 0) == 0;
+    if (!has_min_time) args.insert(args.begin() + 1, min_time_flag.data());
+    int nargs = static_cast<int>(args.size());
+    benchmark::Initialize(&nargs, args.data());
+    if (benchmark::ReportUnrecognizedArguments(nargs, args.data())) return 1;
     benchmark::RunSpecifiedBenchmarks();
     benchmark::Shutdown();
     return 0;

@@ -85,6 +85,7 @@ int Engine::create_bonds(double tolerance, std::int64_t min_id)
     if (nl_.n != state_.n) rebuild();
     const int added = stratadem::create_bonds(state_, nl_, rules_, nmat_, tolerance, bonds_, min_id);
     pair_bond_ = bonds_of_pairs(state_, nl_, bonds_);
+    refresh_forces();  // the next half-kick must feel the new bonds
     return added;
 }
 
@@ -125,7 +126,7 @@ void Engine::rebuild()
 }
 
 template <bool Bonded, bool Friction>
-void Engine::compute_forces()
+void Engine::compute_forces(double dt_increment)
 {
     PairForceData d;
     d.x = state_.x;
@@ -140,28 +141,28 @@ void Engine::compute_forces()
     d.bond_broken = bonds_.broken;
     d.history = history_;
     d.fpair = fpair_;
-    d.dt = params_.dt;
+    d.dt = dt_increment;
     d.cohesion_in_cap = params_.cohesion_in_cap;
     compute_pair_forces<Bonded, Friction>(d, nl_.npairs);
     gather_forces(state_.f, state_.x, state_.radius, state_.mass, nl_, fpair_, walls_,
                   static_cast<int>(walls_host_.size()), params_.gx, params_.gy);
 }
 
-void Engine::dispatch_forces()
+void Engine::dispatch_forces(double dt_increment)
 {
     // the instantiation is chosen here, once per step, from what the scene has
     const bool b = bonds_.count > 0;
     if (b && friction_)
-        compute_forces<true, true>();
+        compute_forces<true, true>(dt_increment);
     else if (b)
-        compute_forces<true, false>();
+        compute_forces<true, false>(dt_increment);
     else if (friction_)
-        compute_forces<false, true>();
+        compute_forces<false, true>(dt_increment);
     else
-        compute_forces<false, false>();
+        compute_forces<false, false>(dt_increment);
 }
 
-void Engine::refresh_forces() { dispatch_forces(); }
+void Engine::refresh_forces() { dispatch_forces(0.0); }
 
 void Engine::move_bodies()
 {
@@ -200,7 +201,7 @@ void Engine::step()
     const double moved2 = kick_drift(state_, body_velocity_, params_.dt, params_.damping, nl_.x_at_build);
     const double half_skin = 0.5 * nl_.skin;
     if (nl_.n != state_.n || moved2 > half_skin * half_skin) rebuild();
-    dispatch_forces();
+    dispatch_forces(params_.dt);
     kick(state_, params_.dt, params_.damping);
     ++steps_;
     time_ += params_.dt;

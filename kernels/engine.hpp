@@ -82,13 +82,15 @@ public:
     void append_particles(const HostState& extra);
     //! One more than the largest particle id.
     std::int64_t id_limit() const;
-    //! Recompute forces from the current positions (after an external change).
+    //! Recompute forces from the current positions (after an external change). Idempotent: the
+    //! tangential springs are not advanced (their increment belongs to a time step).
     void refresh_forces();
 
 private:
+    //! Forces at the current positions; tangential springs advance by ks vt dt_increment.
     template <bool Bonded, bool Friction>
-    void compute_forces();
-    void dispatch_forces();
+    void compute_forces(double dt_increment);
+    void dispatch_forces(double dt_increment);
     void rebuild();
     void move_bodies();
 

@@ -55,7 +55,7 @@ RunResult run_pack(double nudge)
     p.gx = 0;
     p.gy = -9.81;
     p.damping = 1.0;
-    p.dt = 1.0e-3;
+    p.dt = 2.0e-3;  // 0.4 sqrt(m_min / kn); 600 steps = 1.2 s: the pack lands and packs
     p.reorder_every = 2;
     p.cohesion_in_cap = true;
     // frictional-cohesive, bonded within a layer (rule.bond = 2)
