@@ -128,11 +128,11 @@ std::vector<double> running_median(const std::vector<double>& v, int window, int
     std::vector<double> buf;
     for (int i = 0; i < n; ++i) {
         if (!finite(v[i])) continue;
-        int lo = std::max(0, i - half), hi = std::min(n - 1, i + half);
-        if (barrier > 0 && barrier < n) {
-            if (i < barrier) hi = std::min(hi, barrier - 1);
-            else lo = std::max(lo, barrier);
-        }
+        // symmetric window, shrunk near the ends and the barrier (keeps linear trends exact there)
+        int first = 0, last = n - 1;
+        if (barrier > 0 && barrier < n) (i < barrier ? last : first) = i < barrier ? barrier - 1 : barrier;
+        const int hw = std::min({half, i - first, last - i});
+        const int lo = i - hw, hi = i + hw;
         buf.clear();
         for (int j = lo; j <= hi; ++j)
             if (finite(v[j])) buf.push_back(v[j]);

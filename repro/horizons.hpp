@@ -83,8 +83,9 @@ double mean_free_radius(const Frame& frame);
 //! x -> 2 * centre - x for every particle (a left-hand hanging wall becomes a right-hand one).
 void mirror_frame_x(Frame& frame, double centre);
 
-//! NaN-aware running median over `window` bins (centred, truncated at the ends and at `barrier`: bins
-//! before and after `barrier` never mix; barrier <= 0 or >= size means none). NaN stays NaN.
+//! NaN-aware running median over `window` bins: centred, and symmetric (shrunk to the distance to the
+//! nearest end, so the end bins keep their value); bins before and after `barrier` never mix (barrier <= 0
+//! or >= size means none) and the barrier counts as an end. NaN bins are skipped; a NaN bin stays NaN.
 std::vector<double> running_median(const std::vector<double>& v, int window, int barrier = 0);
 
 //! Median of the finite values (NaN if none). `v` is taken by value (partially sorted).

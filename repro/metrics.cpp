@@ -185,10 +185,11 @@ TanhFit fit_tanh_monocline(const Horizon& h, const MetricOptions& o)
         double sse = std::numeric_limits<double>::infinity(), xc = 0, w = 0;
         Eigen::Vector3d c = Eigen::Vector3d::Zero();
     } best;
-    auto eval = [&](double xc, double w) {
+    // sse of the best (a, b, A) for given (x_c, w), over every stride-th valid bin
+    auto eval = [&](double xc, double w, int stride) {
         Eigen::Matrix3d ata = Eigen::Matrix3d::Zero();
         Eigen::Vector3d atb = Eigen::Vector3d::Zero();
-        for (int i = 0; i < n; ++i) {
+        for (int i = 0; i < n; i += stride) {
             const Eigen::Vector3d r(1.0, xs[i] - xmid, std::tanh((xs[i] - xc) / w));
             ata += r * r.transpose();
             atb += r * zs[i];
@@ -197,20 +198,24 @@ TanhFit fit_tanh_monocline(const Horizon& h, const MetricOptions& o)
         if (ldlt.info() != Eigen::Success) return;
         const Eigen::Vector3d c = ldlt.solve(atb);
         double sse = 0;
-        for (int i = 0; i < n; ++i) {
+        for (int i = 0; i < n; i += stride) {
             const double e = zs[i] - (c[0] + c[1] * (xs[i] - xmid) + c[2] * std::tanh((xs[i] - xc) / w));
             sse += e * e;
         }
         if (finite(sse) && sse < best.sse) best.sse = sse, best.xc = xc, best.w = w, best.c = c;
     };
+    // coarse grid (on at most ~120 bins, x_c every max(w, fold zone / 80)), then a fine grid on all bins
     const double w_lo = 0.5 * bw, w_hi = 3000.0;
-    const int nw = 40;
-    for (double xc = std::max(lo_c, h.x.front()); xc <= std::min(hi_c, h.x.back()) + 1e-9; xc += bw)
-        for (int k = 0; k < nw; ++k) eval(xc, w_lo * std::pow(w_hi / w_lo, k / (nw - 1.0)));
+    const int nw = 40, stride = std::max(1, n / 120);
+    const double xc_step = std::max(bw, (hi_c - lo_c) / 80.0);
+    for (double xc = std::max(lo_c, h.x.front()); xc <= std::min(hi_c, h.x.back()) + 1e-9; xc += xc_step)
+        for (int k = 0; k < nw; ++k) eval(xc, w_lo * std::pow(w_hi / w_lo, k / (nw - 1.0)), stride);
     if (!finite(best.sse)) return f;
     const double xc0 = best.xc, w0 = best.w, step = std::pow(w_hi / w_lo, 1.0 / (nw - 1.0));
+    best.sse = std::numeric_limits<double>::infinity();
     for (int a = -10; a <= 10; ++a)
-        for (int k = -10; k <= 10; ++k) eval(xc0 + a * 0.1 * bw, w0 * std::pow(step, k / 10.0));
+        for (int k = -10; k <= 10; ++k) eval(xc0 + a * 0.1 * xc_step, w0 * std::pow(step, k / 10.0), 1);
+    if (!finite(best.sse)) return f;
     f.ok = true;
     f.x_c = best.xc;
     f.w = best.w;
@@ -221,7 +226,9 @@ TanhFit fit_tanh_monocline(const Horizon& h, const MetricOptions& o)
     f.width_m = tanh_zone_width(f.amplitude, f.w, f.slope, o.threshold_deg);
     f.widths.push_back({o.threshold_deg, f.width_m});
     for (const double t : o.sensitivity_deg) f.widths.push_back({t, tanh_zone_width(f.amplitude, f.w, f.slope, t)});
-    f.significant = n >= 8 && f.amplitude > std::max(3.0 * f.rms, bw);
+    // a monocline, not noise or a section-wide tilt: down towards the hanging wall by clearly more than the
+    // residual and one element, and its width scale 2 w inside the fold zone (between the far fields)
+    f.significant = n >= 8 && f.amplitude > std::max(3.0 * f.rms, bw) && 2.0 * f.w < hi_c - lo_c;
     return f;
 }
 

@@ -49,7 +49,8 @@ struct TanhFit {
     double limb_dip_deg = metrics_nan;
     std::vector<std::pair<double, double>> widths;  //!< (threshold, width), as HorizonMetrics::widths
     double width_m = metrics_nan;                   //!< at threshold_deg
-    bool significant = false;  //!< down towards the hanging wall by A > max(3 rms, bin width), >= 8 valid bins
+    bool significant = false;  //!< A > max(3 rms, bin width) (down towards the hanging wall), 2 w narrower than
+                               //!< the fold zone (section minus both far fields), >= 8 valid bins
 };
 TanhFit fit_tanh_monocline(const Horizon& h, const MetricOptions& options);
 

@@ -1,5 +1,6 @@
 #include "experiments/app/cli.hpp"
 
+#include "experiments/app/analyse_command.hpp"
 #include "experiments/app/render_command.hpp"
 #include "experiments/app/run_command.hpp"
 
@@ -37,6 +38,11 @@ int cli_main(int argc, char** argv)
     render_cmd->add_flag("--broken-bonds", render.broken_bonds, "Overlay broken bonds");
     render_cmd->add_option("--width", render.width_px, "Figure width in pixels (default 1600)");
 
+    AnalyseOptions analyse;
+    auto* analyse_cmd = app.add_subcommand("analyse", "Structural metrics of a fault-fold run (metrics.json, strain maps)");
+    analyse_cmd->add_option("run_dir", analyse.run_dir, "Run directory (holds frames/ and snapshots/)")->required();
+    analyse_cmd->add_option("--threshold", analyse.threshold_deg, "Monocline dip threshold, degrees (default 3)");
+
     try {
         app.parse(argc, argv);
     } catch (const CLI::ParseError& e) {
@@ -45,6 +51,7 @@ int cli_main(int argc, char** argv)
     if (*seed_opt) run.seed = seed;
     if (*run_cmd) return run_scene_command(run);
     if (*render_cmd) return render_run_directory(render);
+    if (*analyse_cmd) return analyse_run_directory(analyse);
     return 2;
 }
 
