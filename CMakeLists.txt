@@ -15,7 +15,12 @@ option(STRATADEM_NATIVE "Compile for the host CPU (-march=native); results stay 
 option(STRATADEM_SANITIZE "Build with address and undefined-behaviour sanitizers" OFF)
 
 # ---- Kokkos: Debian's 3.4.1 (Serial) or any 4.x a user points Kokkos_ROOT at -------------------
-find_package(Kokkos 3.4 REQUIRED CONFIG)
+# No version in find_package: Kokkos 4.x's config declares SameMajorVersion compatibility and would
+# turn down a "3.4" request; check the minimum by hand instead.
+find_package(Kokkos REQUIRED CONFIG)
+if(Kokkos_VERSION VERSION_LESS 3.4)
+  message(FATAL_ERROR "stratadem needs Kokkos >= 3.4 (found ${Kokkos_VERSION} at ${Kokkos_DIR})")
+endif()
 # Debian's TriBITS config points the imported target at the non-existent /usr/lib/include; patch only
 # when the path really is missing, so a correct install is left alone.
 get_target_property(_kk_inc Kokkos::kokkos INTERFACE_INCLUDE_DIRECTORIES)

@@ -9,6 +9,7 @@
 //!
 //! Usage: stratadem_bench [google-benchmark flags], e.g. --benchmark_filter='Step/frictional/.*'.
 //!        stratadem_bench --stratadem_profile[=frictional/50000]   (time per Kokkos kernel instead)
+//!        stratadem_bench --stratadem_checksum[=50000]             (hash of the final state instead)
 //! The settled packs are cached in $STRATADEM_BENCH_CACHE or next to the executable.
 #include "bench/bench_pack.hpp"
 
@@ -22,6 +23,7 @@
 #include <chrono>
 #include <ctime>
 #include <cstdio>
+#include <cstring>
 #include <map>
 #include <memory>
 #include <sstream>
@@ -216,6 +218,30 @@ void run(Model m, int n, long steps)
 
 } // namespace profile
 
+//! --stratadem_checksum: a hash of the bits of x and v after kWarmup + 2 kStepsPerIteration steps, to check
+//! that a faster kernel gives the same result (the engine promises bit-identical results).
+void checksum(Model m, int n)
+{
+    auto engine = make_engine(m, settled_pack(n, kSeed, default_cache_dir()));
+    engine->run(kWarmup + 2 * kStepsPerIteration);
+    const HostState h = to_host(engine->state());
+    std::uint64_t hash = 1469598103934665603ull;  // FNV-1a over the ids, positions and velocities in slot order
+    auto mix = [&](const void* p, std::size_t bytes) {
+        const auto* c = static_cast<const unsigned char*>(p);
+        for (std::size_t k = 0; k < bytes; ++k) hash = (hash ^ c[k]) * 1099511628211ull;
+    };
+    for (int i = 0; i < h.n; ++i) {
+        mix(&h.id(i), sizeof(h.id(i)));
+        for (int c = 0; c < 2; ++c) {
+            mix(&h.x(i, c), sizeof(double));
+            mix(&h.v(i, c), sizeof(double));
+        }
+    }
+    std::printf("checksum Step/%s/%d after %ld steps: %016llx\n", model_name(m), n, kWarmup + 2 * kStepsPerIteration,
+                static_cast<unsigned long long>(hash));
+    std::fflush(stdout);
+}
+
 } // namespace
 
 int main(int argc, char** argv)
@@ -237,24 +263,30 @@ int main(int argc, char** argv)
 
     // --stratadem_profile[=SUBSTRING]: instead of the benchmarks, time each kernel of the cases whose
     // name (e.g. "frictional/50000") contains SUBSTRING, over kProfileSteps steps.
-    bool profiling = false;
+    // --stratadem_checksum[=SUBSTRING]: print a hash of the final state of those cases instead.
+    bool profiling = false, checksums = false;
     std::string profile_filter;
     for (int k = 1; k < argc; ++k) {
         const std::string a = argv[k];
-        if (a.rfind("--stratadem_profile", 0) != 0) continue;
-        profiling = true;
-        if (a.size() > 19 && a[19] == '=') profile_filter = a.substr(20);
+        std::string flag;
+        for (const char* f : {"--stratadem_profile", "--stratadem_checksum"})
+            if (a.rfind(f, 0) == 0 && (a.size() == std::strlen(f) || a[std::strlen(f)] == '=')) flag = f;
+        if (flag.empty()) continue;
+        (flag == "--stratadem_profile" ? profiling : checksums) = true;
+        if (a.size() > flag.size()) profile_filter = a.substr(flag.size() + 1);
         for (int j = k; j + 1 < argc; ++j) argv[j] = argv[j + 1];
         --argc;
         --k;
     }
     constexpr int kSizes[] = {10000, 50000, 100000};
     constexpr Model kModels[] = {Model::repulsion, Model::bonded, Model::frictional};
-    if (profiling) {
+    if (profiling || checksums) {
         for (int n : kSizes)
             for (Model m : kModels)
-                if ((std::string(model_name(m)) + "/" + std::to_string(n)).find(profile_filter) != std::string::npos)
-                    profile::run(m, n, 2 * kStepsPerIteration);
+                if ((std::string(model_name(m)) + "/" + std::to_string(n)).find(profile_filter) != std::string::npos) {
+                    if (profiling) profile::run(m, n, 2 * kStepsPerIteration);
+                    if (checksums) checksum(m, n);
+                }
         return 0;
     }
 

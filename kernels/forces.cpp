@@ -12,11 +12,12 @@ void gather_forces(const VecView& f, const VecView& x, const View1<double>& radi
         "dem::contact::gather", RangePolicy(0, nl.n), KOKKOS_LAMBDA(int i) {
             // gravity
             double fx = mass(i) * gx, fy = mass(i) * gy;
-            // pair forces, in the row's fixed order: + when stored as (i, j), - when as (j, i)
+            // pair forces, in the row's fixed order: + when stored as (i, j), - when as (j, i);
+            // branch-free, as the sign of neighbouring entries is unpredictable
             for (int k = row(i); k < row(i + 1); ++k) {
                 const int sp = slot_pair(k);
-                const int p = sp > 0 ? sp - 1 : -sp - 1;
-                const double sign = sp > 0 ? 1.0 : -1.0;
+                const int p = slot_pair_index(sp);
+                const double sign = slot_pair_sign(sp);
                 fx += sign * fpair(p, 0);
                 fy += sign * fpair(p, 1);
             }

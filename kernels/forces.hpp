@@ -48,7 +48,8 @@ void compute_pair_forces(const PairForceData& d, int npairs)
             // geometry: n from i to j, t = (-n_y, n_x)
             const double dx = x(j, 0) - x(i, 0), dy = x(j, 1) - x(i, 1);
             const double r = dem_sqrt(dx * dx + dy * dy);
-            const double nx = dx / r, ny = dy / r;
+            const double inv_r = 1.0 / r;
+            const double nx = dx * inv_r, ny = dy * inv_r;
             const double R = rad(i) + rad(j);
             const PairRule rule = rules(mat(i) * nmat + mat(j));
             // bond state: an intact bond breaks irreversibly at r >= (1 + eps_b) R

@@ -219,12 +219,12 @@ void build_neighbour_list(const State& s, double skin, double scale, NeighbourLi
                 const int p = pair_offset(i) + (k - upper(i));
                 pi(p) = i;
                 pj(p) = nb(k);
-                slot_pair(k) = p + 1;
+                slot_pair(k) = p;
             }
             for (int k = row(i); k < upper(i); ++k) {
                 const int j = nb(k);
                 const int q = find_sorted(nb, upper(j), row(j + 1), i);  // the list is symmetric
-                slot_pair(k) = -(pair_offset(j) + (q - upper(j)) + 1);
+                slot_pair(k) = ~(pair_offset(j) + (q - upper(j)));
             }
         });
 
@@ -297,7 +297,7 @@ View1<int> match_old_pairs(const NeighbourList& old_nl, const NeighbourList& nl,
                 b = t;
             }
             const int k = find_sorted(onb, oup(a), orow(a + 1), b);
-            if (k >= 0) match(p) = oslot(k) - 1;
+            if (k >= 0) match(p) = oslot(k);  // an upper entry: the old pair index itself
         });
     return match;
 }

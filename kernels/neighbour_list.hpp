@@ -19,10 +19,15 @@ struct NeighbourList {
     View1<int> row_offset;       //!< n+1
     View1<int> upper_start;      //!< n: first entry of row i with partner > i
     View1<int> neighbour;        //!< nnz partner slots, ascending within a row
-    View1<int> slot_pair;        //!< nnz: p+1 when the pair is stored as (i, j), -(p+1) when as (j, i)
+    View1<int> slot_pair;        //!< nnz: p when the pair is stored as (i, j), ~p (= -p-1) when as (j, i)
     View1<int> pair_i, pair_j;   //!< npairs, pair_i < pair_j
     VecView x_at_build;          //!< positions at the last build, m
 };
+
+//! Pair index of a slot_pair entry (branch-free: s >= 0 gives s, s < 0 gives ~s).
+KOKKOS_INLINE_FUNCTION int slot_pair_index(int s) { return s ^ (s >> 31); }
+//! +1 when the slot's particle is the pair's first (pair_i), -1 when it is the second.
+KOKKOS_INLINE_FUNCTION double slot_pair_sign(int s) { return static_cast<double>((s >> 31) | 1); }
 
 //! Build the list from the current positions (cutoff as above). Deterministic.
 void build_neighbour_list(const State& s, double skin, double cutoff_scale, NeighbourList& nl);

@@ -27,7 +27,7 @@ int max_coordination(const State& s, const NeighbourList& nl, const View1<int>& 
                 bool active = dx * dx + dy * dy < R * R;
                 if (bonded && !active) {
                     const int sp = slot_pair(k);
-                    const int b = pair_bond(sp > 0 ? sp - 1 : -sp - 1);
+                    const int b = pair_bond(slot_pair_index(sp));
                     active = b >= 0 && !bond_broken(b);
                 }
                 z += active ? 1 : 0;

@@ -45,10 +45,9 @@ std::string check_csr(const Engine& e)
             const bool upper = k >= up(i);
             if (upper != (j > i)) return "upper_start wrong in row " + std::to_string(i);
             const int s = sp(k);
-            if (s == 0) return "slot_pair 0";
-            const int p = s > 0 ? s - 1 : -s - 1;
-            if (p >= nl.npairs) return "slot_pair out of range";
-            if (s > 0) {
+            const int p = slot_pair_index(s);
+            if (p < 0 || p >= nl.npairs) return "slot_pair out of range";
+            if (slot_pair_sign(s) > 0) {
                 if (pi(p) != i || pj(p) != j) return "+ entry does not match its pair " + std::to_string(p);
                 ++plus[p];
             } else {
