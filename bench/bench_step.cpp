@@ -99,6 +99,7 @@ void BM_Step(benchmark::State& st, Model model, int n)
         return;
     }
     const int rebuilds0 = engine->rebuild_count();
+    const int contacts0 = touching_pairs(*engine);  // for the contact rate (the pack barely changes)
     double seconds = 0, cpu_seconds = 0;
     long steps = 0;
     for (auto _ : st) {
@@ -122,6 +123,8 @@ void BM_Step(benchmark::State& st, Model model, int n)
     using benchmark::Counter;
     const double nd = static_cast<double>(n);
     st.counters["particle_steps_per_s"] = Counter(nd * kStepsPerIteration, Counter::kIsIterationInvariantRate);
+    st.counters["contact_steps_per_s"] =
+        Counter(static_cast<double>(contacts0) * kStepsPerIteration, Counter::kIsIterationInvariantRate);
     st.counters["ns_per_particle_step"] = seconds * 1e9 / (nd * static_cast<double>(steps));
     // CPU time of this thread over the timed steps (Serial backend): the wall figure above is inflated
     // when the machine is shared; this one is not (apart from cache and memory contention).
