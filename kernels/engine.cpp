@@ -121,6 +121,11 @@ void Engine::rebuild()
         break_unlisted_bonds(nl_, pair_bond_, bonds_);
     }
     fpair_ = VecView("dem::pair_force", nl_.npairs);
+    // walls are tested only for the particles near one: particles and walls each move less than
+    // half the skin before the next rebuild, so r + skin is enough
+    near_wall_ = View1<int>("dem::near_wall", state_.n);
+    flag_near_walls(state_, walls_, static_cast<int>(walls_host_.size()), params_.skin, near_wall_);
+    walls_at_build_ = walls_host_;
     ++rebuilds_;
     Kokkos::Profiling::popRegion();
 }
@@ -145,7 +150,7 @@ void Engine::compute_forces(double dt_increment)
     d.cohesion_in_cap = params_.cohesion_in_cap;
     compute_pair_forces<Bonded, Friction>(d, nl_.npairs);
     gather_forces(state_.f, state_.x, state_.radius, state_.mass, nl_, fpair_, walls_,
-                  static_cast<int>(walls_host_.size()), params_.gx, params_.gy);
+                  static_cast<int>(walls_host_.size()), near_wall_, params_.gx, params_.gy);
 }
 
 void Engine::dispatch_forces(double dt_increment)
@@ -194,13 +199,23 @@ void Engine::move_bodies()
     }
 }
 
+double Engine::wall_moved2() const
+{
+    double m = 0;
+    for (std::size_t w = 0; w < walls_host_.size() && w < walls_at_build_.size(); ++w) {
+        const double dx = walls_host_[w].ax - walls_at_build_[w].ax, dy = walls_host_[w].ay - walls_at_build_[w].ay;
+        m = std::max(m, dx * dx + dy * dy);
+    }
+    return m;
+}
+
 void Engine::step()
 {
     if (!(params_.dt > 0)) throw std::logic_error("Engine::step: time step not set");
     move_bodies();
     const double moved2 = kick_drift(state_, body_velocity_, params_.dt, params_.damping, nl_.x_at_build);
     const double half_skin = 0.5 * nl_.skin;
-    if (nl_.n != state_.n || moved2 > half_skin * half_skin) rebuild();
+    if (nl_.n != state_.n || moved2 > half_skin * half_skin || wall_moved2() > half_skin * half_skin) rebuild();
     dispatch_forces(params_.dt);
     kick(state_, params_.dt, params_.damping);
     ++steps_;

@@ -93,6 +93,8 @@ private:
     void dispatch_forces(double dt_increment);
     void rebuild();
     void move_bodies();
+    //! Largest squared displacement of a wall since the last rebuild, m^2.
+    double wall_moved2() const;
 
     EngineParams params_;
     State state_;
@@ -110,6 +112,8 @@ private:
     bool bodies_moving_ = true;
     View1<double> history_;
     View1<int> pair_bond_;
+    View1<int> near_wall_;                  //!< per slot: within r + skin of a wall at the last rebuild
+    std::vector<WallSegment> walls_at_build_;  //!< wall positions at the last rebuild
     VecView fpair_;
     long steps_ = 0;
     double time_ = 0;

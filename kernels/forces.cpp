@@ -4,7 +4,7 @@ namespace stratadem {
 
 void gather_forces(const VecView& f, const VecView& x, const View1<double>& radius, const View1<double>& mass,
                    const NeighbourList& nl, const VecView& fpair, const View1<WallSegment>& walls, int nwalls,
-                   double gx, double gy)
+                   const View1<int>& near_wall, double gx, double gy)
 {
     const auto row = nl.row_offset;
     const auto slot_pair = nl.slot_pair;
@@ -21,10 +21,29 @@ void gather_forces(const VecView& f, const VecView& x, const View1<double>& radi
                 fx += sign * fpair(p, 0);
                 fy += sign * fpair(p, 1);
             }
-            // walls
-            for (int w = 0; w < nwalls; ++w) walls(w).add_force(x(i, 0), x(i, 1), radius(i), fx, fy);
+            // walls (only a few particles are near one)
+            if (near_wall(i))
+                for (int w = 0; w < nwalls; ++w) walls(w).add_force(x(i, 0), x(i, 1), radius(i), fx, fy);
             f(i, 0) = fx;
             f(i, 1) = fy;
+        });
+}
+
+void flag_near_walls(const State& s, const View1<WallSegment>& walls, int nwalls, double reach, const View1<int>& near)
+{
+    const auto x = s.x;
+    const auto r = s.radius;
+    Kokkos::parallel_for(
+        "dem::contact::near_walls", RangePolicy(0, s.n), KOKKOS_LAMBDA(int i) {
+            int flag = 0;
+            for (int w = 0; w < nwalls; ++w) {
+                WallSegment probe = walls(w);
+                probe.kn = 1.0;  // any force at all means: within r + reach
+                double fx = 0, fy = 0;
+                probe.add_force(x(i, 0), x(i, 1), r(i) + reach, fx, fy);
+                flag |= (fx != 0.0 || fy != 0.0) ? 1 : 0;
+            }
+            near(i) = flag;
         });
 }
 

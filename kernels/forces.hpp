@@ -5,6 +5,8 @@
 #include "kernels/contact_law.hpp"
 #include "kernels/neighbour_list.hpp"
 
+#include <type_traits>
+
 namespace stratadem {
 
 //! Everything the pair kernel reads and writes (Views are shallow handles).
@@ -23,9 +25,14 @@ struct PairForceData {
     bool cohesion_in_cap = true;
 };
 
-//! Pair forces for npairs pairs. Bonded / Friction select the instantiation on the host: a scene
-//! without bonds or friction never runs (or allocates) that code.
-template <bool Bonded, bool Friction>
+//! Pairs handled by one work item: blocks on host backends, so that the inner loop (marked free of
+//! loop-carried dependences: each pair writes only its own force, history and bond flag) can
+//! vectorise; one pair per work item on devices.
+constexpr int pair_block = std::is_same_v<MemSpace, Kokkos::HostSpace> ? 256 : 1;
+
+//! Pair forces for npairs pairs. Bonded / Friction / InCap select the instantiation on the host: a
+//! scene without bonds or friction never runs (or allocates) that code.
+template <bool Bonded, bool Friction, bool InCap>
 void compute_pair_forces(const PairForceData& d, int npairs)
 {
     const auto x = d.x;
@@ -41,54 +48,69 @@ void compute_pair_forces(const PairForceData& d, int npairs)
     const auto hist = d.history;
     const auto fp = d.fpair;
     const double dt = d.dt;
-    const bool in_cap = d.cohesion_in_cap;
+    const int nblocks = (npairs + pair_block - 1) / pair_block;
     Kokkos::parallel_for(
-        "dem::contact::pair_forces", RangePolicy(0, npairs), KOKKOS_LAMBDA(int p) {
-            const int i = pi(p), j = pj(p);
-            // geometry: n from i to j, t = (-n_y, n_x)
-            const double dx = x(j, 0) - x(i, 0), dy = x(j, 1) - x(i, 1);
-            const double r = dem_sqrt(dx * dx + dy * dy);
-            const double inv_r = 1.0 / r;
-            const double nx = dx * inv_r, ny = dy * inv_r;
-            const double R = rad(i) + rad(j);
-            const PairRule rule = rules(mat(i) * nmat + mat(j));
-            // bond state: an intact bond breaks irreversibly at r >= (1 + eps_b) R
-            bool bonded = false;
-            if constexpr (Bonded) {
-                const int b = pair_bond(p);
-                if (b >= 0 && !broken(b)) {
-                    if (NormalSpring::breaks(r, R, rule.eps_b))
-                        broken(b) = 1;
-                    else
-                        bonded = true;
+        "dem::contact::pair_forces", RangePolicy(0, nblocks), KOKKOS_LAMBDA(int block) {
+            const int end = (block + 1) * pair_block < npairs ? (block + 1) * pair_block : npairs;
+#pragma GCC ivdep
+            for (int p = block * pair_block; p < end; ++p) {
+                const int i = pi(p), j = pj(p);
+                // geometry: n from i to j, t = (-n_y, n_x)
+                const double dx = x(j, 0) - x(i, 0), dy = x(j, 1) - x(i, 1);
+                const double r = dem_sqrt(dx * dx + dy * dy);
+                const double inv_r = 1.0 / r;
+                const double nx = dx * inv_r, ny = dy * inv_r;
+                const double R = rad(i) + rad(j);
+                const PairRule& rule = rules(mat(i) * nmat + mat(j));
+                // bond state: an intact bond breaks irreversibly at r >= (1 + eps_b) R
+                bool bonded = false;
+                if constexpr (Bonded) {
+                    const int b = pair_bond(p);
+                    if (b >= 0 && !broken(b)) {
+                        if (NormalSpring::breaks(r, R, rule.eps_b))
+                            broken(b) = 1;
+                        else
+                            bonded = true;
+                    }
                 }
-            }
-            // eq. 1: normal force, compressive positive
-            const double fn = NormalSpring::force(rule.kn, r, R, bonded);
-            double fx = -fn * nx, fy = -fn * ny;
-            // eq. 2: tangential spring with Coulomb cap; all forces vanish once contact is lost
-            if constexpr (Friction) {
-                double h = hist(p);
-                double fs = 0.0;
-                if (bonded || r < R) {
+                // eq. 1: normal force, compressive positive
+                const double fn = NormalSpring::force(rule.kn, r, R, bonded);
+                double fx = -fn * nx, fy = -fn * ny;
+                // eq. 2: tangential spring with Coulomb cap; all forces vanish once contact is lost
+                // (computed for every pair, then selected: no branch in the loop)
+                if constexpr (Friction) {
+                    double h = hist(p);
                     const double vt = -(v(j, 0) - v(i, 0)) * ny + (v(j, 1) - v(i, 1)) * nx;
-                    fs = CoulombSpring::force(h, rule.ks, vt, dt, rule.mu, rule.c0, fn, in_cap);
-                } else {
-                    h = 0.0;
+                    const double fs_touching = CoulombSpring::force(h, rule.ks, vt, dt, rule.mu, rule.c0, fn, InCap);
+                    const bool touching = bonded || r < R;
+                    const double fs = touching ? fs_touching : 0.0;
+                    hist(p) = touching ? h : 0.0;
+                    fx += -fs * ny;
+                    fy += fs * nx;
                 }
-                hist(p) = h;
-                fx += -fs * ny;
-                fy += fs * nx;
+                fp(p, 0) = fx;
+                fp(p, 1) = fy;
             }
-            fp(p, 0) = fx;
-            fp(p, 1) = fy;
         });
 }
 
+template <bool Bonded, bool Friction>
+void compute_pair_forces(const PairForceData& d, int npairs)
+{
+    if (d.cohesion_in_cap)
+        compute_pair_forces<Bonded, Friction, true>(d, npairs);
+    else
+        compute_pair_forces<Bonded, Friction, false>(d, npairs);
+}
+
 //! f(i) = sum of its pair forces (fixed CSR order) + walls + m g. Kinematic particles get their
-//! force too (it is the reaction their body feels).
+//! force too (it is the reaction their body feels). Walls are tested only for particles flagged
+//! near_wall(i) (within r + skin of a wall at the last rebuild; see Engine::rebuild).
 void gather_forces(const VecView& f, const VecView& x, const View1<double>& radius, const View1<double>& mass,
                    const NeighbourList& nl, const VecView& fpair, const View1<WallSegment>& walls, int nwalls,
-                   double gx, double gy);
+                   const View1<int>& near_wall, double gx, double gy);
+
+//! near(i) = 1 when particle i is within r_i + reach of some wall, else 0.
+void flag_near_walls(const State& s, const View1<WallSegment>& walls, int nwalls, double reach, const View1<int>& near);
 
 } // namespace stratadem
