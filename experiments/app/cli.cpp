@@ -1,6 +1,7 @@
 #include "experiments/app/cli.hpp"
 
 #include "experiments/app/analyse_command.hpp"
+#include "experiments/app/ensemble_command.hpp"
 #include "experiments/app/render_command.hpp"
 #include "experiments/app/run_command.hpp"
 
@@ -43,6 +44,20 @@ int cli_main(int argc, char** argv)
     analyse_cmd->add_option("run_dir", analyse.run_dir, "Run directory (holds frames/ and snapshots/)")->required();
     analyse_cmd->add_option("--threshold", analyse.threshold_deg, "Monocline dip threshold, degrees (default 3)");
 
+    EnsembleOptions ensemble;
+    auto* ensemble_cmd = app.add_subcommand("ensemble", "Run N seeds of a fault-fold scene, analyse them, and write ensemble statistics");
+    ensemble_cmd->add_option("scene", ensemble.scene_file, "Scene file (TOML, with [fault_fold])")->required();
+    ensemble_cmd->add_option("--seeds", ensemble.seeds, "Number of members N (seeds S .. S+N-1)")->required();
+    ensemble_cmd->add_option("--first-seed", ensemble.first_seed, "First seed S (default 1)");
+    ensemble_cmd->add_option("-j,--jobs", ensemble.jobs, "Members run at a time (default 1; per rank under mpirun)");
+    ensemble_cmd->add_option("--set", ensemble.overrides, "Override a key for every member (repeatable)")
+        ->expected(1)
+        ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
+    ensemble_cmd->add_option("--out", ensemble.out, "Ensemble directory (default runs/<name>-ensemble); reused to resume");
+    ensemble_cmd->add_option("--wait-timeout", ensemble.wait_timeout_s,
+                             "Under mpirun: seconds rank 0 waits for the other ranks (default 172800)");
+    ensemble_cmd->add_flag("--quiet", ensemble.quiet, "No progress lines");
+
     try {
         app.parse(argc, argv);
     } catch (const CLI::ParseError& e) {
@@ -52,6 +67,7 @@ int cli_main(int argc, char** argv)
     if (*run_cmd) return run_scene_command(run);
     if (*render_cmd) return render_run_directory(render);
     if (*analyse_cmd) return analyse_run_directory(analyse);
+    if (*ensemble_cmd) return ensemble_command(ensemble);
     return 2;
 }
 

@@ -1,0 +1,463 @@
+//! \file ensemble.cpp  Member states and the aggregation of an ensemble's metrics (see ensemble.hpp).
+#include "repro/ensemble.hpp"
+
+#include "repro/statistics.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <functional>
+#include <limits>
+#include <map>
+#include <sstream>
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+namespace stratadem {
+namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+//! A number (or a bool as 0/1) at j[key]; NaN when absent or null.
+double number(const json& j, const char* key)
+{
+    if (!j.is_object()) return kNaN;
+    const auto it = j.find(key);
+    if (it == j.end()) return kNaN;
+    if (it->is_number()) return it->get<double>();
+    if (it->is_boolean()) return it->get<bool>() ? 1.0 : 0.0;
+    return kNaN;
+}
+
+json num(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
+
+std::vector<const json*> pregrowth(const json& entry)
+{
+    std::vector<const json*> out;
+    const auto it = entry.find("horizons");
+    if (it == entry.end() || !it->is_array()) return out;
+    for (const json& h : *it)
+        if (number(h, "package") == 0.0) out.push_back(&h);
+    return out;
+}
+
+const json* top_pregrowth(const json& entry)
+{
+    const double layer = number(entry, "top_pregrowth_layer");
+    for (const json* h : pregrowth(entry))
+        if (number(*h, "layer") == layer) return h;
+    return nullptr;
+}
+
+//! Max over the pregrowth horizons of f (NaN values skipped; NaN when none).
+double max_over_pregrowth(const json& entry, const std::function<double(const json&)>& f)
+{
+    double best = kNaN;
+    for (const json* h : pregrowth(entry)) {
+        const double v = f(*h);
+        if (std::isfinite(v) && !(v <= best)) best = v;
+    }
+    return best;
+}
+
+//! A tanh-fit value of a horizon, only for a significant fit.
+double tanh_value(const json& h, const char* key)
+{
+    const auto it = h.find("tanh_fit");
+    if (it == h.end() || !it->is_object() || number(*it, "significant") != 1.0) return kNaN;
+    return number(*it, key);
+}
+
+double growth_value(const json& entry, int package, const char* key)
+{
+    const auto it = entry.find("growth");
+    if (it == entry.end() || !it->is_array()) return kNaN;
+    for (const json& g : *it)
+        if (number(g, "package") == package) return number(g, key);
+    return kNaN;
+}
+
+using EntryFn = std::function<double(const json&)>;
+
+struct EntryMetric {
+    EnsembleMetricInfo info;
+    EntryFn f;
+};
+
+const std::vector<EntryMetric>& entry_table()
+{
+    static const std::vector<EntryMetric> table = [] {
+        std::vector<EntryMetric> t;
+        auto add = [&](const char* key, const char* unit, const char* what, EntryFn f) {
+            t.push_back({{key, unit, what}, std::move(f)});
+        };
+        add("slip_m", "m", "slip of the entry used (nearest to the target slip)",
+            [](const json& e) { return number(e, "slip_m"); });
+        add("max_limb_dip_p95_deg", "deg", "max over pregrowth horizons of the 95th-percentile limb dip |θ − θ_r|",
+            [](const json& e) { return max_over_pregrowth(e, [](const json& h) { return number(h, "limb_dip_p95_deg"); }); });
+        add("max_limb_dip_max_deg", "deg", "max over pregrowth horizons of the maximum limb dip",
+            [](const json& e) { return max_over_pregrowth(e, [](const json& h) { return number(h, "limb_dip_max_deg"); }); });
+        add("top_limb_dip_p95_deg", "deg", "95th-percentile limb dip of the top pregrowth horizon", [](const json& e) {
+            const json* h = top_pregrowth(e);
+            return h ? number(*h, "limb_dip_p95_deg") : kNaN;
+        });
+        add("max_monocline_width_m", "m", "max over pregrowth horizons of the monocline zone width at θ_t",
+            [](const json& e) { return max_over_pregrowth(e, [](const json& h) { return number(h, "width_m"); }); });
+        add("top_monocline_width_m", "m", "monocline zone width at θ_t of the top pregrowth horizon", [](const json& e) {
+            const json* h = top_pregrowth(e);
+            return h ? number(*h, "width_m") : kNaN;
+        });
+        add("max_tanh_width_m", "m", "max over significant tanh fits (pregrowth) of the model width at θ_t",
+            [](const json& e) { return max_over_pregrowth(e, [](const json& h) { return tanh_value(h, "width_m"); }); });
+        add("max_tanh_limb_dip_deg", "deg", "max over significant tanh fits (pregrowth) of the model limb dip",
+            [](const json& e) { return max_over_pregrowth(e, [](const json& h) { return tanh_value(h, "limb_dip_deg"); }); });
+        add("tip_height_m", "m", "fault-tip height from horizon continuity",
+            [](const json& e) { return number(e, "tip_height_m"); });
+        add("tip_height_envelope_m", "m", "running maximum of the tip height",
+            [](const json& e) { return number(e, "tip_height_envelope_m"); });
+        add("top_pregrowth_offset", "0/1", "top pregrowth horizon offset (breached); mean = fraction of members",
+            [](const json& e) { return number(e, "top_pregrowth_offset"); });
+        add("top_pregrowth_z_m", "m", "regional height z_ref of the top pregrowth horizon", [](const json& e) {
+            const json* h = top_pregrowth(e);
+            return h ? number(*h, "z_ref_m") : kNaN;
+        });
+        add("top_pregrowth_throw_m", "m", "throw across the fault of the top pregrowth horizon (offset only)",
+            [](const json& e) {
+                const json* h = top_pregrowth(e);
+                return h && number(*h, "offset") == 1.0 ? number(*h, "throw_m") : kNaN;
+            });
+        add("max_syncline_width_m", "m", "max HW syncline width over offset pregrowth horizons",
+            [](const json& e) { return number(e, "max_syncline_width_m"); });
+        add("max_anticline_width_m", "m", "max FW anticline width over offset pregrowth horizons",
+            [](const json& e) { return number(e, "max_anticline_width_m"); });
+        add("widening_slope", "m/m", "upward widening: slope of zone width against height (pregrowth)",
+            [](const json& e) { return e.contains("widening") ? number(e["widening"], "slope") : kNaN; });
+        add("widening_fit_slope", "m/m", "upward widening of the significant tanh-fit widths",
+            [](const json& e) { return e.contains("widening_fit") ? number(e["widening_fit"], "slope") : kNaN; });
+        for (int p = 1; p <= 2; ++p) {
+            const std::string g = "growth" + std::to_string(p) + "_";
+            const std::string pkg = "growth package " + std::to_string(p) + ": ";
+            t.push_back({{g + "t_min_ratio", "1", pkg + "T_min/T_ff over the HW fold window (thinning < 1)"},
+                         [p](const json& e) { return growth_value(e, p, "t_min_ratio"); }});
+            t.push_back({{g + "t_max_ratio", "1", pkg + "T_max/T_ff over the HW fold window (thickening > 1)"},
+                         [p](const json& e) { return growth_value(e, p, "t_max_ratio"); }});
+            t.push_back({{g + "expansion_index", "1", pkg + "expansion index T_HW/T_FW (> 1: thickening into the HW)"},
+                         [p](const json& e) { return growth_value(e, p, "expansion_index"); }});
+        }
+        return t;
+    }();
+    return table;
+}
+
+struct SummaryMetric {
+    EnsembleMetricInfo info;
+    std::function<double(const json&)> f;  //!< of the whole metrics.json
+};
+
+const std::vector<SummaryMetric>& summary_table()
+{
+    static const std::vector<SummaryMetric> table = [] {
+        std::vector<SummaryMetric> t;
+        auto s = [](const json& m) -> const json& {
+            static const json empty = json::object();
+            const auto it = m.find("summary");
+            return it != m.end() && it->is_object() ? *it : empty;
+        };
+        auto add = [&](const char* key, const char* unit, const char* what, std::function<double(const json&)> f) {
+            t.push_back({{key, unit, what}, std::move(f)});
+        };
+        add("breached", "0/1", "the top pregrowth horizon is offset at some entry; mean = fraction of members",
+            [s](const json& m) {
+                if (!m.contains("summary")) return kNaN;
+                return std::isfinite(number(s(m), "breach_slip_m")) ? 1.0 : 0.0;
+            });
+        add("breach_slip_m", "m", "breach slip: first entry with the top pregrowth horizon offset (breached members)",
+            [s](const json& m) { return number(s(m), "breach_slip_m"); });
+        add("breach_slip_snapshots_m", "m", "breach slip over snapshots only",
+            [s](const json& m) { return number(s(m), "breach_slip_snapshots_m"); });
+        add("propagation_to_slip", "1", "P/S: tip-height envelope against slip before breaching",
+            [s](const json& m) { return number(s(m), "propagation_to_slip"); });
+        add("max_syncline_width_after_breach_m", "m", "max HW syncline width from the breach on",
+            [s](const json& m) { return number(s(m), "max_syncline_width_after_breach_m"); });
+        add("max_anticline_width_after_breach_m", "m", "max FW anticline width from the breach on",
+            [s](const json& m) { return number(s(m), "max_anticline_width_after_breach_m"); });
+        add("noise_floor_median_limb_dip_p95_deg", "deg", "slip-0 median p95 limb dip (noise floor)",
+            [s](const json& m) { return s(m).contains("noise_floor") ? number(s(m)["noise_floor"], "median_limb_dip_p95_deg") : kNaN; });
+        add("noise_floor_max_limb_dip_p95_deg", "deg", "slip-0 max p95 limb dip (noise floor)",
+            [s](const json& m) { return s(m).contains("noise_floor") ? number(s(m)["noise_floor"], "max_limb_dip_p95_deg") : kNaN; });
+        add("noise_floor_median_width_m", "m", "slip-0 median zone width (noise floor)",
+            [s](const json& m) { return s(m).contains("noise_floor") ? number(s(m)["noise_floor"], "median_width_m") : kNaN; });
+        add("final_slip_m", "m", "slip of the last entry", [](const json& m) {
+            const auto it = m.find("entries");
+            return it != m.end() && it->is_array() && !it->empty() ? number(it->back(), "slip_m") : kNaN;
+        });
+        return t;
+    }();
+    return table;
+}
+
+json stats_json(const std::vector<double>& values, double confidence)
+{
+    const SampleStatistics s = describe_sample(values, confidence);
+    json j;
+    j["n"] = s.n;
+    j["missing"] = s.missing;
+    j["mean"] = num(s.mean);
+    j["sd"] = num(s.sd);
+    j["min"] = num(s.min);
+    j["max"] = num(s.max);
+    j["median"] = num(s.median);
+    j["ci95"] = std::isfinite(s.ci_low) ? json::array({s.ci_low, s.ci_high}) : json(nullptr);
+    j["ci95_half_width"] = num(s.ci_half_width);
+    json v = json::array();
+    for (const double x : values) v.push_back(num(x));
+    j["values"] = v;
+    return j;
+}
+
+//! Per entry metric: values over the members of the entry chosen by `pick` (index into entries or -1).
+json entry_block(const std::vector<EnsembleMember>& members, const std::function<int(const json&)>& pick,
+                 double confidence)
+{
+    json block = json::object();
+    for (const EntryMetric& m : entry_table()) {
+        std::vector<double> values;
+        for (const EnsembleMember& mem : members) {
+            double v = kNaN;
+            if (mem.ok) {
+                const int i = pick(mem.metrics);
+                if (i >= 0) v = m.f(mem.metrics["entries"][static_cast<std::size_t>(i)]);
+            }
+            values.push_back(v);
+        }
+        block[m.info.key] = stats_json(values, confidence);
+    }
+    return block;
+}
+
+std::string fmt(const json& v)
+{
+    if (!v.is_number()) return "–";
+    char buf[64];
+    std::snprintf(buf, sizeof buf, "%.4g", v.get<double>());
+    return buf;
+}
+
+//! One row per metric of `keys` (in that order) that has n > 0 in `block`.
+void markdown_table(std::ostringstream& os, const json& block, const std::vector<EnsembleMetricInfo>& keys)
+{
+    os << "| metric | unit | n | mean | sd | min | median | max | 95% CI of the mean |\n"
+       << "|---|---|---:|---:|---:|---:|---:|---:|---|\n";
+    int rows = 0;
+    for (const EnsembleMetricInfo& k : keys) {
+        if (!block.contains(k.key)) continue;
+        const json& st = block[k.key];
+        if (st.value("n", 0) == 0) continue;
+        const std::string ci = st["ci95"].is_array() ? fmt(st["ci95"][0]) + " … " + fmt(st["ci95"][1]) : "–";
+        os << "| " << k.key << " | " << k.unit << " | " << st["n"].get<int>() << " | " << fmt(st["mean"]) << " | "
+           << fmt(st["sd"]) << " | " << fmt(st["min"]) << " | " << fmt(st["median"]) << " | " << fmt(st["max"])
+           << " | " << ci << " |\n";
+        ++rows;
+    }
+    if (!rows) os << "| (no member has a value) | | | | | | | | |\n";
+    os << "\n";
+}
+
+} // namespace
+
+bool log_ends_with_done(const std::string& log_file)
+{
+    std::ifstream in(log_file);
+    if (!in) return false;
+    std::string line, last;
+    while (std::getline(in, line))
+        if (line.find_first_not_of(" \t\r") != std::string::npos) last = line;
+    return last.rfind("done:", 0) == 0;
+}
+
+MemberState member_state(const std::string& run_dir)
+{
+    std::error_code ec;
+    if (!fs::exists(fs::symlink_status(run_dir, ec))) return MemberState::absent;
+    if (!fs::is_directory(run_dir, ec)) return MemberState::incomplete;
+    if (!log_ends_with_done((fs::path(run_dir) / "log.txt").string())) return MemberState::incomplete;
+    return fs::is_regular_file(fs::path(run_dir) / "metrics.json", ec) ? MemberState::analysed : MemberState::finished;
+}
+
+const char* to_string(MemberState s)
+{
+    switch (s) {
+    case MemberState::absent: return "absent";
+    case MemberState::incomplete: return "incomplete";
+    case MemberState::finished: return "finished";
+    case MemberState::analysed: return "analysed";
+    }
+    return "?";
+}
+
+const std::vector<EnsembleMetricInfo>& ensemble_entry_metrics()
+{
+    static const std::vector<EnsembleMetricInfo> v = [] {
+        std::vector<EnsembleMetricInfo> out;
+        for (const auto& m : entry_table()) out.push_back(m.info);
+        return out;
+    }();
+    return v;
+}
+
+const std::vector<EnsembleMetricInfo>& ensemble_summary_metrics()
+{
+    static const std::vector<EnsembleMetricInfo> v = [] {
+        std::vector<EnsembleMetricInfo> out;
+        for (const auto& m : summary_table()) out.push_back(m.info);
+        return out;
+    }();
+    return v;
+}
+
+double entry_metric(const json& entry, const std::string& key)
+{
+    for (const auto& m : entry_table())
+        if (m.info.key == key) return m.f(entry);
+    return kNaN;
+}
+
+double summary_metric(const json& metrics, const std::string& key)
+{
+    for (const auto& m : summary_table())
+        if (m.info.key == key) return m.f(metrics);
+    return kNaN;
+}
+
+int entry_near_slip(const json& metrics, double slip, double tolerance)
+{
+    const auto it = metrics.find("entries");
+    if (it == metrics.end() || !it->is_array()) return -1;
+    int best = -1;
+    double best_d = tolerance;
+    for (std::size_t i = 0; i < it->size(); ++i) {
+        const double d = std::abs(number((*it)[i], "slip_m") - slip);
+        if (d <= best_d && (best < 0 || d < best_d)) {
+            best = static_cast<int>(i);
+            best_d = d;
+        }
+    }
+    return best;
+}
+
+json aggregate_ensemble(const EnsembleDescription& d, const std::vector<EnsembleMember>& members)
+{
+    json out;
+    out["format"] = "stratadem-ensemble-1";
+    out["scene"] = d.scene;
+    out["scene_name"] = d.scene_name;
+    out["overrides"] = d.overrides;
+    out["first_seed"] = d.first_seed;
+    out["seeds"] = d.seeds;
+    std::size_t ok = 0;
+    json mem = json::array();
+    for (const EnsembleMember& m : members) {
+        json j;
+        j["seed"] = m.seed;
+        j["dir"] = m.dir;
+        j["status"] = m.ok ? "done" : "failed";
+        if (!m.ok) {
+            j["failed_step"] = m.failed_step;
+            j["exit_status"] = m.exit_status;
+            j["log"] = m.log;
+        }
+        mem.push_back(j);
+        ok += m.ok;
+    }
+    out["members"] = mem;
+    out["members_done"] = ok;
+    out["complete"] = ok == members.size() && static_cast<int>(members.size()) == d.seeds;
+    out["statistics"] = {
+        {"confidence", d.confidence},
+        {"definition",
+         "n: members with a value (missing: undefined or failed); sd: sample standard deviation (n - 1); ci95: "
+         "mean -/+ t(0.975, n - 1) sd / sqrt(n), Student t quantile computed exactly; values: per member in seed "
+         "order"},
+        {"slip_tolerance_m", d.slip_tolerance},
+    };
+    json defs = json::object();
+    for (const auto& m : entry_table()) defs[m.info.key] = {{"unit", m.info.unit}, {"description", m.info.description}};
+    for (const auto& m : summary_table()) defs[m.info.key] = {{"unit", m.info.unit}, {"description", m.info.description}};
+    out["definitions"] = defs;
+
+    json at = json::array();
+    for (const double slip : d.slips) {
+        json a;
+        a["slip_m"] = slip;
+        a["metrics"] = entry_block(
+            members, [&](const json& m) { return entry_near_slip(m, slip, d.slip_tolerance); }, d.confidence);
+        at.push_back(a);
+    }
+    out["at_slip"] = at;
+    out["final"] = {{"metrics", entry_block(
+                                    members,
+                                    [](const json& m) {
+                                        const auto it = m.find("entries");
+                                        return it != m.end() && it->is_array() && !it->empty()
+                                                   ? static_cast<int>(it->size()) - 1
+                                                   : -1;
+                                    },
+                                    d.confidence)}};
+    json summary = json::object();
+    for (const SummaryMetric& m : summary_table()) {
+        std::vector<double> values;
+        for (const EnsembleMember& e : members) values.push_back(e.ok ? m.f(e.metrics) : kNaN);
+        summary[m.info.key] = stats_json(values, d.confidence);
+    }
+    out["summary"] = summary;
+    return out;
+}
+
+std::string ensemble_markdown(const json& e)
+{
+    std::ostringstream os;
+    os << "# Ensemble: " << e.value("scene_name", std::string("?")) << "\n\n";
+    os << "Scene `" << e.value("scene", std::string("?")) << "`";
+    if (e.contains("overrides") && !e["overrides"].empty()) {
+        os << " with";
+        for (const auto& o : e["overrides"]) os << " `--set " << o.get<std::string>() << "`";
+    }
+    const std::uint64_t s0 = e.value("first_seed", std::uint64_t{0});
+    const int n = e.value("seeds", 0);
+    os << "; " << n << " seeds (" << s0 << " … " << (s0 + static_cast<std::uint64_t>(n > 0 ? n - 1 : 0)) << "), "
+       << e.value("members_done", 0) << " done" << (e.value("complete", false) ? "" : " (**incomplete**)") << ".\n\n";
+    if (e.contains("members")) {
+        bool any_failed = false;
+        for (const auto& m : e["members"]) any_failed |= m.value("status", "") != "done";
+        if (any_failed) {
+            os << "Failed members:\n\n";
+            for (const auto& m : e["members"])
+                if (m.value("status", "") != "done")
+                    os << "* seed " << m["seed"].get<std::uint64_t>() << ": " << m.value("failed_step", "?")
+                       << " exited with status " << m.value("exit_status", 0) << " (log `" << m.value("log", "") << "`)\n";
+            os << "\n";
+        }
+    }
+    os << "Statistics over the members with a value (n); sd = sample standard deviation; 95% CI of the mean from "
+          "Student's t with n − 1 degrees of freedom.\n\n";
+    os << "## Summary metrics\n\n";
+    markdown_table(os, e.value("summary", json::object()), ensemble_summary_metrics());
+    if (e.contains("at_slip"))
+        for (const auto& a : e["at_slip"]) {
+            os << "## At " << fmt(a["slip_m"]) << " m of slip\n\n";
+            markdown_table(os, a["metrics"], ensemble_entry_metrics());
+        }
+    if (e.contains("final")) {
+        os << "## Last entry of each member\n\n";
+        markdown_table(os, e["final"]["metrics"], ensemble_entry_metrics());
+    }
+    os << "## Definitions\n\n";
+    for (const auto* list : {&ensemble_summary_metrics(), &ensemble_entry_metrics()})
+        for (const EnsembleMetricInfo& k : *list) os << "* `" << k.key << "` (" << k.unit << "): " << k.description << "\n";
+    return os.str();
+}
+
+} // namespace stratadem

@@ -1,0 +1,264 @@
+// Ensemble statistics (repro/statistics.*): sample statistics and the Student-t confidence interval
+// against hand-computed values (reference t quantiles from mpmath at 30 digits), the t distribution
+// itself, and the aggregation of members' metrics.json (repro/ensemble.*) on synthetic metrics.
+#include "repro/ensemble.hpp"
+#include "repro/statistics.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstring>
+#include <limits>
+#include <stdexcept>
+#include <vector>
+
+using namespace stratadem;
+using nlohmann::json;
+
+namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+bool same_bits(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; }
+
+TEST(Statistics, TQuantilesMatchReferenceValues)
+{
+    // t_{0.975, ν} (mpmath, 30 digits)
+    const std::vector<std::pair<double, double>> ref{
+        {1, 12.7062047361747046460}, {2, 4.30265272974946385232}, {4, 2.77644510519779435780},
+        {9, 2.26215716279820554261}, {29, 2.04522964213270429819}, {100, 1.98397151852355228660},
+        {1000, 1.96233908082640848500}};
+    for (const auto& [dof, t] : ref) {
+        EXPECT_NEAR(student_t_quantile(0.975, dof), t, 1e-12 * t) << "dof " << dof;
+        EXPECT_NEAR(student_t_quantile(0.025, dof), -t, 1e-12 * t) << "dof " << dof;  // symmetric
+    }
+    EXPECT_NEAR(student_t_quantile(0.995, 3), 5.84090930973335726068, 1e-11);
+    EXPECT_EQ(student_t_quantile(0.5, 7), 0.0);
+    // large ν tends to the normal quantile 1.959963984540054
+    EXPECT_NEAR(student_t_quantile(0.975, 1e7), 1.959963984540054, 1e-6);
+    EXPECT_THROW(student_t_quantile(0.0, 3), std::invalid_argument);
+    EXPECT_THROW(student_t_quantile(1.0, 3), std::invalid_argument);
+    EXPECT_THROW(student_t_quantile(0.9, 0), std::invalid_argument);
+}
+
+TEST(Statistics, TDistributionAndIncompleteBeta)
+{
+    EXPECT_NEAR(student_t_cdf(1.5, 7), 0.911350756505014983, 1e-14);
+    EXPECT_NEAR(student_t_cdf(-1.5, 7), 1.0 - 0.911350756505014983, 1e-14);
+    EXPECT_DOUBLE_EQ(student_t_cdf(0.0, 3), 0.5);
+    for (const double dof : {1.0, 3.0, 10.0, 57.0})
+        for (const double p : {0.6, 0.9, 0.975, 0.999}) EXPECT_NEAR(student_t_cdf(student_t_quantile(p, dof), dof), p, 1e-13);
+    EXPECT_NEAR(regularized_incomplete_beta(0.3, 2.5, 0.5), 0.0189271240719456516535, 1e-15);
+    EXPECT_NEAR(regularized_incomplete_beta(0.8, 10, 3), 0.55834574848, 1e-14);   // polynomial: exact
+    EXPECT_NEAR(regularized_incomplete_beta(0.25, 3, 4), 0.16943359375, 1e-15);   // exact: 347/2048
+    EXPECT_EQ(regularized_incomplete_beta(0.0, 2, 3), 0.0);
+    EXPECT_EQ(regularized_incomplete_beta(1.0, 2, 3), 1.0);
+}
+
+TEST(Statistics, TwoValues)
+{
+    // {1, 3}: mean 2, sd = √2, half-width = t(0.975, 1) · √2 / √2 = 12.7062...
+    const SampleStatistics s = describe_sample({1.0, 3.0});
+    EXPECT_EQ(s.n, 2u);
+    EXPECT_EQ(s.missing, 0u);
+    EXPECT_DOUBLE_EQ(s.mean, 2.0);
+    EXPECT_DOUBLE_EQ(s.sd, std::sqrt(2.0));
+    EXPECT_DOUBLE_EQ(s.min, 1.0);
+    EXPECT_DOUBLE_EQ(s.max, 3.0);
+    EXPECT_DOUBLE_EQ(s.median, 2.0);
+    EXPECT_NEAR(s.ci_half_width, 12.7062047361747046, 1e-12);
+    EXPECT_NEAR(s.ci_low, -10.7062047361747046, 1e-12);
+    EXPECT_NEAR(s.ci_high, 14.7062047361747046, 1e-12);
+}
+
+TEST(Statistics, FiveValues)
+{
+    // {2, 4, 4, 5, 9}: mean 4.8; squared deviations 7.84 + 0.64 + 0.64 + 0.04 + 17.64 = 26.8; var 26.8 / 4 =
+    // 6.7; sd √6.7 = 2.5884358211; half-width 2.7764451052 · 2.5884358211 / √5 = 3.2139675707
+    const SampleStatistics s = describe_sample({2, 4, 4, 5, 9});
+    EXPECT_EQ(s.n, 5u);
+    EXPECT_DOUBLE_EQ(s.mean, 4.8);
+    EXPECT_NEAR(s.sd, std::sqrt(6.7), 1e-15);
+    EXPECT_DOUBLE_EQ(s.median, 4.0);
+    EXPECT_DOUBLE_EQ(s.min, 2.0);
+    EXPECT_DOUBLE_EQ(s.max, 9.0);
+    EXPECT_NEAR(s.ci_half_width, 3.21396757073199175841, 1e-12);
+    EXPECT_NEAR(s.ci_low, 1.58603242926800824159, 1e-12);
+    EXPECT_NEAR(s.ci_high, 8.01396757073199175841, 1e-12);
+}
+
+TEST(Statistics, TenValuesWithMissingOnes)
+{
+    // 1..9 and 10.5 (NaN and ∞ skipped): mean 55.5 / 10 = 5.55; Σ(x − 5.55)² = 87.225, var 9.6917, sd 3.1131;
+    // half-width t(0.975, 9) · sd / √10 = 2.2621571628 · 3.1131441770 / 3.1622776602 = 2.2270091863
+    const SampleStatistics s =
+        describe_sample({1, 2, kNaN, 3, 4, 5, 6, std::numeric_limits<double>::infinity(), 7, 8, 9, 10.5});
+    EXPECT_EQ(s.n, 10u);
+    EXPECT_EQ(s.missing, 2u);
+    EXPECT_NEAR(s.mean, 5.55, 1e-15);
+    EXPECT_NEAR(s.sd, std::sqrt(87.225 / 9.0), 1e-14);
+    EXPECT_DOUBLE_EQ(s.median, 5.5);
+    EXPECT_NEAR(s.ci_half_width, 2.22700918628525587744, 1e-12);
+    EXPECT_NEAR(s.ci_low, 3.32299081371474412256, 1e-12);
+    EXPECT_NEAR(s.ci_high, 7.77700918628525587744, 1e-12);
+}
+
+TEST(Statistics, SmallAndEmptySamples)
+{
+    const SampleStatistics none = describe_sample({kNaN, kNaN});
+    EXPECT_EQ(none.n, 0u);
+    EXPECT_EQ(none.missing, 2u);
+    EXPECT_TRUE(std::isnan(none.mean) && std::isnan(none.sd) && std::isnan(none.min) && std::isnan(none.ci_low));
+    const SampleStatistics one = describe_sample({4.25});
+    EXPECT_EQ(one.n, 1u);
+    EXPECT_EQ(one.mean, 4.25);
+    EXPECT_EQ(one.min, 4.25);
+    EXPECT_EQ(one.max, 4.25);
+    EXPECT_EQ(one.median, 4.25);
+    EXPECT_TRUE(std::isnan(one.sd));
+    EXPECT_TRUE(std::isnan(one.ci_half_width));
+    const SampleStatistics same = describe_sample({3, 3, 3});
+    EXPECT_EQ(same.sd, 0.0);
+    EXPECT_EQ(same.ci_low, 3.0);
+    EXPECT_EQ(same.ci_high, 3.0);
+    EXPECT_THROW(describe_sample({1, 2}, 1.0), std::invalid_argument);
+    // a 90% interval is narrower: t(0.95, 4) = 2.1318467863
+    const SampleStatistics s90 = describe_sample({2, 4, 4, 5, 9}, 0.90);
+    EXPECT_NEAR(s90.ci_half_width, 2.13184678632665 * std::sqrt(6.7) / std::sqrt(5.0), 1e-10);
+}
+
+TEST(Statistics, DeterministicBits)
+{
+    std::vector<double> v;
+    for (int i = 0; i < 37; ++i) v.push_back(std::sin(0.37 * i) * 1e3 + 1.0 / (i + 1));
+    const SampleStatistics a = describe_sample(v), b = describe_sample(v);
+    EXPECT_TRUE(same_bits(a.mean, b.mean) && same_bits(a.sd, b.sd) && same_bits(a.ci_low, b.ci_low) &&
+                same_bits(a.ci_high, b.ci_high) && same_bits(a.median, b.median));
+    // the mean is the left-to-right sum divided by n
+    double sum = 0;
+    for (const double x : v) sum += x;
+    EXPECT_TRUE(same_bits(a.mean, sum / 37.0));
+}
+
+// ---- aggregation -------------------------------------------------------------------------------------
+
+json horizon(int layer, int package, double p95, double width, double z_ref, bool offset = false)
+{
+    return {{"layer", layer},         {"package", package}, {"limb_dip_p95_deg", p95}, {"limb_dip_max_deg", p95 + 5},
+            {"width_m", width},       {"z_ref_m", z_ref},   {"offset", offset},        {"throw_m", offset ? json(50.0) : json()},
+            {"tanh_fit", {{"significant", true}, {"width_m", width * 0.5}, {"limb_dip_deg", p95 * 2}}}};
+}
+
+json entry(double slip, double scale, bool breached)
+{
+    json e;
+    e["slip_m"] = slip;
+    e["top_pregrowth_layer"] = 1;
+    e["top_pregrowth_offset"] = breached;
+    e["tip_height_m"] = 100.0 * scale;
+    e["tip_height_envelope_m"] = 120.0 * scale;
+    e["max_syncline_width_m"] = breached ? json(300.0 * scale) : json();
+    e["max_anticline_width_m"] = json();
+    e["widening"] = {{"slope", 0.5 * scale}};
+    e["widening_fit"] = {{"slope", nullptr}};
+    e["horizons"] = json::array({horizon(0, 0, 10 * scale, 400 * scale, 200), horizon(1, 0, 20 * scale, 300 * scale, 450, breached),
+                                 horizon(2, 1, 99, 9999, 900)});  // a growth horizon: never counted
+    e["growth"] = json::array({{{"package", 1}, {"t_min_ratio", 0.5 * scale}, {"t_max_ratio", 1.0}, {"expansion_index", nullptr}}});
+    return e;
+}
+
+json metrics(double scale, double breach_slip)
+{
+    json m;
+    m["format"] = "stratadem-metrics-1";
+    m["entries"] = json::array({entry(0, scale, false), entry(25.0001, scale, false), entry(250.0002, scale, false),
+                                entry(500.01, scale, true)});
+    m["summary"] = {{"breach_slip_m", std::isfinite(breach_slip) ? json(breach_slip) : json()},
+                    {"propagation_to_slip", 2.0 * scale},
+                    {"noise_floor", {{"median_limb_dip_p95_deg", 6.0}, {"median_width_m", 250.0}}}};
+    return m;
+}
+
+TEST(EnsembleAggregation, EntryMetricsAndNearestEntry)
+{
+    const json m = metrics(1.0, 500);
+    EXPECT_EQ(entry_near_slip(m, 250, 30), 2);
+    EXPECT_EQ(entry_near_slip(m, 20, 30), 1);      // 25 is nearer than 0
+    EXPECT_EQ(entry_near_slip(m, 750, 30), -1);    // nothing within 30 m
+    EXPECT_EQ(entry_near_slip(m, 530, 30), 3);
+    const json& e = m["entries"][3];
+    EXPECT_EQ(entry_metric(e, "max_limb_dip_p95_deg"), 20.0);  // max over pregrowth (the growth 99 left out)
+    EXPECT_EQ(entry_metric(e, "top_limb_dip_p95_deg"), 20.0);
+    EXPECT_EQ(entry_metric(e, "max_monocline_width_m"), 400.0);
+    EXPECT_EQ(entry_metric(e, "max_tanh_width_m"), 200.0);
+    EXPECT_EQ(entry_metric(e, "top_pregrowth_offset"), 1.0);
+    EXPECT_EQ(entry_metric(e, "top_pregrowth_z_m"), 450.0);
+    EXPECT_EQ(entry_metric(e, "top_pregrowth_throw_m"), 50.0);
+    EXPECT_EQ(entry_metric(e, "max_syncline_width_m"), 300.0);
+    EXPECT_TRUE(std::isnan(entry_metric(e, "max_anticline_width_m")));
+    EXPECT_EQ(entry_metric(e, "growth1_t_min_ratio"), 0.5);
+    EXPECT_TRUE(std::isnan(entry_metric(e, "growth1_expansion_index")));
+    EXPECT_TRUE(std::isnan(entry_metric(e, "growth2_t_min_ratio")));
+    EXPECT_TRUE(std::isnan(entry_metric(e, "widening_fit_slope")));
+    EXPECT_EQ(summary_metric(m, "breach_slip_m"), 500.0);
+    EXPECT_EQ(summary_metric(m, "breached"), 1.0);
+    EXPECT_EQ(summary_metric(metrics(1.0, kNaN), "breached"), 0.0);
+    EXPECT_EQ(summary_metric(m, "final_slip_m"), 500.01);
+}
+
+TEST(EnsembleAggregation, AggregatesMembersInSeedOrder)
+{
+    std::vector<EnsembleMember> members(3);
+    const double scales[] = {1.0, 2.0, 0.0};
+    for (int i = 0; i < 3; ++i) {
+        members[i].seed = 7 + i;
+        members[i].dir = "members/seed-" + std::to_string(7 + i);
+        members[i].ok = i != 2;
+        if (members[i].ok) members[i].metrics = metrics(scales[i], i == 0 ? 500.0 : kNaN);
+    }
+    members[2].failed_step = "run";
+    members[2].exit_status = 3;
+    members[2].log = "logs/seed-9.txt";
+    EnsembleDescription d;
+    d.scene = "scene.toml";
+    d.scene_name = "test";
+    d.first_seed = 7;
+    d.seeds = 3;
+    const json e = aggregate_ensemble(d, members);
+    EXPECT_EQ(e["format"], "stratadem-ensemble-1");
+    EXPECT_FALSE(e["complete"].get<bool>());
+    EXPECT_EQ(e["members_done"], 2);
+    EXPECT_EQ(e["members"][2]["status"], "failed");
+    EXPECT_EQ(e["members"][2]["exit_status"], 3);
+    ASSERT_EQ(e["at_slip"].size(), 6u);
+    EXPECT_EQ(e["at_slip"][0]["slip_m"], 250.0);
+    const json& dip250 = e["at_slip"][0]["metrics"]["max_limb_dip_p95_deg"];
+    EXPECT_EQ(dip250["n"], 2);
+    EXPECT_EQ(dip250["missing"], 1);
+    EXPECT_EQ(dip250["values"], json::array({20.0, 40.0, nullptr}));
+    EXPECT_DOUBLE_EQ(dip250["mean"].get<double>(), 30.0);
+    EXPECT_NEAR(dip250["sd"].get<double>(), std::sqrt(200.0), 1e-12);
+    EXPECT_NEAR(dip250["ci95_half_width"].get<double>(), 12.7062047361747046 * std::sqrt(200.0) / std::sqrt(2.0), 1e-9);
+    // the 500 m entry: breached in both; nothing at 750 m and beyond
+    EXPECT_EQ(e["at_slip"][1]["metrics"]["top_pregrowth_offset"]["mean"], 1.0);
+    EXPECT_EQ(e["at_slip"][2]["metrics"]["max_limb_dip_p95_deg"]["n"], 0);
+    EXPECT_TRUE(e["at_slip"][2]["metrics"]["max_limb_dip_p95_deg"]["mean"].is_null());
+    // final = last entry (500 m)
+    EXPECT_EQ(e["final"]["metrics"]["max_syncline_width_m"]["values"], json::array({300.0, 600.0, nullptr}));
+    // summary: breach slip of the one breached member; fraction breached 1/2
+    EXPECT_EQ(e["summary"]["breach_slip_m"]["n"], 1);
+    EXPECT_EQ(e["summary"]["breach_slip_m"]["mean"], 500.0);
+    EXPECT_TRUE(e["summary"]["breach_slip_m"]["sd"].is_null());
+    EXPECT_EQ(e["summary"]["breached"]["mean"], 0.5);
+    EXPECT_EQ(e["summary"]["propagation_to_slip"]["values"], json::array({2.0, 4.0, nullptr}));
+    // the same input gives the same text
+    EXPECT_EQ(aggregate_ensemble(d, members).dump(), e.dump());
+
+    const std::string md = ensemble_markdown(e);
+    EXPECT_NE(md.find("# Ensemble: test"), std::string::npos);
+    EXPECT_NE(md.find("| max_limb_dip_p95_deg | deg | 2 | 30 |"), std::string::npos) << md;
+    EXPECT_NE(md.find("seed 9: run exited with status 3"), std::string::npos) << md;
+    EXPECT_NE(md.find("**incomplete**"), std::string::npos);
+}
+
+} // namespace
