@@ -2,6 +2,7 @@
 #include "render.hpp"
 
 #include "atomic_file.hpp"
+#include "cairo_draw.hpp"
 
 #include <cairo-svg.h>
 #include <cairo.h>
@@ -27,7 +28,7 @@ namespace {
 
 constexpr std::uint32_t yellow = 0xf2d16b, red = 0xc8553d, green = 0x6a994e, blue = 0x3d6fb6;
 constexpr std::uint32_t grey_light = 0xa6a6a6, grey_dark = 0x858585;
-constexpr std::uint32_t ink = 0x1a1a1a;  //!< text, scale bar, broken bonds
+constexpr std::uint32_t ink = figure_ink;  //!< text, scale bar, broken bonds
 constexpr double pi = 3.14159265358979323846;
 constexpr int max_image_side = 32767;    //!< Cairo's limit for an image surface
 
@@ -41,10 +42,6 @@ struct Style {
     }
 };
 
-void set_colour(cairo_t* cr, std::uint32_t rgb)
-{
-    cairo_set_source_rgb(cr, ((rgb >> 16) & 0xff) / 255.0, ((rgb >> 8) & 0xff) / 255.0, (rgb & 0xff) / 255.0);
-}
 
 int floor_mod(int a, int n)
 {
@@ -87,18 +84,6 @@ std::string default_title(const Frame& f)
     return f.label.empty() ? std::string(buf) : f.label + ", " + buf;
 }
 
-//! Text whose ink box is placed at pixel x by `align` (0: left edge at x, 0.5: centred, 1: right edge)
-//! and vertically centred on y_middle.
-void draw_text(cairo_t* cr, const std::string& text, double size, double x, double y_middle, double align)
-{
-    cairo_select_font_face(cr, "sans-serif", CAIRO_FONT_SLANT_NORMAL, CAIRO_FONT_WEIGHT_NORMAL);
-    cairo_set_font_size(cr, size);
-    cairo_text_extents_t e;
-    cairo_text_extents(cr, text.c_str(), &e);
-    set_colour(cr, ink);
-    cairo_move_to(cr, x - e.x_bearing - align * e.width, y_middle - e.y_bearing - e.height / 2);
-    cairo_show_text(cr, text.c_str());
-}
 
 //! Lowest layer id of each package bucket among the free particles (0 where a package is absent).
 std::array<int, 3> first_layers(const Frame& f)

@@ -2,6 +2,7 @@
 #include "strain_map.hpp"
 
 #include "atomic_file.hpp"
+#include "cairo_draw.hpp"
 
 #include <cairo.h>
 
@@ -22,7 +23,7 @@ namespace stratadem {
 namespace {
 
 constexpr double pi = 3.14159265358979323846;
-constexpr std::uint32_t ink = 0x1a1a1a, nan_grey = 0xd9d9d9;
+constexpr std::uint32_t ink = figure_ink, nan_grey = 0xd9d9d9;
 
 struct Rgb {
     double r, g, b;
@@ -44,21 +45,7 @@ std::uint32_t ramp(double t, const std::vector<Rgb>& stops)
     return pack({a.r + f * (b.r - a.r), a.g + f * (b.g - a.g), a.b + f * (b.b - a.b)});
 }
 
-void set_colour(cairo_t* cr, std::uint32_t rgb)
-{
-    cairo_set_source_rgb(cr, ((rgb >> 16) & 0xff) / 255.0, ((rgb >> 8) & 0xff) / 255.0, (rgb & 0xff) / 255.0);
-}
 
-void draw_text(cairo_t* cr, const std::string& text, double size, double x, double y_middle, double align)
-{
-    cairo_select_font_face(cr, "sans-serif", CAIRO_FONT_SLANT_NORMAL, CAIRO_FONT_WEIGHT_NORMAL);
-    cairo_set_font_size(cr, size);
-    cairo_text_extents_t e;
-    cairo_text_extents(cr, text.c_str(), &e);
-    set_colour(cr, ink);
-    cairo_move_to(cr, x - e.x_bearing - align * e.width, y_middle - e.y_bearing - e.height / 2);
-    cairo_show_text(cr, text.c_str());
-}
 
 double round_length(double limit)
 {
