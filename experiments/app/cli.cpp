@@ -37,6 +37,8 @@ int cli_main(int argc, char** argv)
     render_cmd->add_option("run_dir", render.run_dir, "Run directory (holds snapshots/)")->required();
     render_cmd->add_flag("--svg", render.svg, "Also write SVG figures");
     render_cmd->add_flag("--broken-bonds", render.broken_bonds, "Overlay broken bonds");
+    bool hide_basement = false;
+    render_cmd->add_flag("--hide-basement", hide_basement, "Do not draw the basement (kinematic) discs");
     render_cmd->add_option("--width", render.width_px, "Figure width in pixels (default 1600)");
 
     AnalyseOptions analyse;
@@ -65,7 +67,10 @@ int cli_main(int argc, char** argv)
     }
     if (*seed_opt) run.seed = seed;
     if (*run_cmd) return run_scene_command(run);
-    if (*render_cmd) return render_run_directory(render);
+    if (*render_cmd) {
+        render.basement = !hide_basement;
+        return render_run_directory(render);
+    }
     if (*analyse_cmd) return analyse_run_directory(analyse);
     if (*ensemble_cmd) return ensemble_command(ensemble);
     return 2;

@@ -64,6 +64,7 @@ int render_run_directory(const RenderCommandOptions& options)
     ro.width_px = options.width_px;
     ro.svg = options.svg;
     ro.broken_bonds = options.broken_bonds;
+    ro.bodies = options.basement;
     // first pass: one window for all figures (frames are read again below, one at a time, to bound memory)
     ro.x_min = ro.y_min = std::numeric_limits<double>::infinity();
     ro.x_max = ro.y_max = -ro.x_min;

@@ -9,6 +9,7 @@ struct RenderCommandOptions {
     std::string run_dir;
     bool svg = false;
     bool broken_bonds = false;
+    bool basement = true;  //!< draw the basement (kinematic) discs
     int width_px = 1600;
 };
 
