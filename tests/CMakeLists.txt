@@ -1,7 +1,7 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 # One executable per test folder; each test is discovered and run by ctest.
-foreach(dir unit physics scenes)
+foreach(dir unit physics scenes lab robustness)
   file(GLOB _srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/*.cpp)
   if(_srcs)
     add_executable(test_${dir} ${_srcs} ${CMAKE_CURRENT_SOURCE_DIR}/kokkos_main.cpp)
