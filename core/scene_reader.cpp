@@ -133,12 +133,12 @@ public:
         throw ConfigError(where(file_, path_.empty() ? nullptr : t_), key(k), "(missing)", expected);
     }
 
-    //! Refuses any key not in `keys`.
-    void allow(const std::vector<std::string>& keys) const {
+    //! Refuses any key not in `keys`; `here` says where they are allowed ("here", "in an included file").
+    void allow(const std::vector<std::string>& keys, const std::string& here = "here") const {
         if (!t_) return;
         for (auto&& [k, n] : *t_)
             if (std::find(keys.begin(), keys.end(), k.str()) == keys.end())
-                fail_at(file_, key(k.str()), &n, "a known key (allowed here: " + join(keys) + ")");
+                fail_at(file_, key(k.str()), &n, "a known key (allowed " + here + ": " + join(keys) + ")");
     }
 
     //! A number (an integer is accepted) within `b`; `unit` names its SI unit; no default = required.
@@ -309,62 +309,150 @@ void read_header(const Tab& root, SceneSpec& s) {
     s.cohesion = CohesionMode(t.choice("cohesion", 0, kCohesionNames));   // where C0 sits, no unit
 }
 
-void read_materials(const Tab& root, SceneSpec& s) {
+//! One [[material]] table; its name must not be one of `taken` (`what` names where those come from).
+MaterialSpec read_material(const Tab& t, const std::vector<std::string>& taken, const std::string& what) {
     const MaterialSpec d;
-    const auto list = root.tables("material");
-    if (list.empty()) root.fail("material", "at least one [[material]] table");
-    for (const Tab& t : list) {
-        t.allow({"name", "density", "kn", "ks", "mu", "c0", "eps_b", "bond"});
-        MaterialSpec m;
-        m.name = t.text("name", {});  // material name (required, unique)
-        require_unique(t, "name", m.name, names_of(s.materials), "[[material]]");
-        m.density = t.number("density", d.density, Bound::positive, "kg/m^3");  // kg/m^3
-        m.kn = t.number("kn", d.kn, Bound::positive, "N/m");                    // normal stiffness, N/m
-        m.ks = t.number("ks", d.ks, Bound::non_negative, "N/m");                // shear stiffness, N/m
-        m.mu = t.number("mu", d.mu, Bound::non_negative, "dimensionless");      // friction coefficient
-        m.c0 = t.number("c0", d.c0, Bound::non_negative, "N");                  // cohesion, N
-        m.eps_b = t.number("eps_b", d.eps_b, Bound::positive, "dimensionless"); // bond breaking strain
-        m.bond = BondRule(t.choice("bond", 0, kBondNames));                     // bonding rule, no unit
-        s.materials.push_back(m);
-    }
+    t.allow({"name", "density", "kn", "ks", "mu", "c0", "eps_b", "bond"});
+    MaterialSpec m;
+    m.name = t.text("name", {});  // material name (required, unique)
+    require_unique(t, "name", m.name, taken, what);
+    m.density = t.number("density", d.density, Bound::positive, "kg/m^3");  // kg/m^3
+    m.kn = t.number("kn", d.kn, Bound::positive, "N/m");                    // normal stiffness, N/m
+    m.ks = t.number("ks", d.ks, Bound::non_negative, "N/m");                // shear stiffness, N/m
+    m.mu = t.number("mu", d.mu, Bound::non_negative, "dimensionless");      // friction coefficient
+    m.c0 = t.number("c0", d.c0, Bound::non_negative, "N");                  // cohesion, N
+    m.eps_b = t.number("eps_b", d.eps_b, Bound::positive, "dimensionless"); // bond breaking strain
+    m.bond = BondRule(t.choice("bond", 0, kBondNames));                     // bonding rule, no unit
+    return m;
 }
 
-void read_pair_rules(const Tab& root, SceneSpec& s) {
+//! Puts `x` in place of the first of xs[0, n) that `same` matches, or else appends it.
+template <class T, class Same>
+void replace_or_append(std::vector<T>& xs, std::size_t n, const T& x, Same same) {
+    const auto end = xs.begin() + std::ptrdiff_t(n);
+    const auto it = std::find_if(xs.begin(), end, [&](const T& y) { return same(x, y); });
+    if (it != end) *it = x;
+    else xs.push_back(x);
+}
+
+//! The [[material]] tables of the included files, then the scene's own. Names are unique across the
+//! included files and within the scene; a scene material with the name of an included one replaces it
+//! (in its place, so material indices stay those of the included files).
+void read_materials(const Tab& root, const std::vector<Tab>& included, SceneSpec& s) {
+    for (const Tab& inc : included)
+        for (const Tab& t : inc.tables("material"))
+            s.materials.push_back(read_material(t, names_of(s.materials), "[[material]] of the included files"));
+    const std::size_t n_included = s.materials.size();
+    std::vector<std::string> own;
+    for (const Tab& t : root.tables("material")) {
+        const MaterialSpec m = read_material(t, own, "[[material]]");
+        own.push_back(m.name);
+        replace_or_append(s.materials, n_included, m, [](const auto& a, const auto& b) { return a.name == b.name; });
+    }
+    if (s.materials.empty()) root.fail("material", "at least one [[material]] table");
+}
+
+bool same_pair(const PairRuleSpec& p, const PairRuleSpec& q) {
+    return (q.a == p.a && q.b == p.b) || (q.a == p.b && q.b == p.a);
+}
+
+//! One [[pair_rule]] table between materials of `s`; its pair must not be one of `taken`.
+PairRuleSpec read_pair_rule(const Tab& t, const SceneSpec& s, const std::vector<PairRuleSpec>& taken) {
     const MaterialSpec d;
     const auto materials = names_of(s.materials);
+    t.allow({"a", "b", "kn", "ks", "mu", "c0", "eps_b", "bond", "within_layer"});
+    PairRuleSpec p;
+    p.a = t.text("a", {});  // material name (required)
+    require_name(t, "a", p.a, materials, "[[material]]");
+    p.b = t.text("b", {});  // material name (required, differs from a)
+    require_name(t, "b", p.b, materials, "[[material]]");
+    if (p.a == p.b) t.fail("b", "a material other than a = " + str(p.a));
+    for (const auto& q : taken)
+        if (same_pair(p, q)) t.fail("b", "a pair of materials without another [[pair_rule]]");
+    const double kn = std::min(material_named(s, p.a).kn, material_named(s, p.b).kn);
+    p.kn = t.number("kn", kn, Bound::positive, "N/m");                       // N/m, default the softer kn
+    p.ks = t.number("ks", d.ks, Bound::non_negative, "N/m");                 // N/m
+    p.mu = t.number("mu", d.mu, Bound::non_negative, "dimensionless");       // friction coefficient
+    p.c0 = t.number("c0", d.c0, Bound::non_negative, "N");                   // N
+    p.eps_b = t.number("eps_b", d.eps_b, Bound::positive, "dimensionless");  // bond breaking strain
+    p.bond = t.flag("bond", false);                                          // a-b pairs may bond
+    p.within_layer = t.flag("within_layer", false);                          // ... only in one layer
+    if (p.within_layer && !p.bond) t.fail("within_layer", "false unless bond = true");
+    return p;
+}
+
+//! The [[pair_rule]] tables of the included files, then the scene's own, between the merged materials; a
+//! scene rule for the pair of an included one replaces it.
+void read_pair_rules(const Tab& root, const std::vector<Tab>& included, SceneSpec& s) {
+    for (const Tab& inc : included)
+        for (const Tab& t : inc.tables("pair_rule")) s.pair_rules.push_back(read_pair_rule(t, s, s.pair_rules));
+    const std::size_t n_included = s.pair_rules.size();
+    std::vector<PairRuleSpec> own;
     for (const Tab& t : root.tables("pair_rule")) {
-        t.allow({"a", "b", "kn", "ks", "mu", "c0", "eps_b", "bond", "within_layer"});
-        PairRuleSpec p;
-        p.a = t.text("a", {});  // material name (required)
-        require_name(t, "a", p.a, materials, "[[material]]");
-        p.b = t.text("b", {});  // material name (required, differs from a)
-        require_name(t, "b", p.b, materials, "[[material]]");
-        if (p.a == p.b) t.fail("b", "a material other than a = " + str(p.a));
-        for (const auto& q : s.pair_rules)
-            if ((q.a == p.a && q.b == p.b) || (q.a == p.b && q.b == p.a))
-                t.fail("b", "a pair of materials without another [[pair_rule]]");
-        const double kn = std::min(material_named(s, p.a).kn, material_named(s, p.b).kn);
-        p.kn = t.number("kn", kn, Bound::positive, "N/m");                       // N/m, default the softer kn
-        p.ks = t.number("ks", d.ks, Bound::non_negative, "N/m");                 // N/m
-        p.mu = t.number("mu", d.mu, Bound::non_negative, "dimensionless");       // friction coefficient
-        p.c0 = t.number("c0", d.c0, Bound::non_negative, "N");                   // N
-        p.eps_b = t.number("eps_b", d.eps_b, Bound::positive, "dimensionless");  // bond breaking strain
-        p.bond = t.flag("bond", false);                                          // a-b pairs may bond
-        p.within_layer = t.flag("within_layer", false);                          // ... only in one layer
-        if (p.within_layer && !p.bond) t.fail("within_layer", "false unless bond = true");
-        s.pair_rules.push_back(p);
+        own.push_back(read_pair_rule(t, s, own));
+        replace_or_append(s.pair_rules, n_included, own.back(), same_pair);
     }
 }
 
-//! `path` made absolute, relative to the folder of `scene_file`; it must name an existing file.
-std::string resolve_file(const Tab& t, std::string_view k, const std::string& path, const std::string& scene_file) {
+//! `path` (the value `n` at `key` in `file`) made absolute, relative to the folder of `file`; it must name
+//! an existing regular file, a `what` ("file", "TOML file").
+std::string resolve_file(const std::string& file, const std::string& key, const toml::node* n,
+                         const std::string& path, const std::string& what) {
     fs::path p(path);
-    if (p.is_relative()) p = fs::path(scene_file).parent_path() / p;
+    if (p.is_relative()) p = fs::path(file).parent_path() / p;
     p = fs::absolute(p).lexically_normal();
     std::error_code ec;
-    if (fs::is_directory(p, ec)) t.fail(k, "a file, not a directory (" + p.string() + ")");
-    if (!fs::exists(p, ec)) t.fail(k, "an existing file (" + p.string() + " does not exist)");
+    if (fs::is_directory(p, ec)) fail_at(file, key, n, "a " + what + ", not a directory (" + p.string() + ")");
+    if (!fs::exists(p, ec)) fail_at(file, key, n, "an existing " + what + " (" + p.string() + " does not exist)");
+    if (!fs::is_regular_file(p, ec)) fail_at(file, key, n, "a regular " + what + " (" + p.string() + " is not one)");
     return p.string();
+}
+
+//! The whole text of the file at `path`, a `what` ("scene file").
+std::string read_text(const std::string& path, const std::string& what) {
+    std::ifstream in(path, std::ios::binary);
+    std::ostringstream text;
+    text << in.rdbuf();
+    if (!in) throw ConfigError(path + ": cannot read the " + what);
+    return text.str();
+}
+
+//! TOML text parsed, `name` standing for the file in messages and node sources.
+toml::table parse_toml(const std::string& text, const std::string& name) {
+    try {
+        return toml::parse(text, std::string_view(name));
+    } catch (const toml::parse_error& e) {
+        const auto& at = e.source().begin;
+        throw ConfigError(name + ":" + std::to_string(at.line) + ":" + std::to_string(at.column) +
+                          ": TOML syntax error: " + std::string(e.description()));
+    }
+}
+
+//! A file named by the top-level `include`: its absolute path (as in messages) and its TOML.
+struct Included {
+    std::string path;
+    toml::table root;
+};
+
+//! The files named by `include = ["a.toml", ...]` of `top` (relative to the folder of its file), parsed and
+//! checked to hold only [[material]] and [[pair_rule]] tables (one level: no include in an included file).
+std::vector<Included> read_includes(const Tab& top) {
+    std::vector<Included> out;
+    const toml::node* n = top.get("include");
+    if (!n) return out;
+    const std::string expected = "an array of TOML file names [\"a.toml\", ...], relative to the folder of " +
+                                 top.file();
+    if (!n->is_array()) top.fail("include", expected);
+    for (const toml::node& e : *n->as_array()) {
+        if (!e.is_string() || e.as_string()->get().empty()) fail_at(top.file(), "include", &e, expected);
+        const std::string path = resolve_file(top.file(), "include", &e, e.as_string()->get(), "TOML file");
+        out.push_back({path, parse_toml(read_text(path, "included file"), path)});
+        const Tab t(out.back().path, "", &out.back().root);
+        t.allow({"material", "pair_rule"}, "in an included file");
+        if (out.back().root.empty())
+            t.fail("material", "at least one [[material]] or [[pair_rule]] table in an included file");
+    }
+    return out;
 }
 
 void read_particles(const Tab& root, SceneSpec& s) {
@@ -404,7 +492,7 @@ void read_particles(const Tab& root, SceneSpec& s) {
         const Tab f = t.table("file");
         FileSpec& k = s.particles.file;
         f.allow({"path", "material"});
-        k.path = resolve_file(f, "path", f.text("path", {}), f.file());  // CSV path, relative to the scene
+        k.path = resolve_file(f.file(), f.key("path"), f.get("path"), f.text("path", {}), "file");  // CSV, relative
         k.material = f.text("material", "");  // material name for rows without a material column
         if (!k.material.empty()) require_name(f, "material", k.material, materials, "[[material]]");
     }
@@ -626,24 +714,22 @@ std::string pair(Vec2 v) { return vec({v.x, v.y}); }
 
 SceneSpec parse_scene(const std::string& toml_text, const std::string& name_for_errors,
                       const std::vector<std::string>& overrides, std::optional<std::uint64_t> seed) {
-    toml::table root;
-    try {
-        root = toml::parse(toml_text, std::string_view(name_for_errors));
-    } catch (const toml::parse_error& e) {
-        const auto& at = e.source().begin;
-        throw ConfigError(name_for_errors + ":" + std::to_string(at.line) + ":" + std::to_string(at.column) +
-                          ": TOML syntax error: " + std::string(e.description()));
-    }
+    toml::table root = parse_toml(toml_text, name_for_errors);
+    if (root.empty())
+        throw ConfigError(name_for_errors, "scene", "(empty file)", "a scene with at least [scene] and [[material]]");
     for (const auto& o : overrides) apply_override(root, name_for_errors, o);
 
     SceneSpec s;
     s.source_file = name_for_errors;
     const Tab top(name_for_errors, "", &root);
     top.allow({"scene", "material", "pair_rule", "particles", "body", "wall", "kinematic", "time", "stages",
-               "neighbour", "guard", "output", "fault_fold"});
+               "neighbour", "guard", "output", "fault_fold", "include"});
     read_header(top, s);
-    read_materials(top, s);
-    read_pair_rules(top, s);
+    const std::vector<Included> includes = read_includes(top);
+    std::vector<Tab> included;
+    for (const Included& inc : includes) included.emplace_back(inc.path, "", &inc.root);
+    read_materials(top, included, s);
+    read_pair_rules(top, included, s);
     read_fault_fold(top, s);
     if (!s.fault_fold.enabled) read_particles(top, s);
     read_bodies(top, s);
@@ -655,6 +741,12 @@ SceneSpec parse_scene(const std::string& toml_text, const std::string& name_for_
         s.seed = *seed;
     }
     s.resolved_toml = to_toml(s);
+    if (!includes.empty()) {  // provenance: say where the merged materials came from
+        std::vector<std::string> paths;
+        for (const Included& inc : includes) paths.push_back(str(inc.path));
+        s.resolved_toml.insert(s.resolved_toml.find('\n') + 1, "# [[material]] and [[pair_rule]] merged from include = [" +
+                                                                   join(paths) + "]\n");
+    }
     return s;
 }
 
@@ -663,11 +755,7 @@ SceneSpec read_scene(const std::string& path, const std::vector<std::string>& ov
     std::error_code ec;
     if (fs::is_directory(path, ec)) throw ConfigError(path + ": is a directory, expected a scene TOML file");
     if (!fs::exists(path, ec)) throw ConfigError(path + ": scene file does not exist");
-    std::ifstream in(path, std::ios::binary);
-    std::ostringstream text;
-    text << in.rdbuf();
-    if (!in) throw ConfigError(path + ": cannot read the scene file");
-    return parse_scene(text.str(), path, overrides, seed);
+    return parse_scene(read_text(path, "scene file"), path, overrides, seed);
 }
 
 std::string to_toml(const SceneSpec& s) {

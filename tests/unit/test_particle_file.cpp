@@ -1,5 +1,6 @@
 // Particle CSV reader: columns in any order, materials by name or index, and every malformed file.
 #include "core/particle_file.hpp"
+#include "tests/support/input_helpers.hpp"
 
 #include <gtest/gtest.h>
 
@@ -8,22 +9,13 @@
 #include <fstream>
 
 using namespace stratadem;
+using stratadem::testing::error_of;
 namespace fs = std::filesystem;
 
 namespace {
 
 const std::string kBad = std::string(STRATADEM_SOURCE_DIR) + "/tests/data/bad/";
 const std::vector<std::string> kMaterials{"sand", "shale"};
-
-template <class F>
-std::string error_of(F&& f) {
-    try {
-        f();
-    } catch (const ConfigError& e) {
-        return e.what();
-    }
-    return "";
-}
 
 } // namespace
 

@@ -1,5 +1,6 @@
 // Scene TOML reader: defaults, overrides, round trip, and one test per malformed file in tests/data/bad.
 #include "core/scene_reader.hpp"
+#include "tests/support/input_helpers.hpp"
 
 #include <gtest/gtest.h>
 
@@ -9,6 +10,8 @@
 #include <tuple>
 
 using namespace stratadem;
+using stratadem::testing::error_of;
+using TempDir = stratadem::testing::TestFolder;
 namespace fs = std::filesystem;
 
 namespace {
@@ -29,33 +32,6 @@ cols = 3
 radius = 0.01
 material = "sand"
 )";
-
-//! The message of the ConfigError that `f` throws ("" if it throws none).
-template <class F>
-std::string error_of(F&& f) {
-    try {
-        f();
-    } catch (const ConfigError& e) {
-        return e.what();
-    }
-    return "";
-}
-
-//! A fresh temporary folder, removed at the end of the test.
-struct TempDir {
-    fs::path path;
-    TempDir() {
-        path = fs::temp_directory_path() /
-               ("stratadem_scene_" + std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
-        fs::remove_all(path);
-        fs::create_directories(path);
-    }
-    ~TempDir() { fs::remove_all(path); }
-    std::string write(const std::string& name, const std::string& text) const {
-        std::ofstream(path / name) << text;
-        return (path / name).string();
-    }
-};
 
 auto tie_vec(const Vec2& v) { return std::tie(v.x, v.y); }
 
