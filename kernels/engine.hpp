@@ -1,8 +1,10 @@
 #pragma once
 //! \file engine.hpp  The stepper: owns the state, neighbour list, bonds, walls and bodies, and
 //! advances them with velocity-Verlet. Host code; every per-particle or per-pair loop is a kernel.
+#include "core/checkpoint_io.hpp"
 #include "kernels/bonds.hpp"
 #include "kernels/contact_law.hpp"
+#include "kernels/guard_domain.hpp"
 #include "kernels/neighbour_list.hpp"
 #include "kernels/state.hpp"
 #include "kernels/time_step.hpp"
@@ -27,6 +29,7 @@ struct EngineParams {
     int reorder_every = 10;       //!< reorder by cell every this many rebuilds (0 = never)
     double guard_max_speed = 1e3; //!< m/s
     int guard_every = 100;        //!< steps
+    DomainBox guard_domain;       //!< free particles must stay in it (kernels/guard_domain.hpp); default off
 };
 
 //! A rigid body translating at a prescribed velocity (m/s); walls and kinematic particles follow it.
@@ -85,6 +88,13 @@ public:
     //! Recompute forces from the current positions (after an external change). Idempotent: the
     //! tangential springs are not advanced (their increment belongs to a time step).
     void refresh_forces();
+
+    //! Adds the complete engine state to c (entries "engine.*"; kernels/engine_checkpoint.cpp): an
+    //! engine restored from it continues bit-identically.
+    void save(Checkpoint& c) const;
+    //! Replaces the whole state by one from save(). The engine must have been built from the same
+    //! scene (pair rules, walls, bodies); a mismatch throws std::runtime_error naming it.
+    void restore(const Checkpoint& c);
 
 private:
     //! Forces at the current positions; tangential springs advance by ks vt dt_increment.
