@@ -26,6 +26,9 @@ const std::vector<std::string> kSideNames{"right", "left"};                    /
 const std::vector<std::string> kGrowthNames{"none", "weak", "lithified"};
 constexpr std::int64_t kIntMax = std::numeric_limits<int>::max();
 constexpr std::int64_t kInt64Max = std::numeric_limits<std::int64_t>::max();
+//! Most particles a pack, hex block or fault-fold section may hold: far above what a run can use, it
+//! catches unit typos (a radius in mm for m) before they exhaust the memory.
+constexpr double kMaxParticles = 1e8;
 
 // ---- literals: used both in error messages and by to_toml ------------------------------------------
 
@@ -326,6 +329,16 @@ MaterialSpec read_material(const Tab& t, const std::vector<std::string>& taken, 
     return m;
 }
 
+//! Runs `f`; a ConfigError it throws gets "(included by FILE)" added to its message.
+template <class F>
+void included_by(const std::string& file, F&& f) {
+    try {
+        f();
+    } catch (const ConfigError& e) {
+        throw ConfigError(std::string(e.what()) + " (included by " + file + ")");
+    }
+}
+
 //! Puts `x` in place of the first of xs[0, n) that `same` matches, or else appends it.
 template <class T, class Same>
 void replace_or_append(std::vector<T>& xs, std::size_t n, const T& x, Same same) {
@@ -340,8 +353,10 @@ void replace_or_append(std::vector<T>& xs, std::size_t n, const T& x, Same same)
 //! (in its place, so material indices stay those of the included files).
 void read_materials(const Tab& root, const std::vector<Tab>& included, SceneSpec& s) {
     for (const Tab& inc : included)
-        for (const Tab& t : inc.tables("material"))
-            s.materials.push_back(read_material(t, names_of(s.materials), "[[material]] of the included files"));
+        included_by(root.file(), [&] {
+            for (const Tab& t : inc.tables("material"))
+                s.materials.push_back(read_material(t, names_of(s.materials), "[[material]] of the included files"));
+        });
     const std::size_t n_included = s.materials.size();
     std::vector<std::string> own;
     for (const Tab& t : root.tables("material")) {
@@ -385,7 +400,9 @@ PairRuleSpec read_pair_rule(const Tab& t, const SceneSpec& s, const std::vector<
 //! scene rule for the pair of an included one replaces it.
 void read_pair_rules(const Tab& root, const std::vector<Tab>& included, SceneSpec& s) {
     for (const Tab& inc : included)
-        for (const Tab& t : inc.tables("pair_rule")) s.pair_rules.push_back(read_pair_rule(t, s, s.pair_rules));
+        included_by(root.file(), [&] {
+            for (const Tab& t : inc.tables("pair_rule")) s.pair_rules.push_back(read_pair_rule(t, s, s.pair_rules));
+        });
     const std::size_t n_included = s.pair_rules.size();
     std::vector<PairRuleSpec> own;
     for (const Tab& t : root.tables("pair_rule")) {
@@ -446,11 +463,13 @@ std::vector<Included> read_includes(const Tab& top) {
     for (const toml::node& e : *n->as_array()) {
         if (!e.is_string() || e.as_string()->get().empty()) fail_at(top.file(), "include", &e, expected);
         const std::string path = resolve_file(top.file(), "include", &e, e.as_string()->get(), "TOML file");
-        out.push_back({path, parse_toml(read_text(path, "included file"), path)});
-        const Tab t(out.back().path, "", &out.back().root);
-        t.allow({"material", "pair_rule"}, "in an included file");
-        if (out.back().root.empty())
-            t.fail("material", "at least one [[material]] or [[pair_rule]] table in an included file");
+        included_by(top.file(), [&] {
+            out.push_back({path, parse_toml(read_text(path, "included file"), path)});
+            const Tab t(out.back().path, "", &out.back().root);
+            t.allow({"material", "pair_rule"}, "in an included file");
+            if (out.back().root.empty())
+                t.fail("material", "at least one [[material]] or [[pair_rule]] table in an included file");
+        });
     }
     return out;
 }
@@ -474,6 +493,12 @@ void read_particles(const Tab& root, SceneSpec& s) {
         k.radius_min = p.number("radius_min", {}, Bound::positive, "m");       // m (required)
         k.radius_max = p.number("radius_max", {}, Bound::positive, "m");       // m (required)
         if (k.radius_min > k.radius_max) p.fail("radius_min", "at most radius_max = " + num(k.radius_max));
+        if (k.x1 - k.x0 < 2 * k.radius_max)
+            p.fail("box", "a box at least 2 * radius_max = " + num(2 * k.radius_max) + " m wide");
+        const double most = (k.x1 - k.x0) * (k.y1 - k.y0) / (M_PI * k.radius_min * k.radius_min);
+        if (most > kMaxParticles)
+            p.fail("radius_min", "a radius that gives at most " + num(kMaxParticles) + " particles in the box (up to " +
+                                     num(std::round(most)) + " here)");
         k.radius_classes = int(p.integer("radius_classes", k.radius_classes, 0));  // count, 0 = continuous
         k.layer_thickness = p.number("layer_thickness", k.layer_thickness, Bound::non_negative, "m");  // m
         k.material = p.text("material", {});                                   // material name (required)
@@ -484,6 +509,8 @@ void read_particles(const Tab& root, SceneSpec& s) {
         h.allow({"rows", "cols", "radius", "origin", "material"});
         k.rows = int(h.integer("rows", {}, 1));                               // count (required)
         k.cols = int(h.integer("cols", {}, 1));                               // count (required)
+        if (double(k.rows) * k.cols > kMaxParticles)
+            h.fail("cols", "rows * cols at most " + num(kMaxParticles) + " particles");
         k.radius = h.number("radius", {}, Bound::positive, "m");              // m (required)
         k.origin = h.vec2("origin", Vec2{}, "[x, y] (m)");                    // first disc centre, m
         k.material = h.text("material", {});                                  // material name (required)
@@ -593,6 +620,10 @@ void read_fault_fold(const Tab& root, SceneSpec& s) {
     f.radius_min = t.number("radius_min", d.radius_min, Bound::positive, "m at paper resolution");
     f.radius_max = t.number("radius_max", d.radius_max, Bound::positive, "m at paper resolution");
     if (f.radius_min > f.radius_max) t.fail("radius_min", "at most radius_max = " + num(f.radius_max));
+    const double most = f.width * f.height / (M_PI * std::pow(f.scale() * f.radius_min, 2));
+    if (most > kMaxParticles)
+        t.fail("width", "a section of at most " + num(kMaxParticles) + " particles (up to " + num(std::round(most)) +
+                            " here, width * height / (pi * r_min^2) at this resolution)");
     f.radius_classes = int(t.integer("radius_classes", d.radius_classes, 0));        // count, 0 = continuous
     f.layer_thickness = t.number("layer_thickness", d.layer_thickness, Bound::positive, "m at paper resolution");
     const auto materials = names_of(s.materials);

@@ -86,6 +86,11 @@ const BadParticles kBadParticles[] = {
     {"wrong_field_count.csv", "wrong_field_count.csv:3", "", "\"0.1,0.0\""},
     {"empty.csv", "empty.csv: empty file", "", ""},
     {"only_comments.csv", "only_comments.csv: empty file", "", ""},
+    {"nan_coordinate.csv", "nan_coordinate.csv:3", "'y'", "\"nan\""},
+    {"zero_radius.csv", "zero_radius.csv:4", "'r'", "\"0\""},
+    {"overflow.csv", "overflow.csv:3", "'x'", "\"1e999\""},
+    {"duplicate_column.csv", "duplicate_column.csv:2", "'x' appears twice", ""},
+    {"header_only.csv", "header_only.csv: no particle rows", "", ""},
 };
 
 class ParticleFileBad : public ::testing::TestWithParam<BadParticles> {};

@@ -149,7 +149,8 @@ TEST(SceneInclude, ErrorsInAnIncludedFileNameThatFile) {
     const stratadem::testing::TestFolder d("stratadem_include_");
     const std::string inc = d.write("inc.toml", "[[material]]\nname = \"rock\"\nkn = -1.0\n");
     const std::string scene = d.write("scene.toml", scene_text("include = [\"inc.toml\"]"));
-    expect_all(error_of([&] { read_scene(scene); }), {inc + ":3", "key 'material[0].kn' = -1.0", "a number > 0 (N/m)"});
+    expect_all(error_of([&] { read_scene(scene); }),
+               {inc + ":3", "key 'material[0].kn' = -1.0", "a number > 0 (N/m)", "(included by " + scene + ")"});
     d.write("inc.toml", "[[material]]\nname = \"rock\"\n[[pair_rule]]\na = \"rock\"\nb = \"slate\"\n");
     expect_all(error_of([&] { read_scene(scene); }), {inc + ":5", "key 'pair_rule[0].b' = \"slate\""});
     d.write("inc.toml", "[[material]\nname = \"rock\"\n");

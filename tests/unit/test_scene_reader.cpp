@@ -279,6 +279,20 @@ const BadScene kBadScenes[] = {
     {"float_for_integer.toml", "particles.hex.rows", "2.5"},
     {"unknown_cohesion.toml", "scene.cohesion", "\"glue\""},
     {"no_material.toml", "material", "(missing)"},
+    {"empty.toml", "scene", "(empty file)"},
+    {"zero_radius.toml", "particles.hex.radius", "0"},
+    {"rows_zero.toml", "particles.hex.rows", "0"},
+    {"negative_seed.toml", "scene.seed", "-1"},
+    {"gravity_string.toml", "scene.gravity", "\"down\""},
+    {"dip_out_of_range.toml", "fault_fold.dip", "95.0"},
+    {"pack_narrower_than_disc.toml", "particles.pack.box", "[0.0, 0.0, 0.03, 1.0]"},
+    {"too_many_particles.toml", "particles.pack.radius_min", "0.001"},
+    {"within_layer_without_bond.toml", "pair_rule[0].within_layer", "true"},
+    {"fault_fold_with_particles.toml", "particles", "{hex = "},
+    {"missing_include.toml", "include", "\"include/no_such_materials.toml\""},
+    {"include_directory.toml", "include", "\"include\""},
+    {"include_bad_key.toml", "time", "{dt = 1e-06}"},          // names include/with_time.toml, included by ...
+    {"include_bad_value.toml", "material[0].kn", "-2e+09"},    // names include/negative_kn.toml, included by ...
 };
 
 class SceneReaderBad : public ::testing::TestWithParam<BadScene> {};
