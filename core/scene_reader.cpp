@@ -585,9 +585,13 @@ void read_run(const Tab& root, SceneSpec& s) {
     s.neighbour.reorder_every = int(n.integer("reorder_every", s.neighbour.reorder_every, 0));  // rebuilds
 
     const Tab u = root.table("guard");
-    u.allow({"max_speed", "check_every"});
+    u.allow({"max_speed", "check_every", "domain"});
     s.guard.max_speed = u.number("max_speed", s.guard.max_speed, Bound::positive, "m/s");  // m/s
     s.guard.check_every = int(u.integer("check_every", s.guard.check_every, 1));           // steps
+    const toml::node* dom = u.get("domain");  // "none" or a box [x0, y0, x1, y1], m
+    if (dom && dom->is_string() && dom->as_string()->get() != "none")
+        u.fail("domain", "\"none\" or a box [x0, y0, x1, y1] (m) with x1 > x0 and y1 > y0");
+    if (dom && !dom->is_string()) u.box("domain", s.guard.domain_x0, s.guard.domain_y0, s.guard.domain_x1, s.guard.domain_y1);
 
     const Tab o = root.table("output");
     o.allow({"snapshot_every", "progress_every"});
@@ -911,6 +915,8 @@ std::string to_toml(const SceneSpec& s) {
     w.section("[guard]");
     w.put("max_speed", num(s.guard.max_speed));
     w.put("check_every", whole(s.guard.check_every));
+    const GuardSpec& gd = s.guard;
+    w.put("domain", gd.domain_x1 > gd.domain_x0 ? vec({gd.domain_x0, gd.domain_y0, gd.domain_x1, gd.domain_y1}) : str("none"));
     w.section("[output]");
     w.put("snapshot_every", num(s.output.snapshot_every));
     w.put("progress_every", num(s.output.progress_every));

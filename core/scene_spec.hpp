@@ -118,6 +118,8 @@ struct NeighbourSpec {
 struct GuardSpec {
     double max_speed = 1000.0;  //!< m/s; any faster particle stops the run
     int check_every = 100;      //!< steps between guard checks
+    //! Box [x0, x1] x [y0, y1] (m) the free particles must stay in; x1 <= x0 ("none") = no check
+    double domain_x0 = 0, domain_y0 = 0, domain_x1 = 0, domain_y1 = 0;
 };
 
 struct OutputSpec {

@@ -245,6 +245,7 @@ void Engine::check_guard() const
             << "; the time step is probably above the critical step or the input is broken";
         throw GuardError(msg.str());
     }
+    if (const std::string out = domain_violation(state_, params_.guard_domain); !out.empty()) throw GuardError(msg.str() + out);
     const FastestParticle fast = fastest_particle(state_);
     if (fast.speed > params_.guard_max_speed) {
         msg << "runaway kinetic energy: " << describe(fast.slot) << " moves at " << fast.speed

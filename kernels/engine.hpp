@@ -4,6 +4,7 @@
 #include "core/checkpoint_io.hpp"
 #include "kernels/bonds.hpp"
 #include "kernels/contact_law.hpp"
+#include "kernels/guard_domain.hpp"
 #include "kernels/neighbour_list.hpp"
 #include "kernels/state.hpp"
 #include "kernels/time_step.hpp"
@@ -28,6 +29,7 @@ struct EngineParams {
     int reorder_every = 10;       //!< reorder by cell every this many rebuilds (0 = never)
     double guard_max_speed = 1e3; //!< m/s
     int guard_every = 100;        //!< steps
+    DomainBox guard_domain;       //!< free particles must stay in it (kernels/guard_domain.hpp); default off
 };
 
 //! A rigid body translating at a prescribed velocity (m/s); walls and kinematic particles follow it.

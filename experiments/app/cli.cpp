@@ -4,6 +4,7 @@
 #include "experiments/app/ensemble_command.hpp"
 #include "experiments/app/render_command.hpp"
 #include "experiments/app/run_command.hpp"
+#include "experiments/app/study_stability.hpp"
 
 #include <CLI/CLI.hpp>
 #include <Kokkos_Core.hpp>
@@ -60,6 +61,19 @@ int cli_main(int argc, char** argv)
                              "Under mpirun: seconds rank 0 waits for the other ranks (default 172800)");
     ensemble_cmd->add_flag("--quiet", ensemble.quiet, "No progress lines");
 
+    StudyStabilityOptions stability;
+    auto* study_cmd = app.add_subcommand("study", "Studies of the engine itself (docs/stability.md)");
+    study_cmd->require_subcommand(1);
+    auto* stability_cmd = study_cmd->add_subcommand("stability", "Stiff and extreme cases, each checked against its expected outcome");
+    stability_cmd->add_option("--out", stability.out, "Output folder: stability.md, .json, .csv, cases/ (default runs/stability-study)");
+    stability_cmd->add_option("--doc", stability.doc, "Also write the table into this Markdown file, between its marker lines");
+    stability_cmd->add_option("--scenes", stability.scenes, "Folder of the case scenes (default experiments/stability)");
+    stability_cmd->add_option("--only", stability.only, "Run only these cases (repeatable)")->expected(1)->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
+    stability_cmd->add_flag("--list", stability.list, "List the cases and their expected outcomes");
+    stability_cmd->add_option("--time-scale", stability.time_scale, "Multiply every case's wall-time limit (default 1)");
+    stability_cmd->add_option("--run-case", stability.run_case, "(internal) run one case in this process")->group("");
+    stability_cmd->add_option("--case-dir", stability.case_dir, "(internal) folder of that case")->group("");
+
     try {
         app.parse(argc, argv);
     } catch (const CLI::ParseError& e) {
@@ -73,6 +87,7 @@ int cli_main(int argc, char** argv)
     }
     if (*analyse_cmd) return analyse_run_directory(analyse);
     if (*ensemble_cmd) return ensemble_command(ensemble);
+    if (*stability_cmd) return study_stability_command(stability);
     return 2;
 }
 

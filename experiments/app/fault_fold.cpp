@@ -95,6 +95,11 @@ Scene build_fault_fold(const SceneSpec& spec)
     lim.sea_level = f.height;
     const RadiusDraw draw(g.rmin, g.rmax, f.radius_classes);
     std::vector<Disc> cover = deposit(basement, lim, draw.sizes(), [&] { return draw.next(rng); });
+    if (cover.empty()) {  // no element fits: refuse rather than fault a section without a cover
+        const bool narrow = f.width < 2 * g.rmin;
+        throw ConfigError(spec.source_file, narrow ? "fault_fold.width" : "fault_fold.height", num(narrow ? f.width : f.height),
+                          "room for at least one cover element (diameter " + num(2 * g.rmin) + " m at this resolution)");
+    }
 
     std::vector<Disc> all = cover;
     all.insert(all.end(), footwall.begin(), footwall.end());

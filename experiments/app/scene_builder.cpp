@@ -85,6 +85,7 @@ EngineParams engine_params(const SceneSpec& spec)
     p.reorder_every = spec.neighbour.reorder_every;
     p.guard_max_speed = spec.guard.max_speed;
     p.guard_every = spec.guard.check_every;
+    p.guard_domain = {spec.guard.domain_x0, spec.guard.domain_y0, spec.guard.domain_x1, spec.guard.domain_y1};
     return p;
 }
 
