@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <limits>
@@ -218,6 +219,28 @@ public:
             auto f = e.as_floating_point();
             out.push_back(i ? double(i->get()) : f ? f->get() : 0.0);
             if (!(i || f) || !std::isfinite(out.back())) fail(k, expected);
+        }
+        return out;
+    }
+
+    //! An array of at least `min_count` numbers, each within `b`; `unit` names the SI unit.
+    std::vector<double> number_list(std::string_view k, std::vector<double> def, std::size_t min_count, Bound b,
+                                    const std::string& unit) const {
+        const std::string expected = "an array of at least " + std::to_string(min_count) + " numbers, each " +
+                                     kBoundText[int(b)] + " (" + unit + ")";
+        const toml::node* n = get(k);
+        if (!n) return def;
+        auto a = n->as_array();
+        if (!a || a->size() < min_count) fail(k, expected);
+        std::vector<double> out;
+        for (auto&& e : *a) {
+            auto i = e.as_integer();
+            auto f = e.as_floating_point();
+            const double v = i ? double(i->get()) : f ? f->get() : std::nan("");
+            const bool ok = std::isfinite(v) && (b == Bound::finite || (b == Bound::non_negative && v >= 0) ||
+                                                 (b == Bound::positive && v > 0) || (b == Bound::fraction && v > 0 && v <= 1));
+            if (!ok) fail(k, expected);
+            out.push_back(v);
         }
         return out;
     }
@@ -434,8 +457,57 @@ std::string read_text(const std::string& path, const std::string& what) {
     return text.str();
 }
 
+//! Where toml++ 3.3 could meet a non-ASCII character while looking for whitespace, which it classifies with
+//! undefined behaviour (toml++ issues #190, #295; found by tests/fuzz): a non-ASCII byte outside strings and
+//! comments (never valid TOML 1.0), or right after a backslash (and whitespace) in a """ string. A quote right
+//! after a bare word (`x"...`, `a."..."`) opens no string here: toml++ scans such a word as one value, so the
+//! rest of that line is checked too (only keys we refuse anyway can look like that). Returns the offset of the
+//! first such byte, or npos.
+std::size_t unsafe_for_toml(const std::string& t) {
+    enum { plain, comment, basic, literal, multi_basic, multi_literal } state = plain;
+    bool bare = false;     // the last character was part of a bare word (key, number, date, ...)
+    bool tainted = false;  // a quote came within a bare word: check the line to its end as plain text
+    const auto at = [&](std::size_t i, const char* s) { return t.compare(i, std::strlen(s), s) == 0; };
+    for (std::size_t i = 0; i < t.size(); ++i) {
+        const char c = t[i];
+        if (state == plain) {
+            if ((unsigned char)c >= 0x80) return i;
+            if (c == '\n') bare = tainted = false;
+            else if (tainted) continue;
+            else if ((c == '"' || c == '\'') && bare) tainted = true;
+            else if (c == '#') state = comment;
+            else if (at(i, "\"\"\"")) state = multi_basic, i += 2;
+            else if (at(i, "'''")) state = multi_literal, i += 2;
+            else if (c == '"') state = basic;
+            else if (c == '\'') state = literal;
+            else bare = std::strchr(" \t\r=[]{},", c) == nullptr;
+        } else if (state == comment || state == basic || state == literal) {
+            if (c == '\n' || (state == basic && c == '"') || (state == literal && c == '\'')) state = plain, bare = false;
+            else if (state == basic && c == '\\') ++i;  // an escape: \" does not end the string
+        } else if (c == '\\' && state == multi_basic) {  // toml++ looks for whitespace after it
+            std::size_t j = t.find_first_not_of(" \t\r", i + 1);
+            if (j != std::string::npos && t[j] == '\n') j = t.find_first_not_of(" \t\r\n", j);  // line-ending
+            if (j != std::string::npos && (unsigned char)t[j] >= 0x80) return j;
+            ++i;
+        } else if (at(i, state == multi_basic ? "\"\"\"" : "'''")) {
+            i += 2;
+            for (int extra = 0; extra < 2 && i + 1 < t.size() && t[i + 1] == t[i]; ++extra) ++i;  // """a"""" ends a"
+            state = plain, bare = false;
+        }
+    }
+    return std::string::npos;
+}
+
 //! TOML text parsed, `name` standing for the file in messages and node sources.
 toml::table parse_toml(const std::string& text, const std::string& name) {
+    if (const std::size_t i = unsafe_for_toml(text); i != std::string::npos) {
+        const std::size_t line_start = text.rfind('\n', i) + 1;  // npos + 1 = 0 on the first line
+        const auto column = std::count_if(text.begin() + std::ptrdiff_t(line_start), text.begin() + std::ptrdiff_t(i),
+                                          [](char c) { return ((unsigned char)c & 0xC0) != 0x80; }) + 1;
+        throw ConfigError(name + ":" + std::to_string(std::count(text.begin(), text.begin() + std::ptrdiff_t(i), '\n') + 1) +
+                          ":" + std::to_string(column) + ": TOML syntax error: a non-ASCII character outside strings " +
+                          "and comments, or right after a line-ending backslash: expected ASCII there");
+    }
     try {
         return toml::parse(text, std::string_view(name));
     } catch (const toml::parse_error& e) {
@@ -594,9 +666,20 @@ void read_run(const Tab& root, SceneSpec& s) {
     if (dom && !dom->is_string()) u.box("domain", s.guard.domain_x0, s.guard.domain_y0, s.guard.domain_x1, s.guard.domain_y1);
 
     const Tab o = root.table("output");
-    o.allow({"snapshot_every", "progress_every"});
+    o.allow({"snapshot_every", "progress_every", "checkpoint_every_slip", "checkpoint_every_time",
+             "checkpoint_every_wall"});
     s.output.snapshot_every = o.number("snapshot_every", 0.0, Bound::non_negative, "s");   // s of model time
     s.output.progress_every = o.number("progress_every", s.output.progress_every, Bound::non_negative, "s");  // wall s
+    // restart checkpoints: by slip in a fault-fold scene, by model time in any other
+    const bool ff = s.fault_fold.enabled;
+    if (o.has(ff ? "checkpoint_every_time" : "checkpoint_every_slip"))
+        o.fail(ff ? "checkpoint_every_time" : "checkpoint_every_slip",
+               ff ? "no such key in a [fault_fold] scene (use output.checkpoint_every_slip, m of slip)"
+                  : "a key of [fault_fold] scenes only (use output.checkpoint_every_time, s of model time)");
+    OutputSpec& out = s.output;
+    out.checkpoint_every_slip = o.number("checkpoint_every_slip", out.checkpoint_every_slip, Bound::non_negative, "m of slip");
+    out.checkpoint_every_time = o.number("checkpoint_every_time", out.checkpoint_every_time, Bound::non_negative, "s of model time");
+    out.checkpoint_every_wall = o.number("checkpoint_every_wall", out.checkpoint_every_wall, Bound::non_negative, "s of wall time");
 }
 
 void read_fault_fold(const Tab& root, SceneSpec& s) {
@@ -652,6 +735,50 @@ void read_fault_fold(const Tab& root, SceneSpec& s) {
     f.frame_every = t.number("frame_every", d.frame_every, Bound::positive, "m of slip");
 }
 
+//! [lab]: the virtual rock laboratory (core/lab_spec.hpp). A lab scene has no particles or bodies
+//! of its own: `stratadem lab` cuts the sample and builds the platens.
+void read_lab(const Tab& root, SceneSpec& s) {
+    if (!root.has("lab")) return;
+    for (const char* k : {"particles", "body", "wall", "kinematic", "stages", "fault_fold"})
+        if (root.has(k)) root.fail(k, std::string("no [") + k + "] in a [lab] scene (the lab builds its own sample)");
+    const Tab t = root.table("lab");
+    t.allow({"material", "resolution", "radius_min", "radius_max", "radius_classes", "packing", "bond_tolerance",
+             "preload", "relax_time", "width_diameters", "aspect", "strain_per_step", "ramp_steps", "max_strain", "stop_fraction", "confining",
+             "servo_gain", "ke_ratio_max", "record_every", "repose_width_diameters", "repose_aspect", "repose_time",
+             "repose_max_speed"});
+    LabSpec& l = s.lab;
+    const LabSpec d;
+    l.enabled = true;
+    l.material = t.text("material", {});                                             // material under test
+    require_name(t, "material", l.material, names_of(s.materials), "[[material]]");
+    l.resolution = kResolutionNames[t.choice("resolution", 0, kResolutionNames)];   // radii x1, x2, x4
+    l.radius_min = t.number("radius_min", d.radius_min, Bound::positive, "m at paper resolution");
+    l.radius_max = t.number("radius_max", d.radius_max, Bound::positive, "m at paper resolution");
+    if (l.radius_min > l.radius_max) t.fail("radius_min", "at most radius_max = " + num(l.radius_max));
+    l.radius_classes = int(t.integer("radius_classes", d.radius_classes, 0));        // count, 0 = continuous
+    l.packing = t.choice("packing", 0, {"deposit", "hex"}) == 0 ? "deposit" : "hex";  // sample generator
+    l.bond_tolerance = t.number("bond_tolerance", d.bond_tolerance, Bound::non_negative, "m at paper resolution");
+    l.preload = t.number("preload", d.preload, Bound::non_negative, "Pa");
+    l.relax_time = t.number("relax_time", d.relax_time, Bound::non_negative, "s of model time");
+    l.width_diameters = t.number("width_diameters", d.width_diameters, Bound::positive, "mean element diameters");
+    if (l.width_diameters < 15) t.fail("width_diameters", "at least 15 mean element diameters");
+    l.aspect = t.number("aspect", d.aspect, Bound::positive, "height / width, dimensionless");
+    l.strain_per_step = t.number("strain_per_step", d.strain_per_step, Bound::positive, "strain per time step");
+    if (l.strain_per_step > 1e-5) t.fail("strain_per_step", "at most 1e-5 per step (quasi-static loading)");
+    l.ramp_steps = long(t.integer("ramp_steps", d.ramp_steps, 0));                   // time steps
+    l.max_strain = t.number("max_strain", d.max_strain, Bound::fraction, "axial strain, dimensionless");
+    l.stop_fraction = t.number("stop_fraction", d.stop_fraction, Bound::fraction, "of the peak stress");
+    l.confining = t.number_list("confining", d.confining, 1, Bound::non_negative, "Pa");  // biaxial sigma_3, Pa
+    l.servo_gain = t.number("servo_gain", d.servo_gain, Bound::fraction, "of the stress error per step");
+    l.ke_ratio_max = t.number("ke_ratio_max", d.ke_ratio_max, Bound::positive, "kinetic / elastic energy");
+    l.record_every = long(t.integer("record_every", d.record_every, 1));             // time steps
+    l.repose_width_diameters = t.number("repose_width_diameters", d.repose_width_diameters, Bound::positive,
+                                        "mean element diameters");
+    l.repose_aspect = t.number("repose_aspect", d.repose_aspect, Bound::positive, "height / width, dimensionless");
+    l.repose_time = t.number("repose_time", d.repose_time, Bound::positive, "s of model time");
+    l.repose_max_speed = t.number("repose_max_speed", d.repose_max_speed, Bound::positive, "m/s");
+}
+
 // ---- --set overrides ------------------------------------------------------------------------------------
 
 std::string trim(const std::string& s) {
@@ -697,7 +824,7 @@ void apply_override(toml::table& root, const std::string& file, const std::strin
 
     toml::table parsed;
     try {
-        parsed = toml::parse("v = " + text, std::string_view("--set"));
+        if (unsafe_for_toml(text) == std::string::npos) parsed = toml::parse("v = " + text, std::string_view("--set"));
     } catch (const toml::parse_error&) {
         parsed.clear();
     }
@@ -758,7 +885,7 @@ SceneSpec parse_scene(const std::string& toml_text, const std::string& name_for_
     s.source_file = name_for_errors;
     const Tab top(name_for_errors, "", &root);
     top.allow({"scene", "material", "pair_rule", "particles", "body", "wall", "kinematic", "time", "stages",
-               "neighbour", "guard", "output", "fault_fold", "include"});
+               "neighbour", "guard", "output", "fault_fold", "include", "lab"});
     read_header(top, s);
     const std::vector<Included> includes = read_includes(top);
     std::vector<Tab> included;
@@ -766,7 +893,8 @@ SceneSpec parse_scene(const std::string& toml_text, const std::string& name_for_
     read_materials(top, included, s);
     read_pair_rules(top, included, s);
     read_fault_fold(top, s);
-    if (!s.fault_fold.enabled) read_particles(top, s);
+    read_lab(top, s);
+    if (!s.fault_fold.enabled && !s.lab.enabled) read_particles(top, s);
     read_bodies(top, s);
     read_run(top, s);
     if (seed) {
@@ -854,8 +982,37 @@ std::string to_toml(const SceneSpec& s) {
         w.put("snapshot_every", num(f.snapshot_every));
         w.put("frame_every", num(f.frame_every));
     }
+    if (s.lab.enabled) {
+        const LabSpec& l = s.lab;
+        std::vector<std::string> sig;
+        for (double c : l.confining) sig.push_back(num(c));
+        w.section("[lab]");
+        w.put("material", str(l.material));
+        w.put("resolution", str(l.resolution));
+        w.put("radius_min", num(l.radius_min));
+        w.put("radius_max", num(l.radius_max));
+        w.put("radius_classes", whole(l.radius_classes));
+        w.put("packing", str(l.packing));
+        w.put("bond_tolerance", num(l.bond_tolerance));
+        w.put("preload", num(l.preload));
+        w.put("relax_time", num(l.relax_time));
+        w.put("width_diameters", num(l.width_diameters));
+        w.put("aspect", num(l.aspect));
+        w.put("strain_per_step", num(l.strain_per_step));
+        w.put("ramp_steps", whole(l.ramp_steps));
+        w.put("max_strain", num(l.max_strain));
+        w.put("stop_fraction", num(l.stop_fraction));
+        w.put("confining", "[" + join(sig) + "]");
+        w.put("servo_gain", num(l.servo_gain));
+        w.put("ke_ratio_max", num(l.ke_ratio_max));
+        w.put("record_every", whole(l.record_every));
+        w.put("repose_width_diameters", num(l.repose_width_diameters));
+        w.put("repose_aspect", num(l.repose_aspect));
+        w.put("repose_time", num(l.repose_time));
+        w.put("repose_max_speed", num(l.repose_max_speed));
+    }
     const std::string& source = kSourceNames[std::size_t(s.particles.source)];
-    if (!s.fault_fold.enabled) {
+    if (!s.fault_fold.enabled && !s.lab.enabled) {
     w.section("[particles]");
     w.put("source", str(source));
     w.section("[particles." + source + "]");
@@ -901,7 +1058,7 @@ std::string to_toml(const SceneSpec& s) {
     w.put("dt", s.time.dt_auto ? str("auto") : num(s.time.dt));
     w.put("safety", num(s.time.safety));
     w.put("min_coordination", whole(s.time.min_coordination));
-    if (!s.fault_fold.enabled) {
+    if (!s.fault_fold.enabled && !s.lab.enabled) {
     w.section("[stages]");
     w.put("settle_time", num(s.stages.settle_time));
     w.put("settle_max_speed", num(s.stages.settle_max_speed));
@@ -920,6 +1077,11 @@ std::string to_toml(const SceneSpec& s) {
     w.section("[output]");
     w.put("snapshot_every", num(s.output.snapshot_every));
     w.put("progress_every", num(s.output.progress_every));
+    if (s.fault_fold.enabled)
+        w.put("checkpoint_every_slip", num(s.output.checkpoint_every_slip));
+    else
+        w.put("checkpoint_every_time", num(s.output.checkpoint_every_time));
+    w.put("checkpoint_every_wall", num(s.output.checkpoint_every_wall));
     return w.text();
 }
 

@@ -1,6 +1,7 @@
 #pragma once
 //! \file scene_spec.hpp  The typed, validated description of a scene (SI units, defaults filled).
 //! Produced by read_scene() from a TOML file; consumed by build_scene(). Every field names its unit.
+#include "lab_spec.hpp"
 #include "vec2.hpp"
 
 #include <cstdint>
@@ -125,6 +126,11 @@ struct GuardSpec {
 struct OutputSpec {
     double snapshot_every = 0;  //!< s of model time between snapshots; 0 = first and last only
     double progress_every = 2;  //!< s of wall time between progress lines; 0 = quiet
+    //! Restart checkpoints (checkpoints/ckpt_NNNNNN.h5, the last two kept) every this many m of slip
+    //! (fault_fold scenes only), s of model time (other scenes only) or s of wall time; 0 = not by that.
+    double checkpoint_every_slip = 250;   //!< m of slip
+    double checkpoint_every_time = 0;     //!< s of model time
+    double checkpoint_every_wall = 1800;  //!< s of wall time
 };
 
 //! The paper's experiment (SCIENCE.md §1-3): a layered cover above a rigid basement normal fault.
@@ -184,6 +190,7 @@ struct SceneSpec {
     GuardSpec guard;
     OutputSpec output;
     FaultFoldSpec fault_fold;
+    LabSpec lab;               //!< [lab]: the virtual rock laboratory (stratadem lab ...)
     std::string resolved_toml;  //!< the full configuration with defaults, as TOML text (provenance)
 };
 

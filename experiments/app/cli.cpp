@@ -2,11 +2,13 @@
 
 #include "experiments/app/analyse_command.hpp"
 #include "experiments/app/ensemble_command.hpp"
+#include "experiments/app/lab_command.hpp"
 #include "experiments/app/render_command.hpp"
 #include "experiments/app/run_command.hpp"
 #include "experiments/app/study_stability.hpp"
 
 #include <CLI/CLI.hpp>
+#include <cstdio>
 #include <Kokkos_Core.hpp>
 
 namespace stratadem {
@@ -25,13 +27,15 @@ int cli_main(int argc, char** argv)
     run.command_line = command_line;
     std::uint64_t seed = 0;
     auto* run_cmd = app.add_subcommand("run", "Run a scene given in TOML (see docs/scenes.md)");
-    run_cmd->add_option("scene", run.scene_file, "Scene file (TOML)")->required();
+    run_cmd->add_option("scene", run.scene_file, "Scene file (TOML); required unless --resume");
     run_cmd->add_option("--set", run.overrides, "Override a key: --set time.safety=0.2 (repeatable)")
         ->expected(1)
         ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
     auto* seed_opt = run_cmd->add_option("--seed", seed, "Random seed (replaces scene.seed)");
     run_cmd->add_option("--out", run.out, "Run directory to create (default runs/<name>-seed<seed>); must not exist");
     run_cmd->add_flag("--quiet", run.quiet, "No progress lines");
+    run_cmd->add_option("--resume", run.resume,
+                        "Continue the run in this run directory from its newest good checkpoint (no scene file)");
 
     RenderCommandOptions render;
     auto* render_cmd = app.add_subcommand("render", "Re-render the figures of a run directory from its snapshots");
@@ -61,6 +65,40 @@ int cli_main(int argc, char** argv)
                              "Under mpirun: seconds rank 0 waits for the other ranks (default 172800)");
     ensemble_cmd->add_flag("--quiet", ensemble.quiet, "No progress lines");
 
+    LabOptions lab;
+    lab.command_line = command_line;
+    std::uint64_t lab_seed = 0;
+    auto* lab_cmd = app.add_subcommand("lab", "Virtual rock laboratory: tests of a material and calibration (docs/calibration.md)");
+    lab_cmd->require_subcommand(1);
+    std::vector<CLI::Option*> lab_seed_opts;
+    auto lab_test = [&](const char* name, const char* help) {
+        auto* c = lab_cmd->add_subcommand(name, help);
+        c->add_option("scene", lab.scene_file, "Scene file with a [lab] table (TOML)")->required();
+        c->add_option("--set", lab.overrides, "Override a key: --set lab.resolution=coarse (repeatable)")
+            ->expected(1)
+            ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
+        lab_seed_opts.push_back(c->add_option("--seed", lab_seed, "First packing seed (replaces scene.seed)"));
+        c->add_option("--seeds", lab.seeds, "Number of packing seeds (default 1; calibrate: 3)");
+        c->add_option("--out", lab.out, "Output directory (default runs/lab-<name>-<test>); must not exist");
+        c->add_flag("--quiet", lab.quiet, "No progress lines");
+        c->callback([&lab, name] { lab.test = name; });
+        return c;
+    };
+    lab_test("ucs", "Unconfined compression: stress-strain curve, Young's modulus, UCS, broken bonds");
+    lab_test("biaxial", "Biaxial tests at lab.confining stresses (servo walls) and their Mohr-Coulomb fit");
+    lab_test("repose", "Angle of repose of a collapsed column of the unbonded material");
+    auto* cal_cmd = lab_test("calibrate", "Search micro-parameters to hit bulk targets (mean over seeds; NLopt)");
+    cal_cmd->add_option("--material", lab.material, "Material to calibrate (default lab.material)");
+    cal_cmd->add_option("--target", lab.targets, "Bulk target key=value: E (Pa), ucs (Pa), phi (degrees), c (Pa); repeatable")
+        ->required()
+        ->expected(1)
+        ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
+    cal_cmd->add_option("--vary", lab.vary, "Micro-parameter to search (kn, ks, eps_b, mu, c0; repeatable; default one per target)")
+        ->expected(1)
+        ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
+    cal_cmd->add_option("--tolerance", lab.tolerance, "Relative error every target must reach (default 0.03)");
+    cal_cmd->add_option("--max-evals", lab.max_evals, "Evaluations at most (default 20)");
+
     StudyStabilityOptions stability;
     auto* study_cmd = app.add_subcommand("study", "Studies of the engine itself (docs/stability.md)");
     study_cmd->require_subcommand(1);
@@ -80,7 +118,13 @@ int cli_main(int argc, char** argv)
         return app.exit(e) == 0 ? 0 : 2;
     }
     if (*seed_opt) run.seed = seed;
-    if (*run_cmd) return run_scene_command(run);
+    if (*run_cmd) {
+        if (run.scene_file.empty() && run.resume.empty()) {
+            std::fprintf(stderr, "stratadem run: error: a scene file (or --resume RUN_DIR) is required\n");
+            return 2;
+        }
+        return run_scene_command(run);
+    }
     if (*render_cmd) {
         render.basement = !hide_basement;
         return render_run_directory(render);
@@ -88,6 +132,11 @@ int cli_main(int argc, char** argv)
     if (*analyse_cmd) return analyse_run_directory(analyse);
     if (*ensemble_cmd) return ensemble_command(ensemble);
     if (*stability_cmd) return study_stability_command(stability);
+    if (*lab_cmd) {
+        for (auto* opt : lab_seed_opts)
+            if (*opt) lab.seed = lab_seed;
+        return lab_command(lab);
+    }
     return 2;
 }
 

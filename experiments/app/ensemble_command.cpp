@@ -1,6 +1,7 @@
 //! \file ensemble_command.cpp  `stratadem ensemble`: members as child processes, resume, MPI ranks by
 //! environment, aggregation (see ensemble_command.hpp).
 #include "experiments/app/ensemble_command.hpp"
+#include "experiments/app/python_script.hpp"
 
 #include "core/atomic_file.hpp"
 #include "core/scene_reader.hpp"
@@ -169,24 +170,8 @@ std::string describe_status(int s)
     return s >= 0 ? "exit status " + std::to_string(s) : "killed by signal " + std::to_string(-s);
 }
 
-//! scripts/plot_ensemble.py: next to the binary's tree (walking up from its folder), else the source tree.
-std::string find_plot_script(const std::string& binary)
-{
-    std::error_code ec;
-    fs::path p = fs::path(binary).parent_path();
-    for (int up = 0; up < 8 && !p.empty(); ++up, p = p.parent_path()) {
-        const fs::path s = p / "scripts" / "plot_ensemble.py";
-        if (fs::is_regular_file(s, ec)) return s.string();
-        if (p == p.parent_path()) break;
-    }
-    const std::string here = __FILE__;  // <source>/experiments/app/ensemble_command.cpp
-    const std::string tail = "experiments/app/ensemble_command.cpp";
-    if (here.size() > tail.size() && here.compare(here.size() - tail.size(), tail.size(), tail) == 0) {
-        const fs::path s = fs::path(here.substr(0, here.size() - tail.size())) / "scripts" / "plot_ensemble.py";
-        if (fs::is_regular_file(s, ec)) return s.string();
-    }
-    return {};
-}
+//! scripts/plot_ensemble.py: next to the binary's tree, else the source tree.
+std::string find_plot_script(const std::string& binary) { return find_script(binary, "plot_ensemble.py"); }
 
 //! One member of this rank.
 struct Job {

@@ -1,0 +1,33 @@
+#pragma once
+//! \file lab_calibrate.hpp  `stratadem lab calibrate`: searches a material's micro-parameters so that the
+//! mean over packing seeds of its measured bulk properties hits the targets (docs/calibration.md).
+//!
+//! Targets: E (Pa, UCS-test modulus), ucs (Pa), phi (degrees) and c (Pa, Mohr-Coulomb fit of the biaxial
+//! series). By default each target moves one micro-parameter: E -> kn (ks follows in proportion),
+//! ucs -> eps_b, phi -> mu, c -> c0; --vary names others. The search:
+//!  1. measure at the scene's values;
+//!  2. a scaling step from exact or near-exact laws of the contact model: E is proportional to kn
+//!     (linear springs, the same packing), and a bond's tensile strength kn eps_b (r_i + r_j) sets the
+//!     UCS, so eps_b *= (ucs target / ucs) / (kn factor);
+//!  3. NLopt's Nelder-Mead (LN_NELDERMEAD) on the logarithms of the parameters, minimising the sum of
+//!     squared relative errors, stopping once every target is within --tolerance or after --max-evals
+//!     evaluations. Each evaluation runs the needed tests on every seed (deterministic for a seed set).
+#include "experiments/app/lab_command.hpp"
+#include "experiments/app/lab_tests.hpp"
+
+#include <nlohmann/json.hpp>
+
+namespace stratadem {
+
+class RunDirectory;
+
+//! Refuses (ConfigError) malformed --target / --vary values, unknown keys, or a parameter the
+//! material cannot use.
+void check_calibration_request(const SceneSpec& spec, const LabOptions& o);
+
+//! Runs the search; writes calibrated.toml into dir; fills `results`. Returns 0 when every target is
+//! within the tolerance, 4 otherwise.
+int run_calibration(const SceneSpec& spec, const LabOptions& o, RunDirectory& dir, const LabProgress& progress,
+                    nlohmann::json& results);
+
+} // namespace stratadem
