@@ -6,6 +6,7 @@
 #include "core/provenance.hpp"
 #include "core/render.hpp"
 #include "experiments/app/progress.hpp"
+#include "experiments/app/run_checkpoint.hpp"
 #include "experiments/app/run_directory.hpp"
 #include "kernels/diagnostics.hpp"
 #include "kernels/particles.hpp"
@@ -154,25 +155,35 @@ public:
     FaultFoldRunner(Scene& scene, RunDirectory& dir, const Provenance& prov, bool quiet)
         : scene_(scene), e_(*scene.engine), f_(scene.spec.fault_fold), g_(fault_fold_geometry(scene.spec)), dir_(dir),
           prov_(prov), progress_(quiet ? 0.0 : scene.spec.output.progress_every), quiet_(quiet),
-          rng_(scene.spec.seed ^ 0x9e3779b97f4a7c15ULL)
+          rng_(scene.spec.seed ^ 0x9e3779b97f4a7c15ULL),
+          clock_(scene.spec.output.checkpoint_every_slip, scene.spec.output.checkpoint_every_wall)
     {
     }
 
-    void run()
+    //! From the start, or (resume) from a checkpoint whose engine state is already restored.
+    void run(const Checkpoint* resume)
     {
-        note("fault-fold scene '" + scene_.spec.name + "', resolution " + f_.resolution + " (radii " + num(g_.rmin) +
-             "-" + num(g_.rmax) + " m, layers " + num(g_.layer_thickness) + " m), " + std::to_string(e_.state().n) +
-             " elements before settling, dt = " + num(scene_.dt) + " s");
-        settle("settle", f_.settle_time, f_.settle_max_speed);
-        assign_layers_by_height(e_, 0.0, g_.layer_thickness);
-        const int bonds = e_.create_bonds(g_.bond_tolerance);
-        choose_time_step(scene_, "after bonding");
-        sea_level_ = surface_height() + f_.sea_level_offset;
-        next_layer_ = static_cast<int>(std::ceil(f_.height / g_.layer_thickness)) + 1;
-        note("pregrowth: " + std::to_string(count_free()) + " elements, " + std::to_string(bonds) +
-             " bonds, sea level " + num(sea_level_) + " m, dt = " + num(scene_.dt) + " s (critical " +
-             num(scene_.critical.dt) + " s)");
-        snapshot();
+        if (resume) {
+            restore_schedule(*resume);
+        } else {
+            note("fault-fold scene '" + scene_.spec.name + "', resolution " + f_.resolution + " (radii " +
+                 num(g_.rmin) + "-" + num(g_.rmax) + " m, layers " + num(g_.layer_thickness) + " m), " +
+                 std::to_string(e_.state().n) + " elements before settling, dt = " + num(scene_.dt) + " s");
+            settle_t0_ = e_.time();
+        }
+        if (phase_ == Phase::settle) {
+            settle("settle", f_.settle_time, f_.settle_max_speed, true);
+            assign_layers_by_height(e_, 0.0, g_.layer_thickness);
+            const int bonds = e_.create_bonds(g_.bond_tolerance);
+            choose_time_step(scene_, "after bonding");
+            sea_level_ = surface_height() + f_.sea_level_offset;
+            next_layer_ = static_cast<int>(std::ceil(f_.height / g_.layer_thickness)) + 1;
+            note("pregrowth: " + std::to_string(count_free()) + " elements, " + std::to_string(bonds) +
+                 " bonds, sea level " + num(sea_level_) + " m, dt = " + num(scene_.dt) + " s (critical " +
+                 num(scene_.critical.dt) + " s)");
+            snapshot();
+            start_fault();
+        }
         fault();
         note("done: slip " + num(slip()) + " m, " + std::to_string(count_free()) + " elements, " +
              std::to_string(count_broken(e_.bonds())) + " of " + std::to_string(e_.bonds().count) +
@@ -203,16 +214,62 @@ private:
         if (!quiet_) std::fprintf(stderr, "%s\n", line.c_str());
     }
 
-    //! Bodies paused until quasi-static (every free speed < max_speed) or `duration` s.
-    void settle(const std::string& name, double duration, double max_speed)
+    // ---- checkpoints: the schedule ("run.*") beside the engine state ----------------------------
+
+    void save_schedule(Checkpoint& c) const
+    {
+        c.put("run.kind", "fault_fold");
+        c.put("run.phase", static_cast<int>(phase_));
+        c.put("run.settle_done", static_cast<std::int64_t>(settle_done_));
+        c.put("run.settle_t0", settle_t0_);
+        c.f64["run.next"] = {next_snap_, next_frame_, next_growth_, clock_.next()};
+        c.put("run.sea_level", sea_level_);
+        c.put("run.next_layer", next_layer_);
+        c.put("run.rng", rng_.state());
+    }
+
+    void restore_schedule(const Checkpoint& c)
+    {
+        if (c.str("run.kind") != "fault_fold")
+            throw std::runtime_error("checkpoint '" + c.source + "' is not of a fault-fold run");
+        phase_ = c.int32("run.phase") == 0 ? Phase::settle : Phase::fault;
+        settle_done_ = static_cast<long>(c.int64("run.settle_done"));
+        settle_t0_ = c.real("run.settle_t0");
+        const auto& next = c.f64s("run.next");
+        if (next.size() != 4) throw std::runtime_error("checkpoint '" + c.source + "': bad run.next");
+        next_snap_ = next[0], next_frame_ = next[1], next_growth_ = next[2];
+        clock_.set_next(next[3]);
+        sea_level_ = c.real("run.sea_level");
+        next_layer_ = c.int32("run.next_layer");
+        if (!rng_.set_state(c.str("run.rng")))
+            throw std::runtime_error("checkpoint '" + c.source + "': run.rng is not a random generator state");
+    }
+
+    //! Writes a checkpoint when one is due (between chunks of steps, after the events).
+    void maybe_checkpoint()
+    {
+        if (!clock_.due(slip())) return;
+        clock_.written(slip());
+        Checkpoint c;
+        save_schedule(c);
+        write_run_checkpoint(scene_, dir_, prov_, c);
+    }
+
+    //! Bodies paused until quasi-static (every free speed < max_speed) or `duration` s. The first
+    //! settling is `resumable`: its progress is part of the schedule and it may write checkpoints.
+    void settle(const std::string& name, double duration, double max_speed, bool resumable = false)
     {
         e_.set_bodies_moving(false);
         const long nsteps = static_cast<long>(std::ceil(duration / scene_.dt));
-        const double t0 = e_.time();
-        for (long done = 0; done < nsteps; done += 100) {
+        long local_done = 0;
+        long& done = resumable ? settle_done_ : local_done;
+        const double t0 = resumable ? settle_t0_ : e_.time();
+        while (done < nsteps) {
             e_.run(std::min(100L, nsteps - done));
+            done += 100;
             progress_.update(name, e_.time() - t0, duration, "s", e_.step_count());
             if (fastest_particle(e_.state()).speed < max_speed) break;
+            if (resumable) maybe_checkpoint();
         }
         dir_.log(name + ": " + num(e_.time() - t0) + " s, max speed " + num(fastest_particle(e_.state()).speed) +
                  " m/s");
@@ -293,13 +350,22 @@ private:
         e_.set_bodies_moving(true);
     }
 
-    void fault()
+    void start_fault()
     {
         e_.set_body_velocity(g_.hanging_wall, f_.slip_rate * g_.slip_dx, f_.slip_rate * g_.slip_dy);
         e_.set_bodies_moving(true);
+        next_snap_ = f_.snapshot_every;
+        next_frame_ = f_.frame_every;
+        next_growth_ = f_.growth == "none" ? 1e300 : g_.growth_interval;
+        phase_ = Phase::fault;
+    }
+
+    void fault()
+    {
         const double ds = f_.slip_rate * scene_.dt;  // slip per step, m
-        double next_snap = f_.snapshot_every, next_frame = f_.frame_every;
-        double next_growth = f_.growth == "none" ? 1e300 : g_.growth_interval;
+        double& next_snap = next_snap_;
+        double& next_frame = next_frame_;
+        double& next_growth = next_growth_;
         progress_.restart();
         while (slip() < f_.slip - 0.5 * ds) {
             const double next = std::min({next_snap, next_frame, next_growth, f_.slip});
@@ -319,6 +385,7 @@ private:
                 snapshot();
                 next_snap += f_.snapshot_every;
             }
+            if (slip() < f_.slip - 0.5 * ds) maybe_checkpoint();
         }
         progress_.update("fault", slip(), f_.slip, "m slip", e_.step_count(), true);
     }
@@ -334,13 +401,19 @@ private:
     Random rng_;
     double sea_level_ = 0;
     int next_layer_ = 0;
+    // the schedule (saved in checkpoints)
+    enum class Phase { settle = 0, fault = 1 } phase_ = Phase::settle;
+    long settle_done_ = 0;  //!< steps of the first settling done
+    double settle_t0_ = 0;  //!< model time it began, s
+    double next_snap_ = 0, next_frame_ = 0, next_growth_ = 0;  //!< m of slip
+    CheckpointClock clock_;
 };
 
 } // namespace
 
-void run_fault_fold(Scene& scene, RunDirectory& dir, const Provenance& prov, bool quiet)
+void run_fault_fold(Scene& scene, RunDirectory& dir, const Provenance& prov, bool quiet, const Checkpoint* resume)
 {
-    FaultFoldRunner(scene, dir, prov, quiet).run();
+    FaultFoldRunner(scene, dir, prov, quiet).run(resume);
 }
 
 } // namespace stratadem

@@ -7,6 +7,7 @@
 //! `dip` towards the hanging wall. The footwall is fixed; the hanging-wall block and the right side
 //! wall translate by s (cos dip, -sin dip). The basement is rows of kinematic discs bonded to the
 //! lowest cover elements (the cover grips it); the side walls are smooth.
+#include "core/checkpoint_io.hpp"
 #include "core/scene_spec.hpp"
 #include "experiments/app/scene_builder.hpp"
 
@@ -30,7 +31,10 @@ FaultFoldGeometry fault_fold_geometry(const SceneSpec& spec);
 Scene build_fault_fold(const SceneSpec& spec);
 
 //! Settles, bonds and faults the scene to the full slip, depositing growth strata; writes snapshots,
-//! light frames and figures into the run directory. Throws GuardError if the guard trips.
-void run_fault_fold(Scene& scene, RunDirectory& dir, const Provenance& prov, bool quiet);
+//! light frames and figures into the run directory, and restart checkpoints. With `resume` (a checkpoint
+//! whose engine and run-directory state are already restored: restore_run()), continues from it.
+//! Throws GuardError if the guard trips.
+void run_fault_fold(Scene& scene, RunDirectory& dir, const Provenance& prov, bool quiet,
+                    const Checkpoint* resume = nullptr);
 
 } // namespace stratadem

@@ -1,6 +1,7 @@
 #pragma once
 //! \file run_directory.hpp  The output folder of one run: created only once the scene has been
 //! validated and built, filled through atomic writes, so nothing half-written is ever left behind.
+#include "core/checkpoint_io.hpp"
 #include "core/provenance.hpp"
 #include "core/snapshot_io.hpp"
 
@@ -16,6 +17,11 @@ public:
     //! Refuses (std::runtime_error naming the path) an existing path or an unwritable parent.
     //! The folder is prepared under a temporary name with config.resolved.toml, then renamed.
     RunDirectory(const std::string& path, const std::string& resolved_config);
+    //! Reopens the existing run directory `path` to continue its run (`stratadem run --resume`):
+    //! log.txt is appended to, and temp files left by a killed writer are removed. Throws
+    //! std::runtime_error if another stratadem process holds it (each holds a lock on its log.txt).
+    struct Reopen {};
+    RunDirectory(const std::string& path, Reopen);
     ~RunDirectory();
     RunDirectory(const RunDirectory&) = delete;
     RunDirectory& operator=(const RunDirectory&) = delete;
@@ -30,6 +36,12 @@ public:
     //! Writes a file inside the folder atomically.
     void write_file(const std::string& name, const std::string& text);
     const std::vector<std::string>& snapshot_files() const { return files_; }
+    //! Writes checkpoints/ckpt_NNNNNN.h5 atomically (NNNNNN counts up from 0; c gets "dir.*" first) and
+    //! then removes all but the newest two. Returns the file path.
+    std::string write_checkpoint(Checkpoint& c, const Provenance& prov);
+    //! Restores the snapshot, frame and checkpoint counters and the XDMF list saved in c, so that
+    //! the next files continue the numbering (later files from before a kill are overwritten).
+    void restore(const Checkpoint& c);
 
 private:
     std::string path_;
@@ -38,6 +50,11 @@ private:
     int frames_ = 0;
     std::vector<std::pair<std::string, double>> xdmf_entries_;
     std::vector<std::int64_t> counts_;
+    int checkpoints_ = 0;  //!< index of the next checkpoint
+    void open_log();
 };
+
+//! The checkpoints in `run_dir`/checkpoints as (index, path), newest first.
+std::vector<std::pair<int, std::string>> checkpoint_files(const std::string& run_dir);
 
 } // namespace stratadem
