@@ -26,7 +26,7 @@ struct LabSpec {
     long ramp_steps = 5000;            //!< steps over which the platen speed ramps up from zero
     double max_strain = 0.1;           //!< axial strain at which a test stops in any case
     double stop_fraction = 0.7;        //!< a test stops once the stress falls below this fraction of its peak
-    std::vector<double> confining{2.0e6, 5.0e6, 10.0e6, 20.0e6};  //!< biaxial sigma_3 values, Pa (0 = unconfined)
+    std::vector<double> confining{0.0, 2.0e6, 5.0e6, 10.0e6, 20.0e6};  //!< biaxial sigma_3 values, Pa (0 = unconfined)
     double servo_gain = 0.01;          //!< lateral-wall servo: fraction of the stress error corrected per
                                        //!< step, estimated with the lattice modulus 2 kn / sqrt(3)
     double ke_ratio_max = 1.0e-3;      //!< quasi-static check: kinetic / elastic energy at the peak below this

@@ -195,6 +195,11 @@ private:
     std::vector<Evaluation> history_;
 };
 
+bool varies(const Calibration& cal, const std::string& p)
+{
+    return std::find(cal.params().begin(), cal.params().end(), p) != cal.params().end();
+}
+
 //! The scaling step (see lab_calibrate.hpp): kn by E, eps_b by the UCS (net of the kn factor), c0 by c.
 std::vector<double> scaled(const Calibration& cal, const Evaluation& ev)
 {
@@ -218,6 +223,9 @@ std::vector<double> scaled(const Calibration& cal, const Evaluation& ev)
         const std::string& p = cal.params()[k];
         if (p == "eps_b" && index_of("ucs") >= 0) x[k] *= ratio(index_of("ucs")) / kn_factor;
         if (p == "c0" && index_of("c") >= 0) x[k] *= ratio(index_of("c"));
+        // without a UCS target, the bonds' strength sets the cohesion: eps_b follows c
+        if (p == "eps_b" && index_of("ucs") < 0 && index_of("c") >= 0 && !varies(cal, "c0"))
+            x[k] *= ratio(index_of("c")) / kn_factor;
     }
     return x;
 }

@@ -8,7 +8,8 @@
 //!  1. measure at the scene's values;
 //!  2. a scaling step from exact or near-exact laws of the contact model: E is proportional to kn
 //!     (linear springs, the same packing), and a bond's tensile strength kn eps_b (r_i + r_j) sets the
-//!     UCS, so eps_b *= (ucs target / ucs) / (kn factor);
+//!     UCS, so eps_b *= (ucs target / ucs) / (kn factor) (or by c / c target when c is the strength
+//!     target and c0 is not searched); c0 *= c target / c;
 //!  3. NLopt's Nelder-Mead (LN_NELDERMEAD) on the logarithms of the parameters, minimising the sum of
 //!     squared relative errors, stopping once every target is within --tolerance or after --max-evals
 //!     evaluations. Each evaluation runs the needed tests on every seed (deterministic for a seed set).
