@@ -23,62 +23,11 @@ namespace {
 
 using testing::TempDir;
 
-const char* const kScene = R"(
-[scene]
-name = "restart_block"
-damping = 0.2
-
-[[material]]
-name = "rock"
-kn = 1.0e8
-ks = 5.0e7
-mu = 0.5
-c0 = 1.0e4
-eps_b = 0.002
-bond = "all"
-
-[particles]
-source = "hex"
-
-[particles.hex]
-rows = 8
-cols = 20
-radius = 3.0
-origin = [3.0, 3.0]
-material = "rock"
-
-[[body]]
-name = "piston"
-velocity = [-2.0, 0.0]
-
-[[wall]]
-name = "base"
-from = [-10.0, 0.0]
-to = [130.0, 0.0]
-
-[[wall]]
-name = "left"
-from = [0.0, -10.0]
-to = [0.0, 100.0]
-
-[[wall]]
-name = "right"
-from = [120.0, -10.0]
-to = [120.0, 100.0]
-body = "piston"
-
-[stages]
-bond_at = "start"
-bond_tolerance = 0.5
-run_time = 10.0
-
-[neighbour]
-reorder_every = 1
-)";
+const std::string kScene = "tests/data/restart_block.toml";
 
 Scene make_scene()
 {
-    Scene s = build_scene(parse_scene(kScene, "restart_block.toml"));
+    Scene s = build_scene(read_scene(testing::source_path(kScene)));
     s.engine->set_bodies_moving(true);
     return s;
 }
