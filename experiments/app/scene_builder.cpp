@@ -151,6 +151,13 @@ void choose_time_step(Scene& scene, const std::string& when)
 {
     const TimeSpec& t = scene.spec.time;
     scene.critical = scene.engine->critical_step(t.min_coordination);
+    if (!(scene.critical.dt > 0) || !std::isfinite(scene.critical.dt)) {  // e.g. radii so small that r^2 underflows
+        std::ostringstream os;
+        os << "a scene whose critical time step at " << when << " is finite and > 0, not " << scene.critical.dt
+           << " s (m_min = " << scene.critical.m_min << " kg, k_max = " << scene.critical.k_max
+           << " N/m): check the smallest radius and density";
+        throw ConfigError(scene.spec.source_file, "time.dt", t.dt_auto ? "\"auto\"" : std::to_string(t.dt), os.str());
+    }
     if (t.dt_auto) {
         scene.dt = t.safety * scene.critical.dt;
     } else {

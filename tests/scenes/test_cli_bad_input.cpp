@@ -199,6 +199,12 @@ TEST_F(BadInput, MissingSceneFile) { expect_refused(bad + "no_such_scene.toml", 
 TEST_F(BadInput, UnknownOverride) { expect_refused(verify + "settling_column.toml", "--set time.dtt=1", {"time.dtt"}); }
 TEST_F(BadInput, BadOverrideValue) { expect_refused(verify + "settling_column.toml", "--set time.safety=2", {"time.safety", "2"}); }
 
+// Radii so small that the disc mass and the critical step underflow to 0: refused when the scene is built.
+TEST_F(BadInput, CriticalStepUnderflows)
+{
+    expect_refused(bad + "tiny_radius.toml", "", {"tiny_radius.toml", "key 'time.dt' = \"auto\"", "is finite and > 0, not 0 s"});
+}
+
 // An explicit dt above the critical step is refused before the run.
 TEST_F(BadInput, TimeStepAboveCritical)
 {

@@ -246,6 +246,27 @@ TEST(SceneReader, SyntaxErrorNamesLineAndColumn) {
     EXPECT_NE(e.find("TOML syntax error"), std::string::npos) << e;
 }
 
+// toml++ 3.3 classifies a non-ASCII character met while skipping whitespace with undefined behaviour
+// (found by tests/fuzz): the reader refuses those places first, and keeps non-ASCII text in strings and comments.
+TEST(SceneReader, NonAsciiOutsideStringsRefusedBeforeToml) {
+    std::string e = error_of([] { parse_scene("\xcc\xaa", "u.toml"); });
+    EXPECT_NE(e.find("u.toml:1:1: TOML syntax error: a non-ASCII character outside strings"), std::string::npos) << e;
+    e = error_of([] { parse_scene(kMinimal + "[time]\ndt = [0,\xd1\xa2]\n", "u.toml"); });
+    EXPECT_NE(e.find("u.toml:14:9: TOML syntax error"), std::string::npos) << e;
+    e = error_of([] { parse_scene("s = \"\"\"\\\n  \xc2\xa7\"\"\"\n" + kMinimal, "u.toml"); });
+    EXPECT_NE(e.find("u.toml:2:3: TOML syntax error"), std::string::npos) << e;
+    e = error_of([] { parse_scene("x = 0x7f&ff\"a\xef\xbb\xbe\"\n" + kMinimal, "u.toml"); });  // a word toml++ scans
+    EXPECT_NE(e.find("u.toml:1:14: TOML syntax error"), std::string::npos) << e;
+    e = error_of([] { parse_scene("s = \"\"\"\\\xc3\xa9\"\"\"\n" + kMinimal, "u.toml"); });
+    EXPECT_NE(e.find("u.toml:1:9: TOML syntax error"), std::string::npos) << e;
+    const std::string ok = "# d\xc3\xa9p\xc3\xb4t\n" + kMinimal + "[[body]]\nname = \"d\xc3\xa9p\xc3\xb4t\\\"\"\n"
+                           "[[wall]]\nname = '''\xc3\xa9'''''\nfrom = [0, 0]\nto = [1, 0]\nbody = 'd\xc3\xa9p\xc3\xb4t\"'\n";
+    const SceneSpec s = parse_scene(ok, "u.toml");
+    EXPECT_EQ(s.bodies.at(0).name, "d\xc3\xa9p\xc3\xb4t\"");
+    EXPECT_EQ(s.walls.at(0).name, "\xc3\xa9''");
+    EXPECT_EQ(parse_scene(kMinimal, "u.toml", {"scene.name=d\xc3\xa9p\xc3\xb4t"}).name, "d\xc3\xa9p\xc3\xb4t");
+}
+
 // ---- one case per malformed scene file ----------------------------------------------------------------
 
 struct BadScene {
@@ -319,6 +340,7 @@ TEST(SceneReader, EveryBadSceneFileHasACase) {
     for (const auto& e : fs::directory_iterator(kData + "bad")) {
         const std::string name = e.path().filename().string();
         if (e.path().extension() != ".toml" || name == "syntax_error.toml") continue;  // that one: above
+        if (name == "tiny_radius.toml") continue;  // read fine, refused when built: tests/scenes/test_cli_bad_input.cpp
         EXPECT_TRUE(std::any_of(std::begin(kBadScenes), std::end(kBadScenes),
                                 [&](const BadScene& c) { return name == c.file; }))
             << name << " has no case in kBadScenes";
