@@ -57,7 +57,8 @@ void RunDirectory::open_log()
     log_ = std::fopen((fs::path(path_) / "log.txt").c_str(), "ae");
     if (!log_) throw std::runtime_error("cannot open '" + path_ + "/log.txt': " + std::strerror(errno));
     // the lock tells a --resume that this run is still going (the kernel drops it when we die)
-    if (::flock(::fileno(log_), LOCK_EX | LOCK_NB) != 0) {
+    // (a file system without locks, ENOLCK, just goes without)
+    if (::flock(::fileno(log_), LOCK_EX | LOCK_NB) != 0 && errno == EWOULDBLOCK) {
         std::fclose(log_);
         log_ = nullptr;
         throw std::runtime_error("run directory '" + path_ + "' is in use by another stratadem process");

@@ -91,36 +91,46 @@ int nonzero(const std::vector<double>& v)
     return n;
 }
 
+//! The scene run 2n steps in one go, and the checkpoint of a second run of it after n steps.
+struct TwoRuns {
+    Scene whole;
+    Checkpoint at_n;
+    int rebuilds_at_n = 0, broken_at_n = 0;
+};
+
+TwoRuns two_runs(long n)
+{
+    TwoRuns r;
+    r.whole = make_scene();
+    r.whole.engine->run(2 * n);
+    Scene first = make_scene();
+    first.engine->run(n);
+    first.engine->save(r.at_n);
+    r.rebuilds_at_n = first.engine->rebuild_count();
+    r.broken_at_n = count_broken(first.engine->bonds());
+    return r;
+}
+
 TEST(RestartEngine, TwoNStepsEqualNStepsCheckpointRestartNSteps)
 {
     const long n = 1200;
-    Scene whole = make_scene();
-    whole.engine->run(2 * n);
-
-    Scene first = make_scene();
-    first.engine->run(n);
-    const int rebuilds_at_n = first.engine->rebuild_count();
-    const int broken_at_n = count_broken(first.engine->bonds());
+    const TwoRuns r = two_runs(n);
     TempDir dir("stratadem-restart");
     const std::string file = dir / "ckpt.h5";
-    {
-        Checkpoint c;
-        first.engine->save(c);
-        write_checkpoint(file, c, make_provenance(1, "restart_block", "", "test"));
-    }
-    first.engine.reset();  // nothing of the first engine survives but the file
+    write_checkpoint(file, r.at_n, make_provenance(1, "restart_block", "", "test"));
 
     Scene second = make_scene();  // built afresh (a new pack, new bonds), then overwritten by the file
     second.engine->restore(read_checkpoint(file));
     second.engine->run(n);
 
     // the run is not trivial: it rebuilt, broke bonds, carries friction history, moved the wall
-    ASSERT_GT(whole.engine->rebuild_count(), rebuilds_at_n + 2);
-    ASSERT_GT(count_broken(whole.engine->bonds()), broken_at_n);
-    ASSERT_GT(nonzero(flat(whole.engine->tangential_history())), 10);
-    ASSERT_LT(whole.engine->walls()[2].ax, 120.0 - 1.0);
+    const Engine& whole = *r.whole.engine;
+    ASSERT_GT(whole.rebuild_count(), r.rebuilds_at_n + 2);
+    ASSERT_GT(count_broken(whole.bonds()), r.broken_at_n);
+    ASSERT_GT(nonzero(flat(whole.tangential_history())), 10);
+    ASSERT_LT(whole.walls()[2].ax, 120.0 - 1.0);
 
-    const auto diff = differences(*whole.engine, *second.engine);
+    const auto diff = differences(whole, *second.engine);
     EXPECT_TRUE(diff.empty()) << "differ after restart: " << ::testing::PrintToString(diff);
 }
 
@@ -128,12 +138,8 @@ TEST(RestartEngine, EverySavedArrayMatters)
 {
     // the comparison can fail: a checkpoint with one array changed continues differently
     const long n = 300;
-    Scene whole = make_scene();
-    whole.engine->run(2 * n);
-    Scene first = make_scene();
-    first.engine->run(n);
-    Checkpoint saved;
-    first.engine->save(saved);
+    const TwoRuns r = two_runs(n);
+    const Checkpoint& saved = r.at_n;
     ASSERT_GT(nonzero(saved.f64s("engine.history")), 0);
 
     const std::vector<std::pair<std::string, std::function<void(Checkpoint&)>>> changes = {
@@ -154,7 +160,7 @@ TEST(RestartEngine, EverySavedArrayMatters)
         Scene s = make_scene();
         s.engine->restore(c);
         s.engine->run(n);
-        const auto diff = differences(*whole.engine, *s.engine);
+        const auto diff = differences(*r.whole.engine, *s.engine);
         EXPECT_EQ(diff.empty(), what == "none") << what << ": " << ::testing::PrintToString(diff);
     }
 }
