@@ -223,8 +223,9 @@ std::string last_line(const std::string& file)
     const std::string t = text.str();
     const std::size_t end = t.find_last_not_of(" \t\r\n");
     if (end == std::string::npos) return "";
-    const std::size_t start = t.rfind('\n', end);
-    return t.substr(start == std::string::npos ? 0 : start + 1, end + 1 - (start == std::string::npos ? 0 : start + 1));
+    const std::size_t newline = t.rfind('\n', end);
+    const std::size_t from = newline == std::string::npos ? 0 : newline + 1;
+    return t.substr(from, end + 1 - from);
 }
 
 int resume_error(int status, const std::string& what)

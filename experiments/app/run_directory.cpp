@@ -154,12 +154,13 @@ std::vector<std::pair<int, std::string>> checkpoint_files(const std::string& run
     std::vector<std::pair<int, std::string>> out;
     std::error_code ec;
     for (const auto& e : fs::directory_iterator(fs::path(run_dir) / "checkpoints", ec)) {
-        const std::string n = e.path().filename().string();
-        int index = -1;
-        char tail = 0;
         // exactly ckpt_<digits>.h5 (not the temp files ckpt_NNNNNN.h5.tmp.<pid>)
-        if (std::sscanf(n.c_str(), "ckpt_%d.h5%c", &index, &tail) == 1 && index >= 0 && n.size() == 14)
-            out.emplace_back(index, e.path().string());
+        const std::string n = e.path().filename().string();
+        const std::size_t digits = n.size() - std::min(n.size(), std::size_t{8});  // "ckpt_" + ".h5"
+        if (n.rfind("ckpt_", 0) != 0 || n.compare(n.size() - 3, 3, ".h5") != 0 || digits == 0 || digits > 9) continue;
+        const std::string number = n.substr(5, digits);
+        if (number.find_first_not_of("0123456789") == std::string::npos)
+            out.emplace_back(std::stoi(number), e.path().string());
     }
     std::sort(out.begin(), out.end(), std::greater<>());
     return out;
