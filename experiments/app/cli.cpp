@@ -120,7 +120,7 @@ int cli_main(int argc, char** argv)
     if (*seed_opt) run.seed = seed;
     if (*run_cmd) {
         if (run.scene_file.empty() && run.resume.empty()) {
-            std::fprintf(stderr, "stratadem run: error: a scene file (or --resume RUN_DIR) is required\n");
+            std::fprintf(stderr, "stratadem run: error: scene is required (a scene file, or --resume RUN_DIR)\n");
             return 2;
         }
         return run_scene_command(run);
