@@ -332,7 +332,8 @@ int run_calibration(const SceneSpec& spec, const LabOptions& o, RunDirectory& di
     const MaterialSpec m = cal.material_at(best.params);
     std::ostringstream head;
     head << "# Calibrated by `stratadem lab calibrate` on scene '" << spec.name << "' at resolution "
-         << spec.lab.resolution << ", seeds " << spec.seed << ".." << spec.seed + cal.seeds() - 1 << ":\n";
+         << spec.lab.resolution << ", seeds " << spec.seed << ".." << spec.seed + cal.seeds() - 1 << ":\n"
+         << "#   " << o.command_line << "\n";
     for (std::size_t t = 0; t < cal.targets().size(); ++t)
         head << "#   " << cal.targets()[t].key << " = " << g(best.mean[t]) << " +- " << g(best.sd[t]) << " "
              << kTargetUnit.at(cal.targets()[t].key) << " (target " << g(cal.targets()[t].value) << ")\n";

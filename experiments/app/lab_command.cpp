@@ -131,9 +131,9 @@ public:
         char line[400];
         std::snprintf(line, sizeof line,
                       "%s, sigma3 %.3g MPa: peak %.4g MPa at strain %.4f, E %.4g GPa, broken %.1f%% at peak; "
-                      "KE/elastic at peak %.2e (%s); %s",
+                      "KE/elastic while loading <= %.2e (%s); %s",
                       who.c_str(), t.confining * 1e-6, t.peak.stress * 1e-6, t.peak.strain, t.young * 1e-9,
-                      100 * t.rows[t.peak.index].broken_fraction, t.ke_ratio_at_peak,
+                      100 * t.rows[t.peak.index].broken_fraction, t.ke_ratio_max,
                       t.quasi_static ? "quasi-static" : "NOT quasi-static: load more slowly", t.stop_reason.c_str());
         return line;
     }

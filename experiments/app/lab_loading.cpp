@@ -95,13 +95,16 @@ LoadTest run_load_test(LabSample& sample, const LabSpec& lab, double confining,
     t.young = secant_modulus(strain, sigma1, confining);
     const LoadRow& at_peak = t.rows[t.peak.index];
     t.ke_ratio_at_peak = at_peak.elastic > 0 ? at_peak.kinetic / at_peak.elastic : 0.0;
+    // quasi-static: the loading up to failure (after the ramp, from 10% of the peak's rise to the row
+    // before the peak) kept KE/elastic below the bound; the burst of failure itself is reported apart
     for (std::size_t i = 0; i <= t.peak.index; ++i) {
         const LoadRow& r = t.rows[i];
         if (r.step < ramp) continue;
-        if (r.elastic > 0) t.ke_ratio_max = std::max(t.ke_ratio_max, r.kinetic / r.elastic);
+        const bool loading = i < t.peak.index && r.sigma1 - confining >= 0.1 * (t.peak.stress - confining);
+        if (loading && r.elastic > 0) t.ke_ratio_max = std::max(t.ke_ratio_max, r.kinetic / r.elastic);
         if (confined) t.servo_error_max = std::max(t.servo_error_max, std::abs(r.sigma3 - confining) / confining);
     }
-    t.quasi_static = t.ke_ratio_at_peak < lab.ke_ratio_max;
+    t.quasi_static = t.ke_ratio_max < lab.ke_ratio_max;
     return t;
 }
 

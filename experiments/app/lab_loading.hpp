@@ -29,9 +29,10 @@ struct LoadTest {
     std::vector<LoadRow> rows;
     Peak peak;                    //!< of sigma1
     double young = 0;             //!< Pa, slope between 10% and 50% of the peak's rise
-    double ke_ratio_at_peak = 0;  //!< kinetic / elastic energy at the peak
-    double ke_ratio_max = 0;      //!< largest kinetic / elastic energy between the ramp's end and the peak
-    bool quasi_static = false;    //!< ke_ratio_at_peak below the bound
+    double ke_ratio_at_peak = 0;  //!< kinetic / elastic energy at the peak (the onset of failure)
+    double ke_ratio_max = 0;      //!< largest kinetic / elastic energy while loading: after the ramp, from
+                                  //!< 10% of the peak's rise up to the row before the peak
+    bool quasi_static = false;    //!< ke_ratio_max below lab.ke_ratio_max
     double servo_error_max = 0;   //!< largest |sigma3 - target| / target from the ramp's end to the peak
     long consolidation_steps = 0; //!< steps to bring all four walls to the confining stress
     std::string stop_reason;
