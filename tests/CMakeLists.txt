@@ -13,3 +13,9 @@ foreach(dir unit physics scenes lab robustness)
                          PROPERTIES ENVIRONMENT "OMP_PROC_BIND=false")
   endif()
 endforeach()
+# A real `mpirun -n 2 stratadem ensemble` (tests/scenes/test_ensemble_mpirun.cpp), only where mpirun exists:
+# the ensemble needs no MPI library (it reads OMPI_COMM_WORLD_* from the environment), only the launcher.
+find_program(STRATADEM_MPIEXEC NAMES mpirun mpiexec DOC "MPI launcher for the mpirun ensemble test")
+if(STRATADEM_MPIEXEC AND TARGET test_scenes)
+  target_compile_definitions(test_scenes PRIVATE STRATADEM_MPIEXEC="${STRATADEM_MPIEXEC}")
+endif()

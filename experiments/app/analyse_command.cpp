@@ -5,6 +5,7 @@
 #include "core/scene_reader.hpp"
 #include "core/snapshot_io.hpp"
 #include "core/strain_map.hpp"
+#include "repro/breach.hpp"
 #include "repro/horizons.hpp"
 #include "repro/metrics.hpp"
 
@@ -196,20 +197,43 @@ json dip_profile_at(const json& entries, double target)
     return out;
 }
 
-json make_summary(const json& entries, const json& geometry, double bin_width, double threshold)
+//! The top pregrowth horizon of every entry, for the breach criterion (repro/breach.hpp).
+std::vector<BreachSample> breach_samples(const json& entries)
+{
+    std::vector<BreachSample> out;
+    for (const json& e : entries) {
+        BreachSample b;
+        b.slip_m = e["slip_m"].get<double>();
+        b.snapshot = e["snapshot"].get<bool>();
+        for (const json& h : e["horizons"])
+            if (h["layer"] == e["top_pregrowth_layer"]) {
+                b.offset = h["offset"].get<bool>();
+                b.disconnected = h["disconnected"].get<bool>();
+                b.jump_m = h["jump_m"].is_number() ? h["jump_m"].get<double>() : 0.0;
+            }
+        out.push_back(b);
+    }
+    return out;
+}
+
+json make_summary(json& entries, const json& geometry, double bin_width, double threshold, const BreachCriterion& bc)
 {
     json s;
     s["geometry"] = geometry;
     s["bin_width_m"] = bin_width;
     s["threshold_deg"] = threshold;
-    json breach = nullptr, breach_snap = nullptr;
-    for (const json& e : entries) {
-        if (!e["top_pregrowth_offset"].get<bool>()) continue;
-        if (breach.is_null()) breach = e["slip_m"];
-        if (breach_snap.is_null() && e["snapshot"].get<bool>()) breach_snap = e["slip_m"];
+    const BreachResult br = find_breach(breach_samples(entries), bc);
+    for (std::size_t k = 0; k < entries.size(); ++k) {
+        entries[k]["top_pregrowth_breach_evidence"] = static_cast<bool>(br.evidence[k]);
+        entries[k]["breached"] = br.index >= 0 && static_cast<int>(k) >= br.index;
     }
+    const json breach = num(br.slip_m);
     s["breach_slip_m"] = breach;
-    s["breach_slip_snapshots_m"] = breach_snap;
+    s["breach_slip_snapshots_m"] = num(br.slip_snapshots_m);
+    s["breach_criterion"] = json{{"min_offset_m", bc.min_offset_m},
+                                 {"persist_entries", bc.persist},
+                                 {"first_offset_slip_m", num(br.first_offset_m)},
+                                 {"split_slip_m", num(br.split_slip_m)}};
     // the first entry (normally slip 0, before faulting): what noise alone gives
     if (!entries.empty()) {
         const json& first = entries.front();
@@ -281,6 +305,10 @@ int analyse_run_directory(const AnalyseOptions& options)
     if (!fs::is_directory(run_dir, ec)) return fail(2, "run directory '" + options.run_dir + "' does not exist");
     if (!(options.threshold_deg > 0 && options.threshold_deg < 90))
         return fail(2, "--threshold must be between 0 and 90 degrees");
+    if (options.breach_persist < 0 || options.breach_persist > 1000)
+        return fail(2, "--breach-persist must be between 0 and 1000 entries (got " + std::to_string(options.breach_persist) + ")");
+    if (!std::isfinite(options.breach_min_offset_m))
+        return fail(2, "--breach-min-offset must be a number of m (< 0: half the layer thickness)");
     const std::vector<fs::path> snaps = files_in(run_dir / "snapshots", "snap_");
     const std::vector<fs::path> frames = files_in(run_dir / "frames", "frame_");
     if (snaps.empty() && frames.empty())
@@ -467,7 +495,12 @@ int analyse_run_directory(const AnalyseOptions& options)
                           {"growth_far_field_m", mo.growth_far_field},
                           {"growth_window_m", mo.growth_window},
                           {"strain_window_m", strain_window}};
-    out["summary"] = make_summary(entries, geometry, ho.bin_width, mo.threshold_deg);
+    BreachCriterion bc;
+    bc.persist = options.breach_persist;
+    bc.min_offset_m = options.breach_min_offset_m >= 0
+                          ? options.breach_min_offset_m
+                          : 0.5 * spec.fault_fold.layer_thickness * spec.fault_fold.scale();
+    out["summary"] = make_summary(entries, geometry, ho.bin_width, mo.threshold_deg, bc);
     out["entries"] = entries;
     const std::string path = (run_dir / "metrics.json").string();
     try {

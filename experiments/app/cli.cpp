@@ -5,6 +5,7 @@
 #include "experiments/app/lab_command.hpp"
 #include "experiments/app/render_command.hpp"
 #include "experiments/app/run_command.hpp"
+#include "experiments/app/study_error_time.hpp"
 #include "experiments/app/study_stability.hpp"
 
 #include <CLI/CLI.hpp>
@@ -50,6 +51,10 @@ int cli_main(int argc, char** argv)
     auto* analyse_cmd = app.add_subcommand("analyse", "Structural metrics of a fault-fold run (metrics.json, strain maps)");
     analyse_cmd->add_option("run_dir", analyse.run_dir, "Run directory (holds frames/ and snapshots/)")->required();
     analyse_cmd->add_option("--threshold", analyse.threshold_deg, "Monocline dip threshold, degrees (default 3)");
+    analyse_cmd->add_option("--breach-persist", analyse.breach_persist,
+                            "A breach must persist in this many following entries (default 2: 50 m of slip)");
+    analyse_cmd->add_option("--breach-min-offset", analyse.breach_min_offset_m,
+                            "Least step of the top pregrowth horizon for a breach, m (default: half a layer)");
 
     EnsembleOptions ensemble;
     auto* ensemble_cmd = app.add_subcommand("ensemble", "Run N seeds of a fault-fold scene, analyse them, and write ensemble statistics");
@@ -111,6 +116,29 @@ int cli_main(int argc, char** argv)
     stability_cmd->add_option("--time-scale", stability.time_scale, "Multiply every case's wall-time limit (default 1)");
     stability_cmd->add_option("--run-case", stability.run_case, "(internal) run one case in this process")->group("");
     stability_cmd->add_option("--case-dir", stability.case_dir, "(internal) folder of that case")->group("");
+    StudyErrorTimeOptions error_time;
+    auto* error_time_cmd = study_cmd->add_subcommand(
+        "error-vs-time", "Error of each resolution x slip rate x safety level against the finest, slowest, per wall time (docs/error-vs-time.md)");
+    error_time_cmd->add_option("scene", error_time.scene_file, "Scene file (TOML, with [fault_fold])")->required();
+    error_time_cmd->add_option("--levels", error_time.levels, "Levels RES:RATE[:SAFETY]: coarse|medium|paper, slip rate m/s, time-step safety (default the scene's)")
+        ->required()
+        ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
+    error_time_cmd->add_option("--reference", error_time.reference, "Reference level (default: finest, slowest, smallest safety)");
+    error_time_cmd->add_option("--seeds", error_time.seeds, "Members per level (default 3)");
+    error_time_cmd->add_option("--first-seed", error_time.first_seed, "First seed (default 1)");
+    error_time_cmd->add_option("-j,--jobs", error_time.jobs, "Members run at a time (default 1)");
+    error_time_cmd->add_option("--set", error_time.overrides, "Override a key for every member, e.g. fault_fold.slip=500 (m; repeatable)")
+        ->expected(1)
+        ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
+    error_time_cmd->add_option("--metric", error_time.metrics, "Compare only these: KEY (summary) or KEY@SLIP (m; repeatable)")
+        ->expected(1)
+        ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
+    error_time_cmd->add_option("--tolerance", error_time.tolerance, "Also allow this fraction of |reference mean| (default 0: noise floor only)");
+    error_time_cmd->add_option("--noise-factor", error_time.noise_factor, "Allowance in reference sds (default 1)");
+    error_time_cmd->add_option("--out", error_time.out, "Study folder (default runs/<name>-error-vs-time); reused to resume");
+    error_time_cmd->add_option("--doc", error_time.doc, "Also write the tables into this Markdown file, between its marker lines");
+    error_time_cmd->add_flag("--report-only", error_time.report_only, "Run nothing: compare the ensembles already in --out");
+    error_time_cmd->add_flag("--quiet", error_time.quiet, "No progress lines");
 
     try {
         app.parse(argc, argv);
@@ -132,6 +160,7 @@ int cli_main(int argc, char** argv)
     if (*analyse_cmd) return analyse_run_directory(analyse);
     if (*ensemble_cmd) return ensemble_command(ensemble);
     if (*stability_cmd) return study_stability_command(stability);
+    if (*error_time_cmd) return study_error_time_command(error_time);
     if (*lab_cmd) {
         for (auto* opt : lab_seed_opts)
             if (*opt) lab.seed = lab_seed;

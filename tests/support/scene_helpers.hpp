@@ -12,6 +12,7 @@
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
+#include <fstream>
 #include <sstream>
 #include <stdexcept>
 #include <string>
@@ -63,6 +64,26 @@ inline int run_stratadem(const std::vector<std::string>& args, const std::string
     const int status = std::system(cmd.c_str());
     if (status == -1 || !WIFEXITED(status)) return -1;
     return WEXITSTATUS(status);
+}
+
+//! The whole content of a file ("" when it cannot be read).
+inline std::string read_text_file(const std::string& path)
+{
+    std::ifstream in(path, std::ios::binary);
+    std::ostringstream os;
+    os << in.rdbuf();
+    return os.str();
+}
+
+inline bool contains(const std::string& text, const std::string& what) { return text.find(what) != std::string::npos; }
+
+//! Runs the stratadem binary with these arguments; returns its exit status and its stdout + stderr
+//! (captured in `log`, which is replaced).
+inline std::pair<int, std::string> run_stratadem_capture(const std::vector<std::string>& args, const std::string& log)
+{
+    std::filesystem::remove(log);
+    const int status = run_stratadem(args, log);
+    return {status, read_text_file(log)};
 }
 
 //! Path of a file in the source tree.

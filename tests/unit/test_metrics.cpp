@@ -10,6 +10,8 @@
 
 #include <gtest/gtest.h>
 
+#include <nlohmann/json.hpp>
+
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -525,4 +527,9 @@ TEST(Metrics, AnalyseCommand)
     for (std::size_t pos = json.find("\"file\":"); pos != std::string::npos; pos = json.find("\"file\":", pos + 1)) ++entries;
     EXPECT_EQ(entries, 4u);
     EXPECT_EQ(json.find("frames/frame_0002.h5"), std::string::npos);
+    // the breach criterion: half a coarse layer (55 m x 4 / 2) and two following entries
+    const auto m = nlohmann::json::parse(json);
+    EXPECT_DOUBLE_EQ(m["summary"]["breach_criterion"]["min_offset_m"].get<double>(), 110.0);
+    EXPECT_EQ(m["summary"]["breach_criterion"]["persist_entries"], 2);
+    EXPECT_FALSE(m["entries"][0]["breached"].get<bool>());
 }

@@ -1,0 +1,91 @@
+// The breaching displacement (repro/breach.*): a clean step breaches where it appears; a transient step
+// (one frame, or short flickers of a noisy horizon), a step smaller than the minimum offset and a
+// contact-graph split without a step do not count; the end of the run, snapshots, and persist = 0 (the
+// unguarded criterion).
+#include "repro/breach.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <string>
+#include <vector>
+
+namespace stratadem {
+namespace {
+
+//! Entries every 25 m; '1' = offset with a `jump` step, 'd' = offset by a contact split only (small step),
+//! '0' = continuous; every 10th entry is a snapshot.
+std::vector<BreachSample> samples(const std::string& pattern, double jump = 300.0)
+{
+    std::vector<BreachSample> out;
+    for (std::size_t k = 0; k < pattern.size(); ++k) {
+        BreachSample b;
+        b.slip_m = 25.0 * k;
+        b.snapshot = k % 10 == 0;
+        b.offset = pattern[k] != '0';
+        b.disconnected = pattern[k] == 'd';
+        b.jump_m = pattern[k] == '1' ? jump : 20.0;
+        out.push_back(b);
+    }
+    return out;
+}
+
+BreachCriterion criterion(double min_offset = 110.0, int persist = 2)
+{
+    BreachCriterion c;
+    c.min_offset_m = min_offset;
+    c.persist = persist;
+    return c;
+}
+
+TEST(Breach, CleanStepBreachesWhereItAppears)
+{
+    const BreachResult r = find_breach(samples("000011111111111111111111"), criterion());
+    EXPECT_EQ(r.index, 4);
+    EXPECT_DOUBLE_EQ(r.slip_m, 100.0);
+    EXPECT_DOUBLE_EQ(r.first_offset_m, 100.0);
+    EXPECT_DOUBLE_EQ(r.slip_snapshots_m, 250.0);  // entry 10, the first snapshot after it
+    EXPECT_TRUE(std::isnan(r.split_slip_m));
+    ASSERT_EQ(r.evidence.size(), 24u);
+    EXPECT_FALSE(r.evidence[3]);
+    EXPECT_TRUE(r.evidence[4]);
+}
+
+TEST(Breach, TransientStepDoesNotCount)
+{
+    // a one-frame step at 75 m (the false positive), and flickers of two frames, before the real breach
+    const BreachResult r = find_breach(samples("000100011000110000111111"), criterion());
+    EXPECT_DOUBLE_EQ(r.first_offset_m, 75.0);  // the unguarded criterion fires on the transient
+    EXPECT_EQ(r.index, 18);
+    EXPECT_DOUBLE_EQ(r.slip_m, 450.0);
+    EXPECT_DOUBLE_EQ(r.slip_snapshots_m, 500.0);
+    // with one entry of persistence the two-frame flickers would count, with none the transient
+    EXPECT_DOUBLE_EQ(find_breach(samples("000100011000110000111111"), criterion(110, 1)).slip_m, 175.0);
+    EXPECT_DOUBLE_EQ(find_breach(samples("000100011000110000111111"), criterion(110, 0)).slip_m, 75.0);
+}
+
+TEST(Breach, SmallStepOrSplitWithoutAStepDoesNotCount)
+{
+    // a persistent step of 60 m (noise-sized at coarse resolution) is below half a 220 m layer
+    BreachResult r = find_breach(samples("000011111111", 60.0), criterion());
+    EXPECT_EQ(r.index, -1);
+    EXPECT_TRUE(std::isnan(r.slip_m));
+    EXPECT_TRUE(std::isnan(r.slip_snapshots_m));
+    EXPECT_DOUBLE_EQ(r.first_offset_m, 100.0);
+    EXPECT_DOUBLE_EQ(find_breach(samples("000011111111", 60.0), criterion(50.0)).slip_m, 100.0);
+    // a contact-graph split with a 20 m step: reported as a split, not as a breach
+    r = find_breach(samples("00dddddddd11111"), criterion());
+    EXPECT_DOUBLE_EQ(r.split_slip_m, 50.0);
+    EXPECT_DOUBLE_EQ(r.slip_m, 250.0);
+}
+
+TEST(Breach, EndOfRun)
+{
+    EXPECT_EQ(find_breach(samples("0000000001"), criterion()).index, -1);  // nothing follows: unconfirmed
+    EXPECT_EQ(find_breach(samples("0000000011"), criterion()).index, 8);   // the one entry left agrees
+    EXPECT_EQ(find_breach(samples("0000000001"), criterion(110, 0)).index, 9);
+    EXPECT_EQ(find_breach({}, criterion()).index, -1);
+}
+
+} // namespace
+} // namespace stratadem
