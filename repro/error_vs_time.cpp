@@ -149,9 +149,9 @@ json compare_error_levels(const std::vector<ErrorLevel>& levels, std::size_t ref
                        {"definition",
                         "error = level mean - reference mean; allowance = max(noise_factor x reference sd, tolerance x "
                         "|reference mean|); a row is scored when the reference has n >= 2 and allowance > 0; score = "
-                        "root mean square of |error| / allowance over the scored rows (infinite when the level lacks "
-                        "a scored value); a level is within when its score <= 1; recommended: the cheapest level "
-                        "(mean wall time per member) that is within"}};
+                        "median of |error| / allowance over the scored rows (a scored row without a value counts as "
+                        "infinite); rms = their root mean square; a level is within when its score <= 1; "
+                        "recommended: the cheapest level (mean wall time per member) that is within"}};
 
     const double ref_wall = mean_of(ref.wall_s);
     json lv = json::array();
@@ -169,9 +169,8 @@ json compare_error_levels(const std::vector<ErrorLevel>& levels, std::size_t ref
                       {"reference", &l == &ref}});
     }
 
-    std::vector<double> sum_sq(levels.size(), 0.0);
-    std::vector<int> scored(levels.size(), 0), within(levels.size(), 0);
-    std::vector<bool> missing(levels.size(), false);
+    std::vector<std::vector<double>> ratios(levels.size());  // |error| / allowance of the scored rows
+    std::vector<int> within(levels.size(), 0);
     json rows = json::array();
     for (const ErrorMetric& m : metrics) {
         const json& rs = stats_of(ref.ensemble, m);
@@ -199,12 +198,8 @@ json compare_error_levels(const std::vector<ErrorLevel>& levels, std::size_t ref
                       {"sd", num(sd)}, {"error", num(err)}, {"error_se", num(se)},
                       {"error_over_allowance", num(ratio)}, {"within", ok}};
             if (is_scored && i != reference) {
-                ++scored[i];
                 within[i] += ok;
-                if (std::isfinite(ratio))
-                    sum_sq[i] += ratio * ratio;
-                else
-                    missing[i] = true;
+                ratios[i].push_back(std::isfinite(ratio) ? ratio : std::numeric_limits<double>::infinity());
             }
             per.push_back(e);
         }
@@ -219,19 +214,32 @@ json compare_error_levels(const std::vector<ErrorLevel>& levels, std::size_t ref
         json& l = lv[i];
         if (i == reference) {
             l["score"] = 0.0;
+            l["rms"] = 0.0;
             l["rows_scored"] = 0;
             l["rows_within"] = 0;
+            l["rows_missing"] = 0;
             l["within"] = true;
             l["missing"] = false;
             continue;
         }
-        const double score = missing[i] || scored[i] == 0 ? kNaN : std::sqrt(sum_sq[i] / scored[i]);
+        std::vector<double> r = ratios[i];
+        double sum_sq = 0;
+        int missing = 0;
+        for (const double x : r) {
+            missing += !std::isfinite(x);
+            sum_sq += std::isfinite(x) ? x * x : 0.0;
+        }
+        std::sort(r.begin(), r.end());  // the median of the ratios, +inf counted (sorted last)
+        const std::size_t n = r.size();
+        const double score = n == 0 ? kNaN : n % 2 ? r[n / 2] : 0.5 * (r[n / 2 - 1] + r[n / 2]);
         const bool ok = std::isfinite(score) && score <= 1.0;
         l["score"] = num(score);
-        l["rows_scored"] = scored[i];
+        l["rms"] = missing || n == 0 ? json(nullptr) : json(std::sqrt(sum_sq / static_cast<double>(n)));
+        l["rows_scored"] = n;
         l["rows_within"] = within[i];
+        l["rows_missing"] = missing;
         l["within"] = ok;
-        l["missing"] = static_cast<bool>(missing[i]);
+        l["missing"] = missing > 0;
         const double w = mean_of(levels[i].wall_s);
         if (ok && std::isfinite(w) && (best < 0 || w < mean_of(levels[static_cast<std::size_t>(best)].wall_s)))
             best = static_cast<int>(i);
@@ -247,7 +255,7 @@ json compare_error_levels(const std::vector<ErrorLevel>& levels, std::size_t ref
     else
         why = levels[rec].name + " is the cheapest level within the noise floor" +
               std::string(c.tolerance > 0 ? " / tolerance" : "") + " (score " + fmt(number(lv[rec], "score"), "%.2f") +
-              ", " + std::to_string(within[rec]) + " of " + std::to_string(scored[rec]) + " rows within)" +
+              ", " + std::to_string(within[rec]) + " of " + std::to_string(ratios[rec].size()) + " rows within)" +
               (cheaper ? ", " + fmt(ref_wall / rec_wall, "%.2g") + " x faster than the reference" : "");
     out["recommendation"] = {{"level", levels[rec].name}, {"is_reference", best < 0},
                              {"mean_wall_s", num(rec_wall)}, {"why", why}};
@@ -261,18 +269,19 @@ std::string error_vs_time_markdown(const json& c)
     os << "Reference level: `" << c.value("reference", std::string("?")) << "`. "
        << "Error = level mean − reference mean; allowance = max(" << fmt_j(c["criteria"]["noise_factor"], "%g")
        << " × reference sd, " << fmt_j(c["criteria"]["tolerance"], "%g")
-       << " × |reference mean|); score = RMS of |error| / allowance over the scored rows; a level is within when "
-          "its score ≤ 1.\n\n";
+       << " × |reference mean|); score = median of |error| / allowance over the scored rows (RMS beside it); a "
+          "level is within when its score ≤ 1.\n\n";
     os << "| level | resolution | slip rate (m/s) | safety | members | mean wall time (s) | element-steps | speed-up | "
-          "score | rows within | within |\n"
-       << "|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---|\n";
+          "score | RMS | rows within | within |\n"
+       << "|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---|\n";
     for (const auto& l : lv) {
         const bool ref = l.value("reference", false);
         os << "| `" << l["name"].get<std::string>() << "`" << (ref ? " (reference)" : "") << " | "
            << l["resolution"].get<std::string>() << " | " << fmt_j(l["slip_rate_m_s"], "%g") << " | "
            << fmt_j(l["safety"], "%g") << " | " << l["members"].get<int>() << " | " << fmt_j(l["mean_wall_s"], "%.0f")
            << " | " << fmt_j(l["mean_element_steps"], "%.3g") << " | " << fmt_j(l["speedup_vs_reference"], "%.2f")
-           << " | " << (ref ? "–" : l.value("missing", false) ? "∞ (missing)" : fmt_j(l["score"], "%.2f")) << " | "
+           << " | " << (ref ? "–" : fmt_j(l["score"], "%.2f")) << " | "
+           << (ref ? "–" : l.value("missing", false) ? "∞ (missing)" : fmt_j(l["rms"], "%.2f")) << " | "
            << (ref ? std::string("–")
                    : std::to_string(l["rows_within"].get<int>()) + "/" + std::to_string(l["rows_scored"].get<int>()))
            << " | " << (ref ? "–" : l.value("within", false) ? "yes" : "no") << " |\n";

@@ -52,10 +52,11 @@ ErrorMetric parse_error_metric(const std::string& text);
 
 //! The comparison (format "stratadem-error-vs-time-1"): levels (with mean wall time and cost), rows
 //! (metric, slip, unit, reference n / mean / sd, allowance, and per level n, mean, error = mean − mean_ref,
-//! |error| / allowance, within), per level the score (root mean square of |error| / allowance over the
-//! scored rows), rows within / scored, the verdict, and the recommendation. A row is scored when the
+//! |error| / allowance, within), per level the score (the median of |error| / allowance over the scored
+//! rows: robust to the rows whose reference sd is small by chance, which with 3 seeds is common) and their
+//! RMS, rows within / scored, the verdict (score <= 1), and the recommendation. A row is scored when the
 //! reference has n >= 2 and a positive allowance; a scored row where the level has no value counts as
-//! not within and makes the level's score infinite (written as null, "missing": true).
+//! an infinite ratio (not within; "missing": true, RMS null).
 //! `reference` indexes `levels`.
 nlohmann::json compare_error_levels(const std::vector<ErrorLevel>& levels, std::size_t reference,
                                     const std::vector<ErrorMetric>& metrics, const ErrorStudyCriteria& criteria);

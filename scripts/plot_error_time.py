@@ -7,8 +7,8 @@ Reads error-vs-time.json (written by `stratadem study error-vs-time`, format "st
 One panel per scored metric at the largest compared slip and per scored summary metric (at most 11):
 |level mean - reference mean| against the level's mean wall time per member, each level a labelled
 point, the allowance (the reference's noise floor) as a dashed line; a zero error is drawn at the
-bottom edge as an open marker. The last panel: each level's score (RMS of |error| / allowance, 1 = the
-noise floor). Default output: figures/error_vs_time.png next to the json.
+bottom edge as an open marker. The last panel: each level's score (median of |error| / allowance, 1 =
+the noise floor). Default output: figures/error_vs_time.png next to the json.
 """
 import json
 import math
@@ -77,7 +77,7 @@ def main():
     ax.axhline(1.0, ls="--", color="grey", lw=1)
     if finite(walls[ref]):
         ax.axvline(walls[ref], ls=":", color="black", lw=1)
-    ax.set_title("score: RMS |error| / allowance\n(dashed: noise floor; dotted: reference's time)", fontsize=7)
+    ax.set_title("score: median |error| / allowance\n(dashed: noise floor; dotted: reference's time)", fontsize=7)
     ax.set_xlabel("mean wall time per member (s)", fontsize=7)
     ax.tick_params(labelsize=6)
     for k in range(n, nrows * cols):

@@ -47,7 +47,7 @@ std::vector<ErrorLevel> three_levels()
     return {level("ref", "coarse", 0.125, 0.2, ensemble(stat(3, 10, 2), stat(3, 400, 50)), 100),
             // errors +1 deg (0.5 sd) and -25 m (0.5 sd): within, score 0.5
             level("good", "coarse", 0.25, 0.35, ensemble(stat(3, 11, 1), stat(3, 375, 40)), 40),
-            // errors +5 deg (2.5 sd) and +100 m (2 sd): outside, score sqrt((6.25 + 4) / 2)
+            // errors +5 deg (2.5 sd) and +100 m (2 sd): outside, score (2.5 + 2) / 2
             level("fast", "coarse", 0.5, 0.35, ensemble(stat(3, 15, 1), stat(3, 500, 40)), 20)};
 }
 
@@ -75,7 +75,8 @@ TEST(ErrorVsTime, ErrorsScoresAndRecommendation)
     EXPECT_DOUBLE_EQ(lv[1]["score"].get<double>(), 0.5);
     EXPECT_TRUE(lv[1]["within"].get<bool>());
     EXPECT_EQ(lv[1]["rows_within"], 2);
-    EXPECT_DOUBLE_EQ(lv[2]["score"].get<double>(), std::sqrt((6.25 + 4.0) / 2));
+    EXPECT_DOUBLE_EQ(lv[2]["score"].get<double>(), 2.25);  // the median of two rows
+    EXPECT_DOUBLE_EQ(lv[2]["rms"].get<double>(), std::sqrt((6.25 + 4.0) / 2));
     EXPECT_FALSE(lv[2]["within"].get<bool>());
     EXPECT_EQ(lv[2]["rows_within"], 0);
     EXPECT_DOUBLE_EQ(lv[1]["speedup_vs_reference"].get<double>(), 2.5);
@@ -96,7 +97,7 @@ TEST(ErrorVsTime, ToleranceWidensTheAllowance)
     crit.tolerance = 0.5;  // 5 deg of the 10 deg dip, 200 m of the 400 m breach slip
     const json c = compare_error_levels(three_levels(), 0, kMetrics, crit);
     EXPECT_DOUBLE_EQ(c["rows"][0]["allowance"].get<double>(), 5.0);
-    EXPECT_DOUBLE_EQ(c["levels"][2]["score"].get<double>(), std::sqrt((1.0 + 0.25) / 2));
+    EXPECT_DOUBLE_EQ(c["levels"][2]["score"].get<double>(), 0.75);
     EXPECT_EQ(c["recommendation"]["level"], "fast");
     ErrorStudyCriteria two_sd;
     two_sd.noise_factor = 2;
@@ -110,7 +111,9 @@ TEST(ErrorVsTime, MissingValuesAndUnscoredRows)
     levels[1].ensemble["summary"]["breach_slip_m"] = stat(0, NAN, NAN);
     levels[1].ensemble["summary"]["breach_slip_m"]["mean"] = nullptr;
     json c = compare_error_levels(levels, 0, kMetrics, {});
-    EXPECT_TRUE(c["levels"][1]["score"].is_null());
+    EXPECT_TRUE(c["levels"][1]["score"].is_null());  // the median of 0.5 and infinity
+    EXPECT_TRUE(c["levels"][1]["rms"].is_null());
+    EXPECT_EQ(c["levels"][1]["rows_missing"], 1);
     EXPECT_TRUE(c["levels"][1]["missing"].get<bool>());
     EXPECT_FALSE(c["levels"][1]["within"].get<bool>());
     EXPECT_EQ(c["recommendation"]["level"], "ref");
@@ -133,6 +136,24 @@ TEST(ErrorVsTime, MissingValuesAndUnscoredRows)
     EXPECT_FALSE(c["rows"][1]["scored"].get<bool>());  // n = 1
     EXPECT_DOUBLE_EQ(c["levels"][1]["score"].get<double>(), 1.0);
     EXPECT_THROW(compare_error_levels(levels, 3, kMetrics, {}), std::invalid_argument);
+}
+
+TEST(ErrorVsTime, ScoreIsTheMedianSoOneRowWithATinyReferenceSdDoesNotDecide)
+{
+    auto levels = three_levels();
+    // a third row whose reference sd is tiny (3 seeds that happen to agree): "good" is 10 sds off there
+    levels[0].ensemble["at_slip"][0]["metrics"]["growth1_t_max_ratio"] = stat(3, 0.92, 0.005);
+    levels[1].ensemble["at_slip"][0]["metrics"]["growth1_t_max_ratio"] = stat(3, 0.97, 0.02);
+    levels[2].ensemble["at_slip"][0]["metrics"]["growth1_t_max_ratio"] = stat(3, 0.92, 0.02);
+    auto metrics = kMetrics;
+    metrics.push_back({"growth1_t_max_ratio", 500});
+    const json c = compare_error_levels(levels, 0, metrics, {});
+    EXPECT_NEAR(c["rows"][2]["levels"][1]["error_over_allowance"].get<double>(), 10.0, 1e-9);
+    EXPECT_DOUBLE_EQ(c["levels"][1]["score"].get<double>(), 0.5);  // median of 0.5, 0.5, 10
+    EXPECT_NEAR(c["levels"][1]["rms"].get<double>(), std::sqrt((0.25 + 0.25 + 100) / 3), 1e-9);
+    EXPECT_TRUE(c["levels"][1]["within"].get<bool>());
+    EXPECT_EQ(c["levels"][1]["rows_within"], 2);
+    EXPECT_EQ(c["recommendation"]["level"], "good");
 }
 
 TEST(ErrorVsTime, DefaultReferenceIsFinestSlowestSmallestSafety)
