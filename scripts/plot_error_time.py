@@ -4,7 +4,7 @@
 usage: MPLBACKEND=Agg scripts/plot_error_time.py ERROR-VS-TIME.json [OUT.png]
 
 Reads error-vs-time.json (written by `stratadem study error-vs-time`, format "stratadem-error-vs-time-1").
-One panel per scored metric at the largest compared slip and per scored summary metric (at most 11):
+One panel per scored metric at the largest compared slip and per scored summary metric (at most 15):
 |level mean - reference mean| against the level's mean wall time per member, each level a labelled
 point, the allowance (the reference's noise floor) as a dashed line; a zero error is drawn at the
 bottom edge as an open marker. The last panel: each level's score (median of |error| / allowance, 1 =
@@ -19,10 +19,24 @@ import matplotlib
 
 matplotlib.use(os.environ.get("MPLBACKEND", "Agg"))
 import matplotlib.pyplot as plt  # noqa: E402
+from matplotlib.ticker import NullFormatter  # noqa: E402
 
 
 def finite(v):
     return v is not None and isinstance(v, (int, float)) and math.isfinite(v)
+
+
+def tidy(ax, ys, xs):
+    """Small tick labels without minor labels; limits that show every point and the dashed floor."""
+    ax.tick_params(which="both", labelsize=6)
+    ax.xaxis.set_minor_formatter(NullFormatter())
+    ax.yaxis.set_minor_formatter(NullFormatter())
+    ys = [y for y in ys if finite(y) and y > 0]
+    xs = [x for x in xs if finite(x) and x > 0]
+    if ys:
+        ax.set_ylim(min(ys) / 1.6, max(ys) * 1.6)
+    if xs:
+        ax.set_xlim(min(xs) / 1.5, max(xs) * 1.5)
 
 
 def main():
@@ -37,7 +51,7 @@ def main():
     walls = [lv.get("mean_wall_s") for lv in levels]
     slips = [r["slip_m"] for r in c["rows"] if r.get("scored") and not isinstance(r["slip_m"], str)]
     last = max(slips) if slips else None
-    rows = [r for r in c["rows"] if r.get("scored") and (r["slip_m"] == last or isinstance(r["slip_m"], str))][:11]
+    rows = [r for r in c["rows"] if r.get("scored") and (r["slip_m"] == last or isinstance(r["slip_m"], str))][:15]
     n = len(rows) + 1
     cols = min(4, n)
     nrows = (n + cols - 1) // cols
@@ -66,7 +80,7 @@ def main():
         ax.set_title("%s (%s)\n%s" % (r["metric"], r["unit"], where), fontsize=7)
         ax.set_xlabel("mean wall time per member (s)", fontsize=7)
         ax.set_ylabel("|error| (%s)" % r["unit"], fontsize=7)
-        ax.tick_params(labelsize=6)
+        tidy(ax, [e for i, e in enumerate(errs) if i != ref and finite(e) and e > 0] + [lo, floor], walls)
     ax = axes[(n - 1) // cols][(n - 1) % cols]
     for i, lv in enumerate(levels):
         s = lv.get("score")
@@ -79,7 +93,7 @@ def main():
         ax.axvline(walls[ref], ls=":", color="black", lw=1)
     ax.set_title("score: median |error| / allowance\n(dashed: noise floor; dotted: reference's time)", fontsize=7)
     ax.set_xlabel("mean wall time per member (s)", fontsize=7)
-    ax.tick_params(labelsize=6)
+    tidy(ax, [lv.get("score") for i, lv in enumerate(levels) if i != ref] + [1.0], walls)
     for k in range(n, nrows * cols):
         axes[k // cols][k % cols].axis("off")
     fig.suptitle("error vs wall time: %s, reference %s; recommended %s"
