@@ -40,6 +40,7 @@ LoadTest run_load_test(LabSample& sample, const LabSpec& lab, double confining,
     const double v_full = 0.5 * lab.strain_per_step * h0 / dt;  // each platen
     const long ramp = std::max(1L, lab.ramp_steps);
     double peak = -1e300, peak_strain = 0;
+    double low_since = -1.0;  // strain at which the stress last fell below stop_fraction, or -1
     const int bonds = std::max(1, sample.bonds);
     for (long step = 0;; step += chunk) {
         const double ramp_factor = std::min(1.0, double(step + chunk / 2) / ramp);
@@ -69,11 +70,17 @@ LoadTest run_load_test(LabSample& sample, const LabSpec& lab, double confining,
             }
             if (progress && t.rows.size() % 50 == 1) progress(r.axial_strain, r.sigma1);
             const double rise = peak - confining;
+            // a drop below stop_fraction counts 0.1% of strain past the peak (not noise); under
+            // confinement only once it has lasted 0.5% of strain (stick-slip drops recover)
+            const bool low = rise > 0 && r.sigma1 - confining < lab.stop_fraction * rise &&
+                             r.axial_strain > peak_strain + 1e-3;
+            if (!low) low_since = -1.0;
+            else if (low_since < 0) low_since = r.axial_strain;
             if (r.axial_strain >= lab.max_strain) {
                 t.stop_reason = "axial strain reached lab.max_strain";
-            } else if (rise > 0 && r.sigma1 - confining < lab.stop_fraction * rise &&
-                       r.axial_strain > peak_strain + 1e-3) {  // a drop 0.1% of strain past the peak, not noise
-                t.stop_reason = "stress fell below lab.stop_fraction of the peak";
+            } else if (low && (!confined || r.axial_strain >= low_since + 0.005)) {
+                t.stop_reason = confined ? "stress stayed below lab.stop_fraction of the peak for 0.5% of strain"
+                                         : "stress fell below lab.stop_fraction of the peak";
             } else if (peak_strain > 0 && r.axial_strain > 2 * peak_strain + 0.005) {
                 t.stop_reason = "no new peak by twice the peak strain + 0.5% (residual plateau)";
             }

@@ -17,7 +17,8 @@ ReposeResult lab_repose(const SceneSpec& spec_in, const LabProgress& progress)
 {
     SceneSpec spec = spec_in;
     const int mat = material_index(spec, spec.lab.material, "lab.material");
-    spec.materials[mat].bond = BondRule::none;  // the pile is the material without its bonds
+    spec.materials[mat].bond = BondRule::none;  // the pile is the material without its bonds and
+    spec.materials[mat].c0 = 0.0;               // cohesion: what is left is its residual friction
     if (!(std::hypot(spec.gravity.x, spec.gravity.y) > 0))
         throw ConfigError(spec.source_file, "scene.gravity", "[0, 0]", "a non-zero gravity for the repose test");
     const LabGeometry g = lab_geometry(spec);

@@ -1,6 +1,7 @@
 #pragma once
-//! \file lab_repose.hpp  Angle of repose (SCIENCE.md §6): a column of the lab material, its bonds
-//! switched off, deposited against a smooth left wall on a rough floor (a fixed row of the smallest
+//! \file lab_repose.hpp  Angle of repose (SCIENCE.md §6): a column of the lab material, its bonds and
+//! contact cohesion c0 switched off (friction mu and ks kept), deposited against a smooth left wall on
+//! a rough floor (a fixed row of the smallest
 //! discs), collapses under gravity when its right side is released; once at rest, a line is fitted
 //! to the free surface between the crest (above 80% of the pile height) and the toe (below 20%).
 #include "core/scene_spec.hpp"
