@@ -17,6 +17,12 @@ enum class BondRule {
     within_layer  //!< only elements with the same layer id bond (flexural slip)
 };
 
+//! The name a scene file uses for a bond rule ("none", "all", "within_layer").
+inline const char* bond_rule_name(BondRule r)
+{
+    return r == BondRule::none ? "none" : (r == BondRule::all ? "all" : "within_layer");
+}
+
 //! Where the cohesion C0 of eq. 2 sits (the paper's text allows two readings).
 enum class CohesionMode {
     cap,    //!< |Fs| <= C0 + mu*max(Fn,0), spring increments dFs = Ks*vt*dt (SCIENCE.md §2, recommended)

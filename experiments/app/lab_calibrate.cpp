@@ -244,7 +244,6 @@ json evaluation_json(const Calibration& cal, const Evaluation& ev)
 
 std::string material_toml(const MaterialSpec& m, const std::string& header)
 {
-    static const char* bonds[] = {"none", "all", "within_layer"};
     std::ostringstream os;
     os << header << "[[material]]\n"
        << "name = \"" << m.name << "\"\n"
@@ -254,7 +253,7 @@ std::string material_toml(const MaterialSpec& m, const std::string& header)
        << "mu = " << g(m.mu) << "   # dimensionless\n"
        << "c0 = " << g(m.c0) << "   # N at paper resolution (scaled with the radii)\n"
        << "eps_b = " << g(m.eps_b) << "   # dimensionless\n"
-       << "bond = \"" << bonds[static_cast<int>(m.bond)] << "\"\n";
+       << "bond = \"" << bond_rule_name(m.bond) << "\"\n";
     return os.str();
 }
 

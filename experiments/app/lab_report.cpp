@@ -48,9 +48,8 @@ nlohmann::json mohr_coulomb_json(const MohrCoulombFit& f)
 
 nlohmann::json material_json(const MaterialSpec& m)
 {
-    static const char* bonds[] = {"none", "all", "within_layer"};
     return {{"name", m.name}, {"density", m.density}, {"kn", m.kn}, {"ks", m.ks}, {"mu", m.mu},
-            {"c0", m.c0},     {"eps_b", m.eps_b},     {"bond", bonds[static_cast<int>(m.bond)]}};
+            {"c0", m.c0},     {"eps_b", m.eps_b},     {"bond", bond_rule_name(m.bond)}};
 }
 
 } // namespace stratadem

@@ -27,8 +27,7 @@ ReposeResult lab_repose(const SceneSpec& spec_in, const LabProgress& progress)
     const double floor_length = width + 6 * height + 4 * g.rmax;  // room for the run-out
 
     // column deposited between x = 0 and `width` on the floor row; the floor is kinematic (body 0, at rest)
-    std::vector<Disc> floor;
-    for (double x = g.rmin; x < floor_length; x += 2 * g.rmin) floor.push_back({x, -g.rmin, g.rmin});
+    const std::vector<Disc> floor = floor_row(floor_length, g.rmin);
     DepositionLimits lim;
     lim.x_left = 0;
     lim.x_right = width;
@@ -43,8 +42,7 @@ ReposeResult lab_repose(const SceneSpec& spec_in, const LabProgress& progress)
     HostState h = make_particles(all, density, std::vector<int>(all.size(), mat));
     for (std::size_t i = ncol; i < all.size(); ++i) h.body(i) = 0;
 
-    std::vector<PairRule> rules = pair_rule_table(spec);
-    for (PairRule& r : rules) r.c0 *= spec.lab.scale();
+    const std::vector<PairRule> rules = lab_pair_rules(spec);
     const double kn = spec.materials[mat].kn;
     std::vector<WallSegment> walls{{0.0, -2 * g.rmax, 0.0, 3 * height, kn, -1}};
     Scene scene;

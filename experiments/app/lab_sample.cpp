@@ -25,6 +25,20 @@ LabGeometry lab_geometry(const SceneSpec& spec)
     return g;
 }
 
+std::vector<PairRule> lab_pair_rules(const SceneSpec& spec)
+{
+    std::vector<PairRule> rules = pair_rule_table(spec);
+    for (PairRule& r : rules) r.c0 *= spec.lab.scale();
+    return rules;
+}
+
+std::vector<Disc> floor_row(double length, double r)
+{
+    std::vector<Disc> floor;
+    for (double x = r; x < length; x += 2 * r) floor.push_back({x, -r, r});
+    return floor;
+}
+
 namespace {
 
 //! Lets the sample come to rest with the walls stopped (damped), for at most lab.relax_time.
@@ -77,8 +91,7 @@ LabSample make_lab_sample(const SceneSpec& spec, bool lateral_walls)
     // deposit into a box two r_max larger all round, on a floor of small discs, and keep the discs
     // whose centres fall in the sample: its faces are then cut through the packing, as a core is
     const double margin = 2 * g.rmax;
-    std::vector<Disc> floor;
-    for (double x = g.rmin; x < g.width + 2 * margin; x += 2 * g.rmin) floor.push_back({x, -g.rmin, g.rmin});
+    const std::vector<Disc> floor = floor_row(g.width + 2 * margin, g.rmin);
     DepositionLimits lim;
     lim.x_left = 0;
     lim.x_right = g.width + 2 * margin;
@@ -119,9 +132,7 @@ LabSample make_lab_sample(const SceneSpec& spec, bool lateral_walls)
     for (const auto& m : spec.materials) density.push_back(m.density);
     const HostState h = make_particles(sample, density, std::vector<int>(sample.size(), out.material));
 
-    // cohesion is a force per contact, given at paper resolution: c0 ~ c * 2 r (as in fault_fold)
-    std::vector<PairRule> rules = pair_rule_table(spec);
-    for (PairRule& r : rules) r.c0 *= spec.lab.scale();
+    const std::vector<PairRule> rules = lab_pair_rules(spec);
 
     // walls longer than the sample will ever grow, touching its faces
     const double kn = spec.materials[out.material].kn;

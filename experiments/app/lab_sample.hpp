@@ -5,6 +5,7 @@
 //!
 //! Walls (and their bodies, same index): 0 bottom platen, 1 top platen, 2 left, 3 right. Compressive
 //! stresses are positive.
+#include "core/packing.hpp"
 #include "core/scene_spec.hpp"
 #include "experiments/app/scene_builder.hpp"
 
@@ -22,6 +23,14 @@ struct LabGeometry {
 };
 
 LabGeometry lab_geometry(const SceneSpec& spec);
+
+//! The scene's pair-rule table with the cohesion c0 (a force per contact, given at paper
+//! resolution) scaled with the radii, c0 ~ c * 2 r, as [fault_fold] does.
+std::vector<PairRule> lab_pair_rules(const SceneSpec& spec);
+
+//! A row of touching discs of radius r centred at y = -r, from x = r to `length`: the floor that
+//! deposition builds on (and the repose test's rough base).
+std::vector<Disc> floor_row(double length, double r);
 
 //! A built sample: the scene (engine with the four walls) and where its faces started.
 struct LabSample {

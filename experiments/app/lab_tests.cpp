@@ -42,20 +42,26 @@ BiaxialSeries lab_biaxial(const SceneSpec& spec, const LabProgress& progress)
 BulkProperties measure_bulk(const SceneSpec& spec, bool need_ucs_test, bool need_biaxial, const LabProgress& progress)
 {
     BulkProperties b;
-    if (need_ucs_test) {
-        const LoadTest t = lab_ucs(spec, progress);
+    auto take_ucs = [&](const LoadTest& t) {
         b.has_ucs_test = true;
         b.young = t.young;
         b.ucs = t.peak.stress;
-        b.quasi_static = b.quasi_static && t.quasi_static;
-    }
+    };
     if (need_biaxial) {
         const BiaxialSeries s = lab_biaxial(spec, progress);
         b.has_biaxial = true;
         b.phi_deg = s.fit.phi_deg;
         b.cohesion = s.fit.c;
         b.fit_r2 = s.fit.r2;
-        for (const LoadTest& t : s.tests) b.quasi_static = b.quasi_static && t.quasi_static;
+        for (const LoadTest& t : s.tests) {
+            b.quasi_static = b.quasi_static && t.quasi_static;
+            if (t.confining == 0 && need_ucs_test) take_ucs(t);  // the same sample and test: not run twice
+        }
+    }
+    if (need_ucs_test && !b.has_ucs_test) {
+        const LoadTest t = lab_ucs(spec, progress);
+        take_ucs(t);
+        b.quasi_static = b.quasi_static && t.quasi_static;
     }
     return b;
 }
