@@ -1,0 +1,158 @@
+#!/usr/bin/python3
+"""Markdown tables comparing `stratadem ensemble` results (their ensemble.json, format stratadem-ensemble-1).
+
+usage: scripts/compare_ensembles.py [--pair A:B ...] NAME=DIR_OR_JSON [NAME=DIR_OR_JSON ...]
+
+The first table gives, for each ensemble, mean ± sd (95% CI of the mean) and n of the headline metrics of
+docs/results.md. Each --pair A:B (names from the arguments) adds a table of the differences B − A with
+Welch's 95% confidence interval (unequal variances, Welch–Satterthwaite degrees of freedom) and says
+whether the interval excludes 0. Only the Python standard library is used.
+"""
+import json
+import math
+import os
+import sys
+
+# (label, where, key, slip in m or None for the summary metrics)
+ROWS = [
+    ("breach slip (m)", "summary", "breach_slip_m", None),
+    ("breached (fraction of members)", "summary", "breached", None),
+    ("p95 limb dip at 250 m (deg)", "at_slip", "max_limb_dip_p95_deg", 250),
+    ("p95 limb dip at 750 m (deg)", "at_slip", "max_limb_dip_p95_deg", 750),
+    ("tanh-fit width at 250 m (m)", "at_slip", "max_tanh_width_m", 250),
+    ("widening slope at 250 m (m/m)", "at_slip", "widening_fit_slope", 250),
+    ("widening slope at 750 m (m/m)", "at_slip", "widening_fit_slope", 750),
+    ("HW syncline, widest after breach (m)", "summary", "max_syncline_width_after_breach_m", None),
+    ("FW anticline, widest after breach (m)", "summary", "max_anticline_width_after_breach_m", None),
+    ("early growth T_min/T_ff at 250 m", "at_slip", "growth1_t_min_ratio", 250),
+    ("early growth T_max/T_ff at 750 m", "at_slip", "growth1_t_max_ratio", 750),
+    ("late growth T_min/T_ff at 1500 m", "at_slip", "growth2_t_min_ratio", 1500),
+    ("late growth T_max/T_ff at 1500 m", "at_slip", "growth2_t_max_ratio", 1500),
+]
+
+
+def incomplete_beta(a, b, x):
+    """Regularised incomplete beta I_x(a, b) by its continued fraction (modified Lentz)."""
+    if x <= 0.0:
+        return 0.0
+    if x >= 1.0:
+        return 1.0
+    if x > (a + 1.0) / (a + b + 2.0):
+        return 1.0 - incomplete_beta(b, a, 1.0 - x)
+    front = math.exp(math.lgamma(a + b) - math.lgamma(a) - math.lgamma(b) + a * math.log(x) + b * math.log1p(-x)) / a
+    tiny = 1e-300
+    c, d = 1.0, 1.0 - (a + b) * x / (a + 1.0)
+    d = 1.0 / (d if abs(d) > tiny else tiny)
+    f = d
+    for m in range(1, 500):
+        for numerator in (m * (b - m) * x / ((a + 2 * m - 1) * (a + 2 * m)),
+                          -(a + m) * (a + b + m) * x / ((a + 2 * m) * (a + 2 * m + 1))):
+            d = 1.0 + numerator * d
+            d = 1.0 / (d if abs(d) > tiny else tiny)
+            c = 1.0 + numerator / c
+            c = c if abs(c) > tiny else tiny
+            f *= c * d
+        if abs(c * d - 1.0) < 1e-15:
+            break
+    return front * f
+
+
+def t_quantile_975(dof):
+    """The 97.5% quantile of Student's t with dof (real, > 0) degrees of freedom, by bisection."""
+    def upper_tail(t):
+        return 0.5 * incomplete_beta(dof / 2.0, 0.5, dof / (dof + t * t))
+    lo, hi = 0.0, 1000.0
+    for _ in range(200):
+        mid = 0.5 * (lo + hi)
+        lo, hi = (mid, hi) if upper_tail(mid) > 0.025 else (lo, mid)
+    return 0.5 * (lo + hi)
+
+
+def load(spec):
+    name, _, path = spec.partition("=")
+    if not path:
+        sys.exit(f"compare_ensembles: '{spec}': expected NAME=DIR_OR_JSON")
+    if os.path.isdir(path):
+        path = os.path.join(path, "ensemble.json")
+    try:
+        with open(path) as f:
+            data = json.load(f)
+    except (OSError, ValueError) as e:
+        sys.exit(f"compare_ensembles: {path}: {e}")
+    if data.get("format") != "stratadem-ensemble-1":
+        sys.exit(f"compare_ensembles: {path}: format '{data.get('format')}', expected 'stratadem-ensemble-1'")
+    return name, data
+
+
+def stats(data, where, key, slip):
+    if where == "summary":
+        return data["summary"].get(key)
+    for entry in data["at_slip"]:
+        if abs(entry["slip_m"] - slip) < 1e-6:
+            return entry["metrics"].get(key)
+    return None
+
+
+def values(s):
+    return [v for v in (s or {}).get("values", []) if v is not None]
+
+
+def fmt(v):
+    return "–" if v is None else f"{v:.3g}"
+
+
+def cell(s):
+    if not s or not s.get("n"):
+        return "–"
+    ci = s.get("ci95") or [None, None]
+    sd = fmt(s["sd"]) if s.get("sd") is not None else "–"
+    return f"{fmt(s['mean'])} ± {sd} ({fmt(ci[0])}–{fmt(ci[1])}), n {s['n']}"
+
+
+def welch(a, b):
+    """Mean difference b - a and its 95% Welch interval, or None when either side has fewer than 2 values."""
+    if len(a) < 2 or len(b) < 2:
+        return None
+    ma, mb = sum(a) / len(a), sum(b) / len(b)
+    va = sum((x - ma) ** 2 for x in a) / (len(a) - 1) / len(a)
+    vb = sum((x - mb) ** 2 for x in b) / (len(b) - 1) / len(b)
+    if va + vb == 0.0:
+        return mb - ma, mb - ma, mb - ma
+    dof = (va + vb) ** 2 / (va ** 2 / (len(a) - 1) + vb ** 2 / (len(b) - 1))
+    half = t_quantile_975(dof) * math.sqrt(va + vb)
+    return mb - ma, mb - ma - half, mb - ma + half
+
+
+def main(argv):
+    pairs, specs = [], []
+    it = iter(argv)
+    for arg in it:
+        if arg == "--pair":
+            pairs.append(next(it, ""))
+        else:
+            specs.append(arg)
+    if not specs:
+        sys.exit(__doc__)
+    ensembles = dict(load(s) for s in specs)
+    names = list(ensembles)
+    print("| metric | " + " | ".join(names) + " |")
+    print("|---|" + "---|" * len(names))
+    for label, where, key, slip in ROWS:
+        print(f"| {label} | " + " | ".join(cell(stats(ensembles[n], where, key, slip)) for n in names) + " |")
+    for pair in pairs:
+        a, _, b = pair.partition(":")
+        if a not in ensembles or b not in ensembles:
+            sys.exit(f"compare_ensembles: --pair '{pair}': expected A:B with A and B among {names}")
+        print(f"\nDifference {b} − {a}: mean and Welch 95% CI\n")
+        print("| metric | difference (95% CI) | CI excludes 0 |")
+        print("|---|---|---|")
+        for label, where, key, slip in ROWS:
+            d = welch(values(stats(ensembles[a], where, key, slip)), values(stats(ensembles[b], where, key, slip)))
+            if d is None:
+                print(f"| {label} | – | – |")
+            else:
+                print(f"| {label} | {fmt(d[0])} ({fmt(d[1])}–{fmt(d[2])}) | {'yes' if d[1] > 0 or d[2] < 0 else 'no'} |")
+
+
+if __name__ == "__main__":
+    main(sys.argv[1:])
