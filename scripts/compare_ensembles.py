@@ -5,8 +5,10 @@ usage: scripts/compare_ensembles.py [--pair A:B ...] NAME=DIR_OR_JSON [NAME=DIR_
 
 The first table gives, for each ensemble, mean ± sd (95% CI of the mean) and n of the headline metrics of
 docs/results.md. Each --pair A:B (names from the arguments) adds a table of the differences B − A with
-Welch's 95% confidence interval (unequal variances, Welch–Satterthwaite degrees of freedom) and says
-whether the interval excludes 0. Only the Python standard library is used.
+Welch's 95% confidence interval (unequal variances, Welch–Satterthwaite degrees of freedom) and, when A and
+B ran the same seeds, the paired interval over the seeds where both have a value (members with one seed
+share their pregrowth pack, so the paired interval is the sharper test of what B changes); each says
+whether it excludes 0. Only the Python standard library is used.
 """
 import json
 import math
@@ -123,6 +125,22 @@ def welch(a, b):
     return mb - ma, mb - ma - half, mb - ma + half
 
 
+def paired(a, b):
+    """Mean of the per-seed differences b - a and its 95% interval (Student t, n - 1), or None (< 2 pairs)."""
+    d = [y - x for x, y in zip(a, b) if x is not None and y is not None]
+    if len(d) < 2:
+        return None
+    m = sum(d) / len(d)
+    half = t_quantile_975(len(d) - 1) * math.sqrt(sum((x - m) ** 2 for x in d) / (len(d) - 1) / len(d))
+    return m, m - half, m + half, len(d)
+
+
+def interval(d):
+    if d is None:
+        return "–", "–"
+    return f"{fmt(d[0])} ({fmt(d[1])}–{fmt(d[2])})", "yes" if d[1] > 0 or d[2] < 0 else "no"
+
+
 def main(argv):
     pairs, specs = [], []
     it = iter(argv)
@@ -143,16 +161,20 @@ def main(argv):
         a, _, b = pair.partition(":")
         if a not in ensembles or b not in ensembles:
             sys.exit(f"compare_ensembles: --pair '{pair}': expected A:B with A and B among {names}")
-        print(f"\nDifference {b} − {a}: mean and Welch 95% CI\n")
-        print("| metric | difference (95% CI) | CI excludes 0 |")
-        print("|---|---|---|")
+        ea, eb = ensembles[a], ensembles[b]
+        same_seeds = (ea.get("first_seed"), ea.get("seeds")) == (eb.get("first_seed"), eb.get("seeds"))
+        print(f"\nDifference {b} − {a}: mean and 95% CI, Welch" + (" and paired by seed" if same_seeds else "") + "\n")
+        print("| metric | Welch: difference (95% CI) | excludes 0 |" + (" paired: difference (95% CI), pairs | excludes 0 |" if same_seeds else ""))
+        print("|---|---|---|" + ("---|---|" if same_seeds else ""))
         for label, where, key, slip in ROWS:
-            d = welch(values(stats(ensembles[a], where, key, slip)), values(stats(ensembles[b], where, key, slip)))
-            if d is None:
-                print(f"| {label} | – | – |")
-            else:
-                print(f"| {label} | {fmt(d[0])} ({fmt(d[1])}–{fmt(d[2])}) | {'yes' if d[1] > 0 or d[2] < 0 else 'no'} |")
-
+            sa, sb = stats(ea, where, key, slip), stats(eb, where, key, slip)
+            text, excl = interval(welch(values(sa), values(sb)))
+            line = f"| {label} | {text} | {excl} |"
+            if same_seeds:
+                p = paired((sa or {}).get("values", []), (sb or {}).get("values", []))
+                ptext, pexcl = interval(p)
+                line += f" {ptext}{', ' + str(p[3]) if p else ''} | {pexcl} |"
+            print(line)
 
 if __name__ == "__main__":
     main(sys.argv[1:])

@@ -39,6 +39,16 @@ class CompareEnsembles(unittest.TestCase):
         self.assertAlmostEqual(d - lo, hi - d, places=12)
         self.assertIsNone(ce.welch([1.0], [2.0, 3.0]))
 
+    def test_paired_by_hand(self):
+        # per-seed differences 1, 2, 2 (the seed where a has no value is left out): mean 5/3, sd sqrt(1/3),
+        # se 1/3, t(0.975, 2) = 4.3027 -> half-width 1.4342
+        m, lo, hi, n = ce.paired([1, None, 2, 3], [2, 7, 4, 5])
+        self.assertEqual(n, 3)
+        self.assertAlmostEqual(m, 5 / 3, places=12)
+        self.assertAlmostEqual(hi - m, 1.4342, places=4)
+        self.assertAlmostEqual(m - lo, hi - m, places=12)
+        self.assertIsNone(ce.paired([1, None], [2, 3]))
+
     def test_table_and_errors(self):
         with tempfile.TemporaryDirectory() as tmp:
             a, b = os.path.join(tmp, "a"), os.path.join(tmp, "b.json")
@@ -50,7 +60,8 @@ class CompareEnsembles(unittest.TestCase):
             out = subprocess.run([sys.executable, SCRIPT, "--pair", "A:B", "A=" + a, "B=" + b],
                                  capture_output=True, text=True, check=True).stdout
             self.assertIn("| breach slip (m) | 600 ± 100 (599–601), n 3 | 1e+03 ± 100 (999–1e+03), n 3 |", out)
-            self.assertRegex(out, r"\| breach slip \(m\) \| 400 \([0-9.]+–[0-9.]+\) \| yes \|")
+            # Welch only: the synthetic files carry no seeds, which count as the same; paired needs 2 pairs
+            self.assertRegex(out, r"\| breach slip \(m\) \| 400 \([0-9.]+–[0-9.]+\) \| yes \| 400 \([0-9.]+–[0-9.]+\), 2 \| yes \|")
             bad = subprocess.run([sys.executable, SCRIPT, "--pair", "A:C", "A=" + a],
                                  capture_output=True, text=True)
             self.assertNotEqual(bad.returncode, 0)
