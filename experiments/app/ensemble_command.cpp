@@ -61,6 +61,21 @@ std::string read_text(const fs::path& p)
     return os.str();
 }
 
+//! A resolved configuration without its comment lines: they are provenance (e.g. the absolute path an
+//! include was read from, which differs between checkouts), while every value is written on its own line.
+std::string without_comment_lines(const std::string& toml)
+{
+    std::istringstream in(toml);
+    std::string out, line;
+    while (std::getline(in, line)) {
+        const auto first = line.find_first_not_of(" \t");
+        if (first != std::string::npos && line[first] == '#') continue;
+        out += line;
+        out += '\n';
+    }
+    return out;
+}
+
 //! Parses a non-negative integer environment variable; nullopt when unset or malformed.
 std::optional<long> env_int(const char* name)
 {
@@ -471,9 +486,11 @@ int ensemble_command(const EnsembleOptions& o)
             } catch (const std::exception& e) {
                 return fail(2, e.what());
             }
-            if (read_text(fs::path(j.dir) / "config.resolved.toml") != expected)
+            if (without_comment_lines(read_text(fs::path(j.dir) / "config.resolved.toml")) !=
+                without_comment_lines(expected))
                 return fail(2, "member directory '" + j.dir + "' was run with a different configuration " +
-                                   "(config.resolved.toml differs from this scene and --set): use another --out");
+                                   "(config.resolved.toml differs from this scene and --set, comment lines aside): " +
+                                   "use another --out");
         }
         j.step = state == MemberState::analysed ? Job::done : state == MemberState::finished ? Job::analyse : Job::run;
         reused += j.step == Job::done;

@@ -175,6 +175,18 @@ TEST(Ensemble, ParallelAndMpiRanksAreBitIdenticalAndResume)
     EXPECT_EQ(fs::last_write_time(a + "/members/seed-1/log.txt"), times.at(a + "/members/seed-1/log.txt"));
     EXPECT_EQ(read_file(a + "/ensemble.json"), json_a);
 
+    // a checkout elsewhere: the comment lines of a recorded configuration (where an include was read from,
+    // an absolute path) do not count, the member is reused
+    {
+        const std::string cfg = a + "/members/seed-2/config.resolved.toml";
+        std::string text = read_file(cfg);
+        text.insert(text.find('\n') + 1, "# [[material]] and [[pair_rule]] merged from include = [\"/elsewhere/c.toml\"]\n");
+        std::ofstream(cfg, std::ios::trunc) << text;
+    }
+    auto [s4b, out4b] = run(ensemble_args(a, {"-j", "1"}), tmp);
+    ASSERT_EQ(s4b, 0) << out4b;
+    EXPECT_TRUE(contains(out4b, "ensemble: ran 0, analysed 0, reused 3 of 3 members")) << out4b;
+
     // another configuration in the same folder is refused, and nothing is touched
     const auto times2 = member_times(a);
     auto [s5, out5] = run(ensemble_args(a, {"--set", "fault_fold.slip=6"}), tmp);
