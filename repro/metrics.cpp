@@ -338,12 +338,19 @@ WideningFit fit_widening(const std::vector<double>& heights, const std::vector<d
     return f;
 }
 
-GrowthMetrics growth_metrics(int package, const Horizon& base, const Horizon& top, const MetricOptions& o)
+GrowthMetrics growth_metrics(int package, const Horizon& base, const Horizon& top, const MetricOptions& o,
+                             double pregrowth_fault_x)
 {
     if (base.size() != top.size()) throw std::invalid_argument("growth_metrics: surfaces on different bin grids");
     GrowthMetrics g;
     g.package = package;
     g.fault_x = finite(base.split_x) ? base.split_x : top.split_x;
+    // the largest jump of a package surface can be the edge of a patch of thin footwall growth, far from the
+    // fault (an unbreached fold's crest collects growth only in patches): then the pregrowth's trace is used
+    if (base.offset && finite(pregrowth_fault_x) && !(std::fabs(g.fault_x - pregrowth_fault_x) <= o.growth_fault_reach)) {
+        g.fault_x = pregrowth_fault_x;
+        g.fault_from_pregrowth = true;
+    }
     const int n = static_cast<int>(base.size());
     g.thickness.assign(base.size(), metrics_nan);
     std::vector<double> ff, fold, hw, fw;
@@ -594,7 +601,8 @@ FrameMetrics frame_metrics(const Frame& frame, const FaultTrace& fault, const Ho
 
     for (int p = 0; p <= max_package; ++p) fm.package_surfaces.push_back(package_surface(frame, p, fault, ho));
     for (int p = 1; p <= max_package; ++p)
-        fm.growth.push_back(growth_metrics(p, fm.package_surfaces[p - 1], fm.package_surfaces[p], o));
+        fm.growth.push_back(growth_metrics(p, fm.package_surfaces[p - 1], fm.package_surfaces[p], o,
+                                           fm.top_pregrowth >= 0 ? fm.horizons[fm.top_pregrowth].split_x : metrics_nan));
     return fm;
 }
 

@@ -19,6 +19,9 @@ struct MetricOptions {
     int bridge_bins = 1;                     //!< gaps of up to this many bins do not break a zone
     double growth_far_field = 1500.0;        //!< m: growth T_ff from hanging-wall bins beyond this from the fault
     double growth_window = 1500.0;           //!< m: fold zone / EI windows on each side of the fault
+    //! m: a package base's own offset locates the fault for the growth metrics only within this distance of
+    //! the fault trace at the top of the pregrowth; farther, it is a step in patchy footwall growth
+    double growth_fault_reach = 500.0;
 };
 
 //! θ_i = atan((z_{i+h} - z_{i-h}) / (x_{i+h} - x_{i-h})) in degrees (h = half_bins >= 1); NaN unless bins i,
@@ -103,7 +106,8 @@ WideningFit fit_widening(const std::vector<double>& heights, const std::vector<d
 //! Thickness of a package between two package surfaces on the same bin grid.
 struct GrowthMetrics {
     int package = 0;
-    double fault_x = metrics_nan;   //!< fault position used (the base surface's split_x)
+    double fault_x = metrics_nan;   //!< fault position used (the base surface's split_x, see growth_metrics)
+    bool fault_from_pregrowth = false;  //!< fault_x is the pregrowth's fault trace, not the base's own split
     double t_ff = metrics_nan;      //!< median T over hanging-wall bins > growth_far_field from the fault
     double t_min = metrics_nan, t_max = metrics_nan;  //!< over the fold: fault_x < x <= fault_x + growth_window
     double t_min_ratio = metrics_nan, t_max_ratio = metrics_nan;  //!< T_min / T_ff, T_max / T_ff
@@ -111,7 +115,11 @@ struct GrowthMetrics {
     double expansion_index = metrics_nan;           //!< T_HW / T_FW (NaN when T_FW <= 0)
     std::vector<double> thickness;  //!< per bin (NaN where either surface is missing)
 };
-GrowthMetrics growth_metrics(int package, const Horizon& base, const Horizon& top, const MetricOptions& options);
+//! Thickness T = top - base of one package. The fault is at base.split_x, unless the base is offset at a
+//! jump farther than options.growth_fault_reach from pregrowth_fault_x (the split_x of the top pregrowth
+//! horizon; NaN: none): then at pregrowth_fault_x.
+GrowthMetrics growth_metrics(int package, const Horizon& base, const Horizon& top, const MetricOptions& options,
+                             double pregrowth_fault_x = metrics_nan);
 
 // ---- strain from particle displacements -------------------------------------------------------------
 

@@ -127,6 +127,7 @@ json growth_json(const GrowthMetrics& g)
 {
     return json{{"package", g.package},
                 {"fault_x_m", num(g.fault_x)},
+                {"fault_from_pregrowth", g.fault_from_pregrowth},
                 {"t_ff_m", num(g.t_ff)},
                 {"t_min_m", num(g.t_min)},
                 {"t_max_m", num(g.t_max)},
@@ -494,6 +495,7 @@ int analyse_run_directory(const AnalyseOptions& options)
                           {"far_field_m", mo.far_field},
                           {"growth_far_field_m", mo.growth_far_field},
                           {"growth_window_m", mo.growth_window},
+                          {"growth_fault_reach_m", mo.growth_fault_reach},
                           {"strain_window_m", strain_window}};
     BreachCriterion bc;
     bc.persist = options.breach_persist;

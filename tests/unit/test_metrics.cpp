@@ -319,6 +319,43 @@ TEST(Metrics, GrowthThicknessRatiosAndExpansionIndex)
     EXPECT_NEAR(g.expansion_index, 6.0, 1e-6);
 }
 
+TEST(Metrics, GrowthFaultIgnoresAFarStepOfPatchyFootwallGrowth)
+{
+    // the package's base is offset at a 100 m step at x = 1500 (the edge of a patch of footwall growth, far
+    // from the fault at 3000); the thickness is that of GrowthThicknessRatiosAndExpansionIndex
+    const std::vector<double> x = grid();
+    std::vector<double> base, top;
+    for (const double c : x) {
+        base.push_back(c < 1500 ? 2000.0 : 2100.0);
+        top.push_back(base.back() + (c < 3000 ? 50.0 : (c < 4500 ? 200.0 + 200.0 * (c - 3000) / 1500.0 : 400.0)));
+    }
+    FaultTrace fault;
+    fault.tip_x = 3000;
+    fault.slip = 500;
+    HorizonOptions ho = bins20();
+    ho.smooth_bins = 1;
+    const Horizon b = make_horizon(x, base, fault, ho), t = make_horizon(x, top, fault, ho);
+    ASSERT_TRUE(b.offset);
+    ASSERT_NEAR(b.split_x, 1500, 20);
+
+    const GrowthMetrics own = growth_metrics(1, b, t, MetricOptions{});  // no pregrowth trace: the base's step
+    EXPECT_NEAR(own.fault_x, 1500, 20);
+    EXPECT_FALSE(own.fault_from_pregrowth);
+
+    const GrowthMetrics g = growth_metrics(1, b, t, MetricOptions{}, 3000.0);
+    EXPECT_TRUE(g.fault_from_pregrowth);
+    EXPECT_NEAR(g.fault_x, 3000, 1e-9);
+    EXPECT_NEAR(g.t_ff, 400, 1e-9);
+    EXPECT_NEAR(g.t_min, 200 + 200 * 10 / 1500.0, 1e-9);
+    EXPECT_NEAR(g.t_max_ratio, (200 + 200 * 1490 / 1500.0) / 400, 1e-9);
+    EXPECT_NEAR(g.expansion_index, 6.0, 1e-6);
+
+    // a step within growth_fault_reach (500 m) of the pregrowth's trace is the package's own fault
+    const GrowthMetrics near = growth_metrics(1, b, t, MetricOptions{}, 1900.0);
+    EXPECT_FALSE(near.fault_from_pregrowth);
+    EXPECT_NEAR(near.fault_x, b.split_x, 1e-9);
+}
+
 TEST(Metrics, StrainFitOnAffineFieldIsExact)
 {
     const double e[4] = {0.1, 0.3, -0.05, 0.02};  // du_x/dX, du_x/dY, du_y/dX, du_y/dY
