@@ -76,6 +76,17 @@ std::string without_comment_lines(const std::string& toml)
     return out;
 }
 
+//! True when a run directory holds at least one restart checkpoint (checkpoints/ckpt_NNNNNN.h5).
+bool has_checkpoint(const std::string& run_dir)
+{
+    std::error_code ec;
+    for (const auto& e : fs::directory_iterator(fs::path(run_dir) / "checkpoints", ec)) {
+        const std::string n = e.path().filename().string();
+        if (n.rfind("ckpt_", 0) == 0 && n.size() > 8 && n.compare(n.size() - 3, 3, ".h5") == 0) return true;
+    }
+    return false;
+}
+
 //! Parses a non-negative integer environment variable; nullopt when unset or malformed.
 std::optional<long> env_int(const char* name)
 {
@@ -193,7 +204,7 @@ struct Job {
     int index = 0;
     std::uint64_t seed = 0;
     std::string dir, log;  //!< paths (under DIR)
-    enum Step { run, analyse, done, failed } step = run;
+    enum Step { run, resume, analyse, done, failed } step = run;  //!< resume: `run --resume` from a checkpoint
     pid_t pid = -1;
     Clock::time_point started;
     int exit_status = 0;
@@ -213,7 +224,7 @@ public:
     {
         std::deque<Job*> queue;
         for (Job& j : jobs)
-            if (j.step == Job::run || j.step == Job::analyse) queue.push_back(&j);
+            if (j.step == Job::run || j.step == Job::resume || j.step == Job::analyse) queue.push_back(&j);
         to_do_ = static_cast<int>(queue.size());
         std::vector<Job*> running;
         while (!queue.empty() || !running.empty()) {
@@ -240,11 +251,21 @@ public:
                 changed = true;
                 const int status = r < 0 ? -1000 : decode_status(st);
                 const double secs = std::chrono::duration<double>(Clock::now() - j.started).count();
-                if (j.step == Job::run) {
+                if (j.step == Job::run || j.step == Job::resume) {
+                    const bool resumed = j.step == Job::resume;
                     if (status == 0 && member_state(j.dir) != MemberState::incomplete) {
                         ++ran_;
-                        note("seed " + std::to_string(j.seed) + ": run finished in " + Progress::clock(secs));
+                        note("seed " + std::to_string(j.seed) + (resumed ? ": resumed run finished in " : ": run finished in ") +
+                             Progress::clock(secs));
                         j.step = Job::analyse;
+                        queue.push_front(&j);
+                    } else if (resumed && status == 2) {
+                        // no usable checkpoint (every one refused): start the member again from the beginning
+                        note("seed " + std::to_string(j.seed) + ": resume refused (exit 2, see " + j.log +
+                             "); rerunning from the start");
+                        std::error_code ec;
+                        fs::remove_all(j.dir, ec);
+                        j.step = Job::run;
                         queue.push_front(&j);
                     } else {
                         mark_failed(j, "run", status == 0 ? -1000 : status);
@@ -274,7 +295,9 @@ private:
     {
         std::vector<std::string> args{binary_};
         bool append = true;
-        if (j.step == Job::run) {
+        if (j.step == Job::resume) {
+            args.insert(args.end(), {"run", "--resume", j.dir, "--quiet"});
+        } else if (j.step == Job::run) {
             args.push_back("run");
             args.push_back(o_.scene_file);
             for (const auto& s : o_.overrides) {
@@ -291,7 +314,7 @@ private:
         } catch (const std::exception& e) {
             std::fprintf(stderr, "stratadem ensemble: error: seed %llu: %s\n", static_cast<unsigned long long>(j.seed),
                          e.what());
-            j.failed_step = j.step == Job::run ? "run" : "analyse";
+            j.failed_step = j.step == Job::analyse ? "analyse" : "run";
             j.step = Job::failed;
             j.exit_status = -1000;
             return false;
@@ -492,12 +515,18 @@ int ensemble_command(const EnsembleOptions& o)
                                    "(config.resolved.toml differs from this scene and --set, comment lines aside): " +
                                    "use another --out");
         }
-        j.step = state == MemberState::analysed ? Job::done : state == MemberState::finished ? Job::analyse : Job::run;
+        j.step = state == MemberState::analysed   ? Job::done
+                 : state == MemberState::finished ? Job::analyse
+                 : state == MemberState::incomplete && has_checkpoint(j.dir) ? Job::resume
+                                                                              : Job::run;
         reused += j.step == Job::done;
         jobs.push_back(j);
     }
     // clean up: half-done member directories and staging folders left by killed runs
     for (Job& j : jobs) {
+        if (j.step == Job::resume && !o.quiet)
+            std::fprintf(stderr, "ensemble: seed %llu: resuming the unfinished run %s from its newest checkpoint\n",
+                         static_cast<unsigned long long>(j.seed), j.dir.c_str());
         if (j.step == Job::run && fs::exists(fs::symlink_status(j.dir, ec))) {
             if (!o.quiet) std::fprintf(stderr, "ensemble: seed %llu: removing the unfinished run directory %s\n",
                                        static_cast<unsigned long long>(j.seed), j.dir.c_str());
@@ -511,7 +540,7 @@ int ensemble_command(const EnsembleOptions& o)
     const int own_total = static_cast<int>(jobs.size());
     if (!o.quiet) {
         int to_run = 0, to_analyse = 0;
-        for (const Job& j : jobs) (j.step == Job::run ? to_run : to_analyse) += j.step != Job::done;
+        for (const Job& j : jobs) (j.step == Job::analyse ? to_analyse : to_run) += j.step != Job::done;
         std::fprintf(stderr, "ensemble: %s%d members (seeds %llu..%llu) in %s: %d done already, %d to analyse, %d to run, "
                              "%d at a time\n",
                      mpi ? ("rank " + std::to_string(rank.rank) + " of " + std::to_string(rank.size) + " (" +

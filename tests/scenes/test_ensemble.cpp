@@ -206,6 +206,41 @@ TEST(Ensemble, ParallelAndMpiRanksAreBitIdenticalAndResume)
     }
 }
 
+TEST(Ensemble, UnfinishedMemberWithACheckpointIsResumed)
+{
+    // checkpoints every 2 m of slip: a member killed after one is resumed, not rerun, and gives the same bits
+    TempDir tmp("stratadem-ensemble-resume");
+    const std::string a = tmp / "a";
+    const std::vector<std::string> ckpt{"--set", "output.checkpoint_every_slip=2", "-j", "1"};
+    auto [s1, out1] = run(ensemble_args(a, ckpt), tmp);
+    ASSERT_EQ(s1, 0) << out1;
+    const std::string json_a = read_file(a + "/ensemble.json");
+    ASSERT_FALSE(fs::is_empty(a + "/members/seed-2/checkpoints"));
+
+    // "killed": seed 2's log loses its done: line and its metrics; seed 3 also loses every checkpoint's bytes
+    auto unfinish = [&](const std::string& member) {
+        const std::string log = a + "/members/" + member + "/log.txt";
+        std::string text = read_file(log);
+        text = text.substr(0, text.rfind("done:"));
+        std::ofstream(log, std::ios::trunc) << text;
+        fs::remove(a + "/members/" + member + "/metrics.json");
+    };
+    unfinish("seed-2");
+    unfinish("seed-3");
+    for (const auto& e : fs::directory_iterator(a + "/members/seed-3/checkpoints"))
+        std::ofstream(e.path(), std::ios::trunc) << "damaged";
+    auto [s2, out2] = run(ensemble_args(a, ckpt), tmp);
+    ASSERT_EQ(s2, 0) << out2;
+    EXPECT_TRUE(contains(out2, "seed 2: resuming the unfinished run")) << out2;
+    EXPECT_TRUE(contains(out2, "seed 2: resumed run finished")) << out2;
+    EXPECT_TRUE(contains(out2, "seed 3: resume refused (exit 2")) << out2;  // no usable checkpoint
+    EXPECT_TRUE(contains(out2, "rerunning from the start")) << out2;
+    EXPECT_TRUE(contains(out2, "ensemble: ran 2, analysed 2, reused 1 of 3 members")) << out2;
+    EXPECT_TRUE(contains(read_file(a + "/members/seed-2/log.txt"), "resumed from")) << "seed 2 was not resumed";
+    EXPECT_FALSE(contains(read_file(a + "/members/seed-3/log.txt"), "resumed from")) << "seed 3 was not rerun";
+    EXPECT_EQ(read_file(a + "/ensemble.json"), json_a) << "a resumed or rerun member gave other bits";
+}
+
 TEST(Ensemble, FailingMemberIsReportedAndTheOthersKept)
 {
     TempDir tmp("stratadem-ensemble");
