@@ -261,8 +261,8 @@ public:
                         queue.push_front(&j);
                     } else if (resumed && status == 2) {
                         // no usable checkpoint (every one refused): start the member again from the beginning
-                        note("seed " + std::to_string(j.seed) + ": resume refused (exit 2, see " + j.log +
-                             "); rerunning from the start");
+                        note("seed " + std::to_string(j.seed) +
+                             ": resume refused (exit 2: no usable checkpoint); rerunning from the start");
                         std::error_code ec;
                         fs::remove_all(j.dir, ec);
                         j.step = Job::run;
