@@ -111,13 +111,17 @@ def cell(s):
     return f"{fmt(s['mean'])} ± {sd} ({fmt(ci[0])}–{fmt(ci[1])}), n {s['n']}"
 
 
+def mean_and_var_of_mean(xs):
+    """Sample mean and the variance of the mean (sample variance / n) of at least 2 values."""
+    m = sum(xs) / len(xs)
+    return m, sum((x - m) ** 2 for x in xs) / (len(xs) - 1) / len(xs)
+
+
 def welch(a, b):
     """Mean difference b - a and its 95% Welch interval, or None when either side has fewer than 2 values."""
     if len(a) < 2 or len(b) < 2:
         return None
-    ma, mb = sum(a) / len(a), sum(b) / len(b)
-    va = sum((x - ma) ** 2 for x in a) / (len(a) - 1) / len(a)
-    vb = sum((x - mb) ** 2 for x in b) / (len(b) - 1) / len(b)
+    (ma, va), (mb, vb) = mean_and_var_of_mean(a), mean_and_var_of_mean(b)
     if va + vb == 0.0:
         return mb - ma, mb - ma, mb - ma
     dof = (va + vb) ** 2 / (va ** 2 / (len(a) - 1) + vb ** 2 / (len(b) - 1))
@@ -130,8 +134,8 @@ def paired(a, b):
     d = [y - x for x, y in zip(a, b) if x is not None and y is not None]
     if len(d) < 2:
         return None
-    m = sum(d) / len(d)
-    half = t_quantile_975(len(d) - 1) * math.sqrt(sum((x - m) ** 2 for x in d) / (len(d) - 1) / len(d))
+    m, v = mean_and_var_of_mean(d)
+    half = t_quantile_975(len(d) - 1) * math.sqrt(v)
     return m, m - half, m + half, len(d)
 
 

@@ -6,6 +6,7 @@
 #include "core/atomic_file.hpp"
 #include "core/scene_reader.hpp"
 #include "experiments/app/progress.hpp"
+#include "experiments/app/run_directory.hpp"
 #include "repro/ensemble.hpp"
 
 #include <nlohmann/json.hpp>
@@ -74,17 +75,6 @@ std::string without_comment_lines(const std::string& toml)
         out += '\n';
     }
     return out;
-}
-
-//! True when a run directory holds at least one restart checkpoint (checkpoints/ckpt_NNNNNN.h5).
-bool has_checkpoint(const std::string& run_dir)
-{
-    std::error_code ec;
-    for (const auto& e : fs::directory_iterator(fs::path(run_dir) / "checkpoints", ec)) {
-        const std::string n = e.path().filename().string();
-        if (n.rfind("ckpt_", 0) == 0 && n.size() > 8 && n.compare(n.size() - 3, 3, ".h5") == 0) return true;
-    }
-    return false;
 }
 
 //! Parses a non-negative integer environment variable; nullopt when unset or malformed.
@@ -517,7 +507,7 @@ int ensemble_command(const EnsembleOptions& o)
         }
         j.step = state == MemberState::analysed   ? Job::done
                  : state == MemberState::finished ? Job::analyse
-                 : state == MemberState::incomplete && has_checkpoint(j.dir) ? Job::resume
+                 : state == MemberState::incomplete && !checkpoint_files(j.dir).empty() ? Job::resume
                                                                               : Job::run;
         reused += j.step == Job::done;
         jobs.push_back(j);
