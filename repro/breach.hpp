@@ -1,9 +1,10 @@
 #pragma once
 //! \file breach.hpp  The breaching displacement of a fault-fold run (docs/metrics.md, "Breaching"): the
-//! first slip at which the top pregrowth horizon is cut, with two guards against false positives: the cut
-//! must offset the horizon by at least a minimum step (half a layer by default), and it must persist in
-//! the entries that follow (two by default, i.e. 50 m of slip at the 25 m frame spacing). A transient or
-//! noisy step that comes and goes, or a contact-graph split without a step, does not count.
+//! first slip at which the top pregrowth horizon is cut, with three guards against false positives: the
+//! layer must be torn (its contact graph split into large pieces, so a layer draped continuously over the
+//! fault, however steep, is not cut), the horizon must step by at least a minimum offset (half a layer by
+//! default), and both must persist in the entries that follow (two by default, i.e. 50 m of slip at the
+//! 25 m frame spacing). A transient or noisy step that comes and goes does not count either.
 #include <limits>
 #include <vector>
 
@@ -31,7 +32,9 @@ struct BreachResult {
     double slip_snapshots_m = none;   //!< the first snapshot entry that is a confirmed breach
     double first_offset_m = none;     //!< the first entry with `offset` at all (the unguarded criterion)
     double split_slip_m = none;       //!< the first persistent contact-graph split (with or without a step)
-    std::vector<bool> evidence;       //!< per entry: offset and jump >= min_offset
+    double untorn_step_slip_m = none; //!< the first persistent offset with jump >= min_offset, torn or not
+                                      //!< (the criterion before the tear guard, kept for comparison)
+    std::vector<bool> evidence;       //!< per entry: offset, disconnected and jump >= min_offset
 };
 
 //! The evidence per entry, and the first entry whose evidence persists (see BreachCriterion).

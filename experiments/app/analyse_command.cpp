@@ -234,7 +234,8 @@ json make_summary(json& entries, const json& geometry, double bin_width, double 
     s["breach_criterion"] = json{{"min_offset_m", bc.min_offset_m},
                                  {"persist_entries", bc.persist},
                                  {"first_offset_slip_m", num(br.first_offset_m)},
-                                 {"split_slip_m", num(br.split_slip_m)}};
+                                 {"split_slip_m", num(br.split_slip_m)},
+                                 {"untorn_step_slip_m", num(br.untorn_step_slip_m)}};
     // the first entry (normally slip 0, before faulting): what noise alone gives
     if (!entries.empty()) {
         const json& first = entries.front();

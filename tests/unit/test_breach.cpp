@@ -1,6 +1,6 @@
 // The breaching displacement (repro/breach.*): a clean step breaches where it appears; a transient step
-// (one frame, or short flickers of a noisy horizon), a step smaller than the minimum offset and a
-// contact-graph split without a step do not count; the end of the run, snapshots, and persist = 0 (the
+// (one frame, or short flickers of a noisy horizon), a step smaller than the minimum offset, a
+// contact-graph split without a step and a step of a layer draped over the fault without a tear do not count; the end of the run, snapshots, and persist = 0 (the
 // unguarded criterion).
 #include "repro/breach.hpp"
 
@@ -13,18 +13,20 @@
 namespace stratadem {
 namespace {
 
-//! Entries every 25 m; '1' = offset with a `jump` step, 'd' = offset by a contact split only (small step),
-//! '0' = continuous; every 10th entry is a snapshot.
+//! Entries every 25 m; '1' = offset, the layer torn and stepped by `jump`; 'j' = offset by a `jump` step
+//! of the horizon but not torn (a layer draped continuously over a steep limb); 'd' = torn with a small
+//! step; '0' = continuous; every 10th entry is a snapshot.
 std::vector<BreachSample> samples(const std::string& pattern, double jump = 300.0)
 {
     std::vector<BreachSample> out;
     for (std::size_t k = 0; k < pattern.size(); ++k) {
+        const char c = pattern[k];
         BreachSample b;
         b.slip_m = 25.0 * k;
         b.snapshot = k % 10 == 0;
-        b.offset = pattern[k] != '0';
-        b.disconnected = pattern[k] == 'd';
-        b.jump_m = pattern[k] == '1' ? jump : 20.0;
+        b.offset = c != '0';
+        b.disconnected = c == '1' || c == 'd';
+        b.jump_m = c == '1' || c == 'j' ? jump : 20.0;
         out.push_back(b);
     }
     return out;
@@ -45,7 +47,8 @@ TEST(Breach, CleanStepBreachesWhereItAppears)
     EXPECT_DOUBLE_EQ(r.slip_m, 100.0);
     EXPECT_DOUBLE_EQ(r.first_offset_m, 100.0);
     EXPECT_DOUBLE_EQ(r.slip_snapshots_m, 250.0);  // entry 10, the first snapshot after it
-    EXPECT_TRUE(std::isnan(r.split_slip_m));
+    EXPECT_DOUBLE_EQ(r.split_slip_m, 100.0);  // a cut through the layer tears it
+    EXPECT_DOUBLE_EQ(r.untorn_step_slip_m, 100.0);
     ASSERT_EQ(r.evidence.size(), 24u);
     EXPECT_FALSE(r.evidence[3]);
     EXPECT_TRUE(r.evidence[4]);
@@ -77,6 +80,18 @@ TEST(Breach, SmallStepOrSplitWithoutAStepDoesNotCount)
     r = find_breach(samples("00dddddddd11111"), criterion());
     EXPECT_DOUBLE_EQ(r.split_slip_m, 50.0);
     EXPECT_DOUBLE_EQ(r.slip_m, 250.0);
+}
+
+TEST(Breach, DrapeIsNotABreach)
+{
+    // a layer draped over the fault steps by a fault's amount between bins but is not torn: no breach
+    // until it tears; the criterion without the tear guard fires on the drape
+    const BreachResult r = find_breach(samples("000jjjjjjjj1111"), criterion());
+    EXPECT_DOUBLE_EQ(r.slip_m, 275.0);
+    EXPECT_DOUBLE_EQ(r.untorn_step_slip_m, 75.0);
+    EXPECT_TRUE(std::isnan(find_breach(samples("000jjjjjjjjjjjj"), criterion()).slip_m));
+    EXPECT_FALSE(r.evidence[5]);
+    EXPECT_TRUE(r.evidence[11]);
 }
 
 TEST(Breach, EndOfRun)
