@@ -19,7 +19,7 @@ find_program(STRATADEM_MPIEXEC NAMES mpirun mpiexec DOC "MPI launcher for the mp
 if(STRATADEM_MPIEXEC AND TARGET test_scenes)
   target_compile_definitions(test_scenes PRIVATE STRATADEM_MPIEXEC="${STRATADEM_MPIEXEC}")
 endif()
-# The analysis scripts' own tests (tests/scripts/, Python standard library only; scripts/setup installs python3).
+# The analysis scripts' own tests (tests/scripts/; python3 and its numpy, h5py and matplotlib come from scripts/setup).
 file(GLOB _script_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/scripts/test_*.py)
 foreach(_t ${_script_tests})
   get_filename_component(_name ${_t} NAME_WE)
