@@ -1,6 +1,7 @@
 //! \file ensemble.cpp  Member states and the aggregation of an ensemble's metrics (see ensemble.hpp).
 #include "repro/ensemble.hpp"
 
+#include "repro/horizons.hpp"
 #include "repro/statistics.hpp"
 
 #include <algorithm>
@@ -80,6 +81,17 @@ double growth_value(const json& entry, int package, const char* key)
     return kNaN;
 }
 
+//! Median over the horizons of one package of a per-horizon value (NaN values skipped; NaN when none).
+double median_over_package(const json& entry, int package, const char* key)
+{
+    std::vector<double> v;
+    const auto it = entry.find("horizons");
+    if (it != entry.end() && it->is_array())
+        for (const json& h : *it)
+            if (number(h, "package") == package) v.push_back(number(h, key));
+    return median_of(v);
+}
+
 using EntryFn = std::function<double(const json&)>;
 
 struct EntryMetric {
@@ -137,6 +149,12 @@ const std::vector<EntryMetric>& entry_table()
             [](const json& e) { return e.contains("widening") ? number(e["widening"], "slope") : kNaN; });
         add("widening_fit_slope", "m/m", "upward widening of the significant tanh-fit widths",
             [](const json& e) { return e.contains("widening_fit") ? number(e["widening_fit"], "slope") : kNaN; });
+        add("top_pregrowth_hw_fault_dip_deg", "deg",
+            "bed dip at the fault, HW side, of the top pregrowth horizon (+: upturn, −: turned down to the fault)",
+            [](const json& e) {
+                const json* h = top_pregrowth(e);
+                return h ? number(*h, "hw_fault_dip_deg") : kNaN;
+            });
         for (int p = 1; p <= 2; ++p) {
             const std::string g = "growth" + std::to_string(p) + "_";
             const std::string pkg = "growth package " + std::to_string(p) + ": ";
@@ -146,6 +164,8 @@ const std::vector<EntryMetric>& entry_table()
                          [p](const json& e) { return growth_value(e, p, "t_max_ratio"); }});
             t.push_back({{g + "expansion_index", "1", pkg + "expansion index T_HW/T_FW (> 1: thickening into the HW)"},
                          [p](const json& e) { return growth_value(e, p, "expansion_index"); }});
+            t.push_back({{g + "hw_fault_dip_deg", "deg", pkg + "median bed dip at the fault, HW side, of its horizons (+: upturn)"},
+                         [p](const json& e) { return median_over_package(e, p, "hw_fault_dip_deg"); }});
         }
         return t;
     }();

@@ -300,6 +300,17 @@ HorizonMetrics horizon_metrics(const Horizon& h, const MetricOptions& o)
     return m;
 }
 
+double hw_fault_dip_deg(const Horizon& h, const HorizonMetrics& m, double fault_x, double reach)
+{
+    if (!finite(fault_x) || !finite(m.regional_dip_deg)) return metrics_nan;
+    double sum = 0;
+    int k = 0;
+    for (std::size_t i = 0; i < h.size() && i < m.dip_deg.size(); ++i)
+        if (h.x[i] > fault_x && h.x[i] <= fault_x + reach && finite(m.dip_deg[i]))
+            sum += m.regional_dip_deg - m.dip_deg[i], ++k;  // the HW is at +x: rising to the fault = θ < θ_r
+    return k ? sum / k : metrics_nan;
+}
+
 LineFit fit_line(const std::vector<double>& xs_in, const std::vector<double>& ys_in)
 {
     LineFit f;
@@ -596,13 +607,21 @@ FrameMetrics frame_metrics(const Frame& frame, const FaultTrace& fault, const Ho
         if (contiguous) fm.tip_height = fault_height(h), fm.tip_layer = h.layer;
     }
     if (fm.top_pregrowth >= 0) fm.top_pregrowth_offset = fm.horizons[fm.top_pregrowth].offset;
+    // bed dip at the fault: from the horizon's own cut when offset; a continuous growth horizon from the
+    // fault trace at the top of the pregrowth (the fault line at its own height lies far in the footwall,
+    // where the growth thins out), a continuous pregrowth one from the fault line at its height
+    const double x_pre = fm.top_pregrowth >= 0 ? fm.horizons[fm.top_pregrowth].split_x : metrics_nan;
+    for (std::size_t k = 0; k < fm.horizons.size(); ++k) {
+        const Horizon& h = fm.horizons[k];
+        const double fault_x = !h.offset && h.package > 0 ? x_pre : h.split_x;
+        fm.metrics[k].hw_fault_dip_deg = hw_fault_dip_deg(h, fm.metrics[k], fault_x, o.fault_dip_reach);
+    }
     fm.widening = fit_widening(heights, widths);
     fm.widening_fit = fit_widening(fit_heights, fit_widths);
 
     for (int p = 0; p <= max_package; ++p) fm.package_surfaces.push_back(package_surface(frame, p, fault, ho));
     for (int p = 1; p <= max_package; ++p)
-        fm.growth.push_back(growth_metrics(p, fm.package_surfaces[p - 1], fm.package_surfaces[p], o,
-                                           fm.top_pregrowth >= 0 ? fm.horizons[fm.top_pregrowth].split_x : metrics_nan));
+        fm.growth.push_back(growth_metrics(p, fm.package_surfaces[p - 1], fm.package_surfaces[p], o, x_pre));
     return fm;
 }
 

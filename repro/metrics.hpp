@@ -22,6 +22,7 @@ struct MetricOptions {
     //! m: a package base's own offset locates the fault for the growth metrics only within this distance of
     //! the fault trace at the top of the pregrowth; farther, it is a step in patchy footwall growth
     double growth_fault_reach = 500.0;
+    double fault_dip_reach = 500.0;          //!< m: hanging-wall window of the bed dip at the fault
 };
 
 //! θ_i = atan((z_{i+h} - z_{i-h}) / (x_{i+h} - x_{i-h})) in degrees (h = half_bins >= 1); NaN unless bins i,
@@ -77,6 +78,9 @@ struct HorizonMetrics {
     double syncline_width_m = metrics_nan;   //!< hanging-wall syncline at the fault (offset horizons only)
     double anticline_width_m = metrics_nan;  //!< footwall anticline at the fault (offset horizons only)
     TanhFit fit;                         //!< tanh model (continuous horizons only; ok = false when offset)
+    //! Bed dip at the fault (set by frame_metrics, see hw_fault_dip_deg): positive = the hanging-wall bed
+    //! rises towards the fault (upturn), negative = it turns down to the fault. NaN when not measured.
+    double hw_fault_dip_deg = metrics_nan;
     std::vector<double> dip_deg, curvature;  //!< per bin
 };
 
@@ -87,6 +91,11 @@ Zone monocline_zone(const Horizon& h, const std::vector<double>& dip_deg, double
                     double threshold_deg, const MetricOptions& options);
 
 HorizonMetrics horizon_metrics(const Horizon& h, const MetricOptions& options);
+
+//! The hanging-wall bed dip at the fault: the mean of θ_r − θ over the bins with a dip whose centres lie
+//! in (fault_x, fault_x + reach] (positive: the bed rises towards the fault, an upturn; negative: it
+//! turns down to the fault). NaN when there is no such bin or no regional dip.
+double hw_fault_dip_deg(const Horizon& h, const HorizonMetrics& m, double fault_x, double reach);
 
 //! Least-squares line y = intercept + slope x over the pairs where both are finite (NaN if < 2 or x constant).
 struct LineFit {

@@ -108,6 +108,7 @@ json horizon_json(const Horizon& h, const HorizonMetrics& m, bool profile)
     j["throw_m"] = num(m.throw_m);
     j["z_fault_fw_m"] = num(h.z_fault_fw);
     j["z_fault_hw_m"] = num(h.z_fault_hw);
+    j["hw_fault_dip_deg"] = num(m.hw_fault_dip_deg);
     j["syncline_width_m"] = num(m.syncline_width_m);
     j["anticline_width_m"] = num(m.anticline_width_m);
     if (profile && !h.x.empty()) {
@@ -497,6 +498,7 @@ int analyse_run_directory(const AnalyseOptions& options)
                           {"growth_far_field_m", mo.growth_far_field},
                           {"growth_window_m", mo.growth_window},
                           {"growth_fault_reach_m", mo.growth_fault_reach},
+                          {"fault_dip_reach_m", mo.fault_dip_reach},
                           {"strain_window_m", strain_window}};
     BreachCriterion bc;
     bc.persist = options.breach_persist;

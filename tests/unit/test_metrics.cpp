@@ -228,6 +228,35 @@ TEST(Metrics, SteppedHorizonIsOffset)
     }
 }
 
+TEST(Metrics, BedDipAtTheFaultUpturnedAndTurnedDown)
+{
+    // a flat footwall at 1500 m cut at x = 3000; the hanging wall rises (upturn) or falls (turned down)
+    // at 15 deg over the 500 m next to the fault and is flat at 1000 m beyond; both far fields are flat
+    const std::vector<double> x = grid();
+    const double t = std::tan(15.0 * kPi / 180.0);
+    FaultTrace fault;
+    fault.tip_x = 3125;
+    fault.slip = 200;
+    for (const double sign : {1.0, -1.0}) {
+        std::vector<double> z;
+        for (const double c : x)
+            z.push_back(c < 3000 ? 1500.0 : 1000.0 + sign * t * std::max(0.0, 3500.0 - c));
+        const Horizon h = make_horizon(x, z, fault, bins20());
+        ASSERT_TRUE(h.offset);
+        ASSERT_NEAR(h.split_x, 3000, 1e-9);
+        const MetricOptions o;
+        const HorizonMetrics m = horizon_metrics(h, o);
+        EXPECT_NEAR(m.regional_dip_deg, 0.0, 1e-9);
+        // bins 3050 ... 3490 have a dip (the first two HW bins lack i - h on their side): 21 of them at
+        // exactly 15 deg and the two at the corner at 13.2 and 9.5 deg -> mean 14.68
+        const double d = hw_fault_dip_deg(h, m, h.split_x, o.fault_dip_reach);
+        EXPECT_NEAR(d, sign * 14.68, 0.02);
+        // a window that starts beyond the ramp sees the flat part only; one past the section sees nothing
+        EXPECT_NEAR(hw_fault_dip_deg(h, m, 3600.0, 300.0), 0.0, 1e-9);
+        EXPECT_TRUE(std::isnan(hw_fault_dip_deg(h, m, 7000.0, 500.0)));
+    }
+}
+
 TEST(Metrics, BreachedMonoclineSynclineAndAnticline)
 {
     // a tanh monocline cut at its centre by a 150 m step: the FW keeps the upper (anticlinal) half,
