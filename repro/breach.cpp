@@ -24,11 +24,12 @@ bool persists(const std::vector<bool>& flag, std::size_t k, int persist)
 BreachResult find_breach(const std::vector<BreachSample>& s, const BreachCriterion& c)
 {
     BreachResult r;
-    std::vector<bool> split(s.size()), step(s.size());
+    std::vector<bool> split(s.size()), step(s.size()), torn_top(s.size());
     r.evidence.resize(s.size());
     for (std::size_t k = 0; k < s.size(); ++k) {
         step[k] = s[k].offset && s[k].jump_m >= c.min_offset_m;
-        r.evidence[k] = step[k] && s[k].disconnected;  // torn, and stepped
+        torn_top[k] = step[k] && s[k].disconnected;
+        r.evidence[k] = step[k] && s[k].torn_through;  // stepped, and torn through the top of the cover
         split[k] = s[k].disconnected;
         if (s[k].offset && !(r.first_offset_m == r.first_offset_m)) r.first_offset_m = s[k].slip_m;
     }
@@ -41,6 +42,7 @@ BreachResult find_breach(const std::vector<BreachSample>& s, const BreachCriteri
         if (confirmed && s[k].snapshot && !(r.slip_snapshots_m == r.slip_snapshots_m)) r.slip_snapshots_m = s[k].slip_m;
         if (persists(split, k, c.persist) && !(r.split_slip_m == r.split_slip_m)) r.split_slip_m = s[k].slip_m;
         if (persists(step, k, c.persist) && !(r.untorn_step_slip_m == r.untorn_step_slip_m)) r.untorn_step_slip_m = s[k].slip_m;
+        if (persists(torn_top, k, c.persist) && !(r.torn_top_slip_m == r.torn_top_slip_m)) r.torn_top_slip_m = s[k].slip_m;
     }
     return r;
 }

@@ -1,10 +1,12 @@
 #pragma once
 //! \file breach.hpp  The breaching displacement of a fault-fold run (docs/metrics.md, "Breaching"): the
 //! first slip at which the top pregrowth horizon is cut, with three guards against false positives: the
-//! layer must be torn (its contact graph split into large pieces, so a layer draped continuously over the
-//! fault, however steep, is not cut), the horizon must step by at least a minimum offset (half a layer by
-//! default), and both must persist in the entries that follow (two by default, i.e. 50 m of slip at the
-//! 25 m frame spacing). A transient or noisy step that comes and goes does not count either.
+//! cover must be torn through its top `torn_depth_m` (every pregrowth layer whose top is less than that
+//! below the top pregrowth horizon has its contact graph split into large pieces: a layer draped
+//! continuously over the fault, however steep, is not cut, and neither is a thin top layer cracked over
+//! a continuous one), the top horizon must step by at least a minimum offset (half a layer by default),
+//! and all of it must persist in the entries that follow (two by default, i.e. 50 m of slip at the 25 m
+//! frame spacing). A transient or noisy step that comes and goes does not count either.
 #include <limits>
 #include <vector>
 
@@ -16,11 +18,14 @@ struct BreachSample {
     bool snapshot = false;
     bool offset = false;        //!< the horizon is offset (jumped or disconnected, repro/horizons.hpp)
     bool disconnected = false;  //!< its contact graph has a second large component
+    bool torn_through = false;  //!< it and every pregrowth layer whose top is within torn_depth_m below it
+                                //!< are disconnected (the caller applies BreachCriterion::torn_depth_m)
     double jump_m = 0;          //!< its largest step inside the fault window, m
 };
 
 struct BreachCriterion {
     double min_offset_m = 0;  //!< the step must be at least this (m); the analysis uses half a layer thickness
+    double torn_depth_m = 200.0;  //!< m of cover the tear must reach down (see BreachSample::torn_through)
     int persist = 2;          //!< the evidence must also hold in the next `persist` entries (fewer at the end
                               //!< of the run, but at least one when persist > 0)
 };
@@ -34,7 +39,8 @@ struct BreachResult {
     double split_slip_m = none;       //!< the first persistent contact-graph split (with or without a step)
     double untorn_step_slip_m = none; //!< the first persistent offset with jump >= min_offset, torn or not
                                       //!< (the criterion before the tear guard, kept for comparison)
-    std::vector<bool> evidence;       //!< per entry: offset, disconnected and jump >= min_offset
+    double torn_top_slip_m = none;    //!< the same, with the top layer alone torn (the first tear guard)
+    std::vector<bool> evidence;       //!< per entry: offset, torn_through and jump >= min_offset
 };
 
 //! The evidence per entry, and the first entry whose evidence persists (see BreachCriterion).

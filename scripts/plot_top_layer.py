@@ -8,8 +8,8 @@ RUN_DIR/frames/frame_NNNN.h5); one panel per file, stacked top to bottom, every 
   - pregrowth layers in two alternating colours, the top pregrowth layer in blue;
   - growth packages in green (package 1) and olive (later packages); kinematic basement discs in grey.
 --box: the window in m (x0,x1,y0,y1; default: the whole section; write --box=-100,... when x0 < 0). --layer: the layer to highlight
-(default: `top_pregrowth_layer` of the run's metrics.json entry at the same slip, which accounts for the
-merged sliver layers of docs/metrics.md; without metrics.json, the highest layer of package 0).
+(default: `top_pregrowth_layer` of the run's metrics.json entry at the same slip, with the sliver layers
+merged into it (docs/metrics.md, horizons step 3); without metrics.json, the highest layer of package 0).
 --label: a title prefix, once for every panel or once per FILE, in order.
 A breach (docs/metrics.md, "Breaching") is a blue layer torn into a footwall and a hanging-wall piece
 with a step between them; a blue layer that stays connected down a steep limb is a drape.
@@ -56,7 +56,8 @@ def read(path):
 
 
 def top_layer_from_metrics(path, slip):
-    """top_pregrowth_layer of the metrics.json entry at this slip (within 1 mm), or None."""
+    """[top_pregrowth_layer, its merged sliver layers...] of the metrics.json entry at this slip (within
+    1 mm), or None."""
     run_dir = os.path.dirname(os.path.dirname(os.path.abspath(path)))
     metrics = os.path.join(run_dir, "metrics.json")
     if not os.path.isfile(metrics):
@@ -65,7 +66,11 @@ def top_layer_from_metrics(path, slip):
         entries = json.load(f).get("entries", [])
     for e in entries:
         if abs(e.get("slip_m", -1e30) - slip) < 1e-3:
-            return e.get("top_pregrowth_layer")
+            top = e.get("top_pregrowth_layer")
+            for h in e.get("horizons", []):
+                if h.get("layer") == top:
+                    return [top] + list(h.get("merged_layers", []))
+            return [top]
     return None
 
 
@@ -74,7 +79,7 @@ def colours(s, top):
     pre = s["package"] == 0
     c = np.where(s["layer"] % 2 == 0, PREGROWTH[0], PREGROWTH[1]).astype(object)
     c[~pre] = np.where(s["package"][~pre] == 1, GROWTH[0], GROWTH[1])
-    c[pre & (s["layer"] == top)] = TOP
+    c[pre & np.isin(s["layer"], list(top))] = TOP
     c[~free] = BASEMENT
     return c
 
@@ -114,12 +119,10 @@ def main(argv):
     height = width * (box[3] - box[2]) / (box[1] - box[0])
     fig, axes = plt.subplots(len(snaps), 1, figsize=(width, (height + 0.5) * len(snaps)), squeeze=False)
     for ax, (path, s), label in zip(axes[:, 0], snaps, labels):
-        top = a.layer
-        if top is None:
-            top = top_layer_from_metrics(path, s["slip"])
+        top = [a.layer] if a.layer is not None else top_layer_from_metrics(path, s["slip"])
         if top is None:
             pre = s["layer"][(s["package"] == 0) & (s["body"] < 0)]
-            top = int(pre.max()) if pre.size else -1
+            top = [int(pre.max())] if pre.size else []
         pad = s["r"].max()
         m = ((s["pos"][:, 0] > box[0] - pad) & (s["pos"][:, 0] < box[1] + pad) &
              (s["pos"][:, 1] > box[2] - pad) & (s["pos"][:, 1] < box[3] + pad))
@@ -129,7 +132,7 @@ def main(argv):
         ax.set_xlim(box[0], box[1])
         ax.set_ylim(box[2], box[3])
         ax.set_aspect("equal")
-        title = f"{label + ': ' if label else ''}slip {s['slip']:.0f} m (top pregrowth layer {top} in blue)"
+        title = f"{label + ': ' if label else ''}slip {s['slip']:.0f} m (top pregrowth layer {', '.join(map(str, top))} in blue)"
         ax.set_title(title, fontsize=10)
         ax.set_xlabel("x (m)")
         ax.set_ylabel("y (m)")

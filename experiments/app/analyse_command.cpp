@@ -199,20 +199,28 @@ json dip_profile_at(const json& entries, double target)
     return out;
 }
 
-//! The top pregrowth horizon of every entry, for the breach criterion (repro/breach.hpp).
-std::vector<BreachSample> breach_samples(const json& entries)
+//! The top pregrowth horizon of every entry, for the breach criterion (repro/breach.hpp); torn_through
+//! from the pregrowth horizons within torn_depth_m below it (by regional height z_ref).
+std::vector<BreachSample> breach_samples(const json& entries, double torn_depth_m)
 {
     std::vector<BreachSample> out;
     for (const json& e : entries) {
         BreachSample b;
         b.slip_m = e["slip_m"].get<double>();
         b.snapshot = e["snapshot"].get<bool>();
+        double z_top = 0;
         for (const json& h : e["horizons"])
             if (h["layer"] == e["top_pregrowth_layer"]) {
                 b.offset = h["offset"].get<bool>();
                 b.disconnected = h["disconnected"].get<bool>();
                 b.jump_m = h["jump_m"].is_number() ? h["jump_m"].get<double>() : 0.0;
+                z_top = h["z_ref_m"].is_number() ? h["z_ref_m"].get<double>() : 0.0;
             }
+        b.torn_through = b.disconnected;
+        for (const json& h : e["horizons"])
+            if (h["package"].get<int>() == 0 && h["z_ref_m"].is_number() &&
+                h["z_ref_m"].get<double>() > z_top - torn_depth_m && !h["disconnected"].get<bool>())
+                b.torn_through = false;
         out.push_back(b);
     }
     return out;
@@ -224,7 +232,7 @@ json make_summary(json& entries, const json& geometry, double bin_width, double 
     s["geometry"] = geometry;
     s["bin_width_m"] = bin_width;
     s["threshold_deg"] = threshold;
-    const BreachResult br = find_breach(breach_samples(entries), bc);
+    const BreachResult br = find_breach(breach_samples(entries, bc.torn_depth_m), bc);
     for (std::size_t k = 0; k < entries.size(); ++k) {
         entries[k]["top_pregrowth_breach_evidence"] = static_cast<bool>(br.evidence[k]);
         entries[k]["breached"] = br.index >= 0 && static_cast<int>(k) >= br.index;
@@ -236,7 +244,9 @@ json make_summary(json& entries, const json& geometry, double bin_width, double 
                                  {"persist_entries", bc.persist},
                                  {"first_offset_slip_m", num(br.first_offset_m)},
                                  {"split_slip_m", num(br.split_slip_m)},
-                                 {"untorn_step_slip_m", num(br.untorn_step_slip_m)}};
+                                 {"torn_depth_m", bc.torn_depth_m},
+                                 {"untorn_step_slip_m", num(br.untorn_step_slip_m)},
+                                 {"torn_top_slip_m", num(br.torn_top_slip_m)}};
     // the first entry (normally slip 0, before faulting): what noise alone gives
     if (!entries.empty()) {
         const json& first = entries.front();
@@ -312,6 +322,8 @@ int analyse_run_directory(const AnalyseOptions& options)
         return fail(2, "--breach-persist must be between 0 and 1000 entries (got " + std::to_string(options.breach_persist) + ")");
     if (!std::isfinite(options.breach_min_offset_m))
         return fail(2, "--breach-min-offset must be a number of m (< 0: half the layer thickness)");
+    if (!(options.breach_torn_depth_m >= 0 && options.breach_torn_depth_m < 1e5))
+        return fail(2, "--breach-torn-depth must be between 0 and 1e5 m (got " + std::to_string(options.breach_torn_depth_m) + ")");
     const std::vector<fs::path> snaps = files_in(run_dir / "snapshots", "snap_");
     const std::vector<fs::path> frames = files_in(run_dir / "frames", "frame_");
     if (snaps.empty() && frames.empty())
@@ -502,6 +514,7 @@ int analyse_run_directory(const AnalyseOptions& options)
                           {"strain_window_m", strain_window}};
     BreachCriterion bc;
     bc.persist = options.breach_persist;
+    bc.torn_depth_m = options.breach_torn_depth_m;
     bc.min_offset_m = options.breach_min_offset_m >= 0
                           ? options.breach_min_offset_m
                           : 0.5 * spec.fault_fold.layer_thickness * spec.fault_fold.scale();

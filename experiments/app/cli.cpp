@@ -55,6 +55,9 @@ int cli_main(int argc, char** argv)
                             "A breach must persist in this many following entries (default 2: 50 m of slip)");
     analyse_cmd->add_option("--breach-min-offset", analyse.breach_min_offset_m,
                             "Least step of the top pregrowth horizon for a breach, m (default: half a layer)");
+    analyse_cmd->add_option("--breach-torn-depth", analyse.breach_torn_depth_m,
+                            "A breach tears every pregrowth layer whose top is less than this below the top "
+                            "pregrowth horizon, m (default 200)");
 
     EnsembleOptions ensemble;
     auto* ensemble_cmd = app.add_subcommand("ensemble", "Run N seeds of a fault-fold scene, analyse them, and write ensemble statistics");

@@ -51,7 +51,7 @@ class PlotTopLayer(unittest.TestCase):
                               env=dict(os.environ, MPLBACKEND="Agg"))
 
     def test_colours(self):
-        c = ptl.colours(ptl.read(self.snap), top=2)
+        c = ptl.colours(ptl.read(self.snap), top=[2])
         self.assertEqual(c[0], ptl.BASEMENT)
         self.assertEqual(list(c[1:3]), [ptl.PREGROWTH[0], ptl.PREGROWTH[1]])  # layers 0 and 1 alternate
         self.assertEqual(c[3], ptl.TOP)
@@ -61,8 +61,9 @@ class PlotTopLayer(unittest.TestCase):
         self.assertIsNone(ptl.top_layer_from_metrics(self.snap, 250.0))  # no metrics.json
         with open(os.path.join(self.run_dir, "metrics.json"), "w") as f:
             json.dump({"entries": [{"slip_m": 0.0, "top_pregrowth_layer": 9},
-                                   {"slip_m": 250.0004, "top_pregrowth_layer": 1}]}, f)
-        self.assertEqual(ptl.top_layer_from_metrics(self.snap, 250.0), 1)
+                                   {"slip_m": 250.0004, "top_pregrowth_layer": 1,
+                                    "horizons": [{"layer": 0}, {"layer": 1, "merged_layers": [2]}]}]}, f)
+        self.assertEqual(ptl.top_layer_from_metrics(self.snap, 250.0), [1, 2])  # with its merged sliver
         self.assertIsNone(ptl.top_layer_from_metrics(self.snap, 500.0))
 
     def test_writes_the_figure(self):

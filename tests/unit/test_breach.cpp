@@ -13,9 +13,10 @@
 namespace stratadem {
 namespace {
 
-//! Entries every 25 m; '1' = offset, the layer torn and stepped by `jump`; 'j' = offset by a `jump` step
-//! of the horizon but not torn (a layer draped continuously over a steep limb); 'd' = torn with a small
-//! step; '0' = continuous; every 10th entry is a snapshot.
+//! Entries every 25 m; '1' = offset, the cover torn through and the top horizon stepped by `jump`; 'j' =
+//! offset by a `jump` step but not torn (a layer draped continuously over a steep limb); 'c' = the top
+//! layer torn and stepped but the layer below it not (a crack in a thin top layer); 'd' = torn through with
+//! a small step; '0' = continuous; every 10th entry is a snapshot.
 std::vector<BreachSample> samples(const std::string& pattern, double jump = 300.0)
 {
     std::vector<BreachSample> out;
@@ -25,8 +26,9 @@ std::vector<BreachSample> samples(const std::string& pattern, double jump = 300.
         b.slip_m = 25.0 * k;
         b.snapshot = k % 10 == 0;
         b.offset = c != '0';
-        b.disconnected = c == '1' || c == 'd';
-        b.jump_m = c == '1' || c == 'j' ? jump : 20.0;
+        b.disconnected = c == '1' || c == 'd' || c == 'c';
+        b.torn_through = c == '1' || c == 'd';
+        b.jump_m = c == '1' || c == 'j' || c == 'c' ? jump : 20.0;
         out.push_back(b);
     }
     return out;
@@ -92,6 +94,17 @@ TEST(Breach, DrapeIsNotABreach)
     EXPECT_TRUE(std::isnan(find_breach(samples("000jjjjjjjjjjjj"), criterion()).slip_m));
     EXPECT_FALSE(r.evidence[5]);
     EXPECT_TRUE(r.evidence[11]);
+}
+
+TEST(Breach, CrackInTheTopLayerIsNotABreach)
+{
+    // the top layer alone torn and stepped (a crack over a layer that drapes): no breach until the tear
+    // reaches down; the first tear guard (top layer alone) fires on the crack
+    const BreachResult r = find_breach(samples("00ccccccc1111"), criterion());
+    EXPECT_DOUBLE_EQ(r.slip_m, 225.0);
+    EXPECT_DOUBLE_EQ(r.torn_top_slip_m, 50.0);
+    EXPECT_DOUBLE_EQ(r.untorn_step_slip_m, 50.0);
+    EXPECT_DOUBLE_EQ(r.split_slip_m, 50.0);
 }
 
 TEST(Breach, EndOfRun)

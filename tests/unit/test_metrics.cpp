@@ -574,6 +574,10 @@ TEST(Metrics, AnalyseCommand)
     o.threshold_deg = 0;
     EXPECT_EQ(analyse_run_directory(o), 2);  // bad threshold
     o.threshold_deg = 3;
+    o.breach_torn_depth_m = -1;
+    EXPECT_EQ(analyse_run_directory(o), 2);  // bad torn depth
+    EXPECT_FALSE(fs::exists(run / "metrics.json"));
+    o.breach_torn_depth_m = 200;
     ::testing::internal::CaptureStdout();
     const int status = analyse_run_directory(o);
     const std::string printed = ::testing::internal::GetCapturedStdout();
@@ -597,5 +601,6 @@ TEST(Metrics, AnalyseCommand)
     const auto m = nlohmann::json::parse(json);
     EXPECT_DOUBLE_EQ(m["summary"]["breach_criterion"]["min_offset_m"].get<double>(), 110.0);
     EXPECT_EQ(m["summary"]["breach_criterion"]["persist_entries"], 2);
+    EXPECT_DOUBLE_EQ(m["summary"]["breach_criterion"]["torn_depth_m"].get<double>(), 200.0);
     EXPECT_FALSE(m["entries"][0]["breached"].get<bool>());
 }
