@@ -30,6 +30,9 @@ ROWS = [
     ("early growth T_max/T_ff at 750 m", "at_slip", "growth1_t_max_ratio", 750),
     ("late growth T_min/T_ff at 1500 m", "at_slip", "growth2_t_min_ratio", 1500),
     ("late growth T_max/T_ff at 1500 m", "at_slip", "growth2_t_max_ratio", 1500),
+    ("top pregrowth bed dip at the fault, 1500 m (deg, + upturn)", "at_slip", "top_pregrowth_hw_fault_dip_deg", 1500),
+    ("early growth bed dip at the fault, 1500 m (deg, + upturn)", "at_slip", "growth1_hw_fault_dip_deg", 1500),
+    ("late growth bed dip at the fault, 1500 m (deg, + upturn)", "at_slip", "growth2_hw_fault_dip_deg", 1500),
 ]
 
 
