@@ -162,6 +162,17 @@ void finish_horizon(Horizon& h, const FaultTrace& fault, const HorizonOptions& o
         if (h.x[i] <= h.x.front() + o.far_field) fw.push_back(h.z[i]);
         if (h.x[i] >= h.x.back() - o.far_field) hw.push_back(h.z[i]);
     }
+    if (fw.empty() && h.package == 0) {
+        // a pregrowth layer whose footwall end has moved away from the section's end (the top layer of a
+        // flexural-slip cover slides towards the fault): its own first far_field metres, if they lie
+        // well inside the footwall (growth layers keep the hanging-wall fallback: on the footwall they
+        // are patchy)
+        int first = 0;
+        while (first < n && !finite(h.z[first])) ++first;
+        if (first < n && h.x[first] < fault.tip_x - o.far_field)
+            for (int i = first; i < n && h.x[i] <= h.x[first] + o.far_field; ++i)
+                if (finite(h.z[i])) fw.push_back(h.z[i]);
+    }
     h.z_ref = !fw.empty() ? median_of(fw) : (!hw.empty() ? median_of(hw) : median_of(all));
 
     // fault window: from the line through the tip at window_dip (up-dip, towards the footwall) to the

@@ -257,6 +257,22 @@ TEST(Metrics, BedDipAtTheFaultUpturnedAndTurnedDown)
     }
 }
 
+TEST(Metrics, RegionalHeightOfALayerWhoseFootwallEndHasMoved)
+{
+    // present from x = 1500 m only (its footwall end slid towards the fault), at 2000 m over the footwall
+    // and 1400 m over the hanging wall: the regional height is its own footwall end's, not the HW's
+    const std::vector<double> x = grid();
+    FaultTrace fault;
+    fault.tip_x = 3125;
+    std::vector<double> z;
+    for (const double c : x) z.push_back(c < 1500 ? metrics_nan : tanh_profile(c, 1700, 600, 3000, 200));
+    EXPECT_NEAR(make_horizon(x, z, fault, bins20()).z_ref, 2000.0, 0.1);  // the tanh tail: 1999.97
+    // a layer that starts too close to the fault is taken as a hanging-wall layer, as before
+    for (std::size_t i = 0; i < x.size(); ++i)
+        if (x[i] < 2500) z[i] = metrics_nan;
+    EXPECT_NEAR(make_horizon(x, z, fault, bins20()).z_ref, 1400.0, 0.1);
+}
+
 TEST(Metrics, BreachedMonoclineSynclineAndAnticline)
 {
     // a tanh monocline cut at its centre by a 150 m step: the FW keeps the upper (anticlinal) half,
