@@ -620,3 +620,52 @@ TEST(Metrics, AnalyseCommand)
     EXPECT_DOUBLE_EQ(m["summary"]["breach_criterion"]["torn_depth_m"].get<double>(), 200.0);
     EXPECT_FALSE(m["entries"][0]["breached"].get<bool>());
 }
+
+TEST(Metrics, AnalyseBreachNeedsTheCoverTornThroughItsTop)
+{
+    // synthetic runs on the real scene's geometry (coarse: half a layer = 110 m), seven layers of 150 m
+    // (the top one 100 m); frames every 25 m; from the 4th frame on, either a crack: the top layer alone
+    // torn at x = 3000 and its hanging-wall half dropped by 200 m, the layer below intact; or a cut: every
+    // layer right of x = 3000 dropped by 250 m, more than a layer is thick
+    const SceneSpec spec = read_scene(std::string(STRATADEM_SOURCE_DIR) + "/experiments/fault_fold/flexural_slip_weak_growth.toml");
+    Provenance p;
+    p.scene_name = "synthetic";
+    for (const bool cut : {false, true}) {
+        TempDir dir;
+        const fs::path run = dir.path() / "run";
+        fs::create_directories(run / "frames");
+        write_file_atomically((run / "config.resolved.toml").string(), to_toml(spec));
+        const Frame f = layered_pack(6000, 1000, 20, 150);
+        for (int k = 0; k < 8; ++k) {
+            Frame g = f;
+            g.slip = 25.0 * k;
+            if (k >= 3)
+                for (std::size_t i = 0; i < g.x.size(); ++i) {
+                    if (g.x[i] <= 3000) continue;
+                    if (cut) g.y[i] -= 250;
+                    else if (g.layer[i] == 6) g.y[i] -= 200;
+                }
+            write_snapshot((run / ("frames/frame_000" + std::to_string(k) + ".h5")).string(), g, p);
+        }
+        AnalyseOptions o;
+        o.run_dir = run.string();
+        ::testing::internal::CaptureStdout();
+        ASSERT_EQ(analyse_run_directory(o), 0);
+        ::testing::internal::GetCapturedStdout();
+        std::ifstream in(run / "metrics.json");
+        const auto m = nlohmann::json::parse(in);
+        const auto& c = m["summary"]["breach_criterion"];
+        EXPECT_DOUBLE_EQ(c["torn_top_slip_m"].get<double>(), 75.0);  // the top layer is torn either way
+        if (cut) {
+            EXPECT_DOUBLE_EQ(m["summary"]["breach_slip_m"].get<double>(), 75.0);
+        } else {
+            EXPECT_TRUE(m["summary"]["breach_slip_m"].is_null());  // a crack over an intact layer
+            o.breach_torn_depth_m = 0;                               // without the depth: a "breach"
+            ::testing::internal::CaptureStdout();
+            ASSERT_EQ(analyse_run_directory(o), 0);
+            ::testing::internal::GetCapturedStdout();
+            std::ifstream again(run / "metrics.json");
+            EXPECT_DOUBLE_EQ(nlohmann::json::parse(again)["summary"]["breach_slip_m"].get<double>(), 75.0);
+        }
+    }
+}
