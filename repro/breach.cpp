@@ -28,7 +28,7 @@ BreachResult find_breach(const std::vector<BreachSample>& s, const BreachCriteri
     r.evidence.resize(s.size());
     for (std::size_t k = 0; k < s.size(); ++k) {
         step[k] = s[k].offset && s[k].jump_m >= c.min_offset_m;
-        torn_top[k] = step[k] && s[k].disconnected;
+        torn_top[k] = step[k] && s[k].ends_apart;
         r.evidence[k] = step[k] && s[k].torn_through;  // stepped, and torn through the top of the cover
         split[k] = s[k].disconnected;
         if (s[k].offset && !(r.first_offset_m == r.first_offset_m)) r.first_offset_m = s[k].slip_m;

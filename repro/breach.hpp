@@ -2,7 +2,8 @@
 //! \file breach.hpp  The breaching displacement of a fault-fold run (docs/metrics.md, "Breaching"): the
 //! first slip at which the top pregrowth horizon is cut, with three guards against false positives: the
 //! cover must be torn through its top `torn_depth_m` (every pregrowth layer whose top is less than that
-//! below the top pregrowth horizon has its contact graph split into large pieces: a layer draped
+//! below the top pregrowth horizon no longer joins its footwall end to its hanging-wall end in its contact
+//! graph, Horizon::ends_apart: a layer draped
 //! continuously over the fault, however steep, is not cut, and neither is a thin top layer cracked over
 //! a continuous one), the top horizon must step by at least a minimum offset (half a layer by default),
 //! and all of it must persist in the entries that follow (two by default, i.e. 50 m of slip at the 25 m
@@ -18,8 +19,9 @@ struct BreachSample {
     bool snapshot = false;
     bool offset = false;        //!< the horizon is offset (jumped or disconnected, repro/horizons.hpp)
     bool disconnected = false;  //!< its contact graph has a second large component
+    bool ends_apart = false;    //!< its contact graph no longer joins its two ends (Horizon::ends_apart)
     bool torn_through = false;  //!< it and every pregrowth layer whose top is within torn_depth_m below it
-                                //!< are disconnected (the caller applies BreachCriterion::torn_depth_m)
+                                //!< have their ends apart (the caller applies BreachCriterion::torn_depth_m)
     double jump_m = 0;          //!< its largest step inside the fault window, m
 };
 

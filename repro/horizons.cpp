@@ -86,6 +86,25 @@ void bin_tops(const Frame& f, const std::vector<int>& members, const Grid& g, co
     }
 }
 
+//! Horizon::ends_apart: the component with most of the members within `reach` of the footwall-most
+//! member against the one with most within reach of the hanging-wall-most member.
+bool ends_apart(const Frame& f, const std::vector<int>& members, const std::vector<int>& labels, int n_labels,
+                double reach)
+{
+    if (members.empty() || n_labels < 2) return false;
+    double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+    for (const int i : members) lo = std::min(lo, f.x[i]), hi = std::max(hi, f.x[i]);
+    std::vector<int> at_fw(n_labels, 0), at_hw(n_labels, 0);
+    for (std::size_t a = 0; a < members.size(); ++a) {
+        const double x = f.x[members[a]];
+        if (x <= lo + reach) ++at_fw[labels[a]];
+        if (x >= hi - reach) ++at_hw[labels[a]];
+    }
+    const auto fw = std::max_element(at_fw.begin(), at_fw.end()) - at_fw.begin();
+    const auto hw = std::max_element(at_hw.begin(), at_hw.end()) - at_hw.begin();
+    return fw != hw;
+}
+
 } // namespace
 
 double FaultTrace::x_at(double y) const
@@ -276,18 +295,6 @@ std::vector<int> contact_labels(const std::vector<double>& x, const std::vector<
     return out;
 }
 
-std::vector<int> contact_components(const Frame& f, const std::vector<int>& members, double tolerance)
-{
-    const std::vector<int> labels = contact_labels(f.x, f.y, f.radius, members, tolerance);
-    std::vector<int> size;
-    for (const int l : labels) {
-        if (l >= static_cast<int>(size.size())) size.resize(l + 1, 0);
-        ++size[l];
-    }
-    std::sort(size.begin(), size.end(), std::greater<int>());
-    return size;
-}
-
 std::vector<Horizon> extract_horizons(const Frame& frame, const FaultTrace& fault, const HorizonOptions& options)
 {
     check_frame(frame);
@@ -353,7 +360,14 @@ std::vector<Horizon> extract_horizons(const Frame& frame, const FaultTrace& faul
         for (const int i : mem) package = std::max(package, frame.package[i]);
         h.package = package;
         bin_tops(frame, mem, g, options, h);
-        const std::vector<int> comps = contact_components(frame, mem, options.contact_tolerance);
+        const std::vector<int> labels = contact_labels(frame.x, frame.y, frame.radius, mem, options.contact_tolerance);
+        std::vector<int> comps;
+        for (const int l : labels) {
+            if (l >= static_cast<int>(comps.size())) comps.resize(l + 1, 0);
+            ++comps[l];
+        }
+        h.ends_apart = ends_apart(frame, mem, labels, static_cast<int>(comps.size()), options.far_field);
+        std::sort(comps.begin(), comps.end(), std::greater<int>());
         h.components = static_cast<int>(comps.size());
         const double big = std::max<double>(options.component_min, options.component_fraction * mem.size());
         h.disconnected = comps.size() >= 2 && comps[1] >= big;

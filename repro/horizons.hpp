@@ -67,6 +67,11 @@ struct Horizon {
     bool jumped = false;        //!< jump > offset threshold
     int components = 0;         //!< connected components of the layer's elements (0: not evaluated)
     bool disconnected = false;  //!< a second large component exists (see HorizonOptions)
+    //! The layer no longer joins its two ends (extract_horizons only): the connected component holding
+    //! most of its elements within `far_field` of its footwall-most element is not the one holding most
+    //! within far_field of its hanging-wall-most element. Unlike `disconnected` it does not need two
+    //! pieces of 20 %: a layer cut at the fault and cracked again on the crest is still apart.
+    bool ends_apart = false;
     bool offset = false;        //!< jumped || disconnected: the fault cuts this horizon
     double z_fault_fw = metrics_nan;  //!< smoothed footwall z next to the fault (the last valid FW bin)
     double z_fault_hw = metrics_nan;  //!< smoothed hanging-wall z next to the fault (the first valid HW bin)
@@ -119,9 +124,5 @@ Horizon package_surface(const Frame& frame, int max_package, const FaultTrace& f
 //! a and b touch when their distance < (1 + tol)(r_a + r_b).
 std::vector<int> contact_labels(const std::vector<double>& x, const std::vector<double>& y,
                                 const std::vector<double>& r, const std::vector<int>& members, double tolerance);
-
-//! Connected components of the contact graph of the given particles (indices into frame):
-//! i and j touch when |x_i - x_j| < (1 + tol)(r_i + r_j). Returns component sizes, largest first.
-std::vector<int> contact_components(const Frame& frame, const std::vector<int>& members, double tolerance);
 
 } // namespace stratadem

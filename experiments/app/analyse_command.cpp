@@ -102,6 +102,7 @@ json horizon_json(const Horizon& h, const HorizonMetrics& m, bool profile)
     j["offset"] = h.offset;
     j["jumped"] = h.jumped;
     j["disconnected"] = h.disconnected;
+    j["ends_apart"] = h.ends_apart;
     j["components"] = h.components;
     j["jump_m"] = h.jump;
     j["split_x_m"] = num(h.split_x);
@@ -213,13 +214,14 @@ std::vector<BreachSample> breach_samples(const json& entries, double torn_depth_
             if (h["layer"] == e["top_pregrowth_layer"]) {
                 b.offset = h["offset"].get<bool>();
                 b.disconnected = h["disconnected"].get<bool>();
+                b.ends_apart = h["ends_apart"].get<bool>();
                 b.jump_m = h["jump_m"].is_number() ? h["jump_m"].get<double>() : 0.0;
                 z_top = h["z_ref_m"].is_number() ? h["z_ref_m"].get<double>() : 0.0;
             }
-        b.torn_through = b.disconnected;
+        b.torn_through = b.ends_apart;
         for (const json& h : e["horizons"])
             if (h["package"].get<int>() == 0 && h["z_ref_m"].is_number() &&
-                h["z_ref_m"].get<double>() > z_top - torn_depth_m && !h["disconnected"].get<bool>())
+                h["z_ref_m"].get<double>() > z_top - torn_depth_m && !h["ends_apart"].get<bool>())
                 b.torn_through = false;
         out.push_back(b);
     }

@@ -27,6 +27,7 @@ std::vector<BreachSample> samples(const std::string& pattern, double jump = 300.
         b.snapshot = k % 10 == 0;
         b.offset = c != '0';
         b.disconnected = c == '1' || c == 'd' || c == 'c';
+        b.ends_apart = b.disconnected;
         b.torn_through = c == '1' || c == 'd';
         b.jump_m = c == '1' || c == 'j' || c == 'c' ? jump : 20.0;
         out.push_back(b);

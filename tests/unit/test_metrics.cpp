@@ -530,6 +530,27 @@ TEST(Metrics, HorizonsFromParticles)
         EXPECT_NEAR(fm2.metrics[k].limb_dip_max_deg, fm.metrics[k].limb_dip_max_deg, 1e-9);
 }
 
+TEST(Metrics, LayerEndsApartAlsoWhenItsPiecesAreSmall)
+{
+    // the top layer (900-1000 m) cracked at x = 1000 and 2000 and cut at 3000 (its HW half 250 m lower):
+    // four pieces, none but the HW one of 20 % -> not `disconnected`, but its two ends are apart
+    FaultTrace fault;
+    fault.tip_x = 3125;
+    fault.slip = 200;
+    Frame f = layered_pack(6000, 1000, 10, 100);
+    EXPECT_FALSE(extract_horizons(f, fault, bins20()).back().ends_apart);  // intact
+    for (std::size_t i = 0; i < f.x.size(); ++i) {
+        if (f.layer[i] != 9) continue;
+        if (std::fabs(f.x[i] - 1000) < 30 || std::fabs(f.x[i] - 2000) < 30) f.body[i] = 0;  // cracks
+        if (f.x[i] > 3000) f.y[i] -= 250;
+    }
+    const Horizon h = extract_horizons(f, fault, bins20()).back();
+    EXPECT_EQ(h.layer, 9);
+    EXPECT_GE(h.components, 4);
+    EXPECT_FALSE(h.disconnected);
+    EXPECT_TRUE(h.ends_apart);
+}
+
 TEST(Metrics, PregrowthSliverJoinsTheLayerBelow)
 {
     Frame f = layered_pack(6000, 1030);  // the top rows above 1000 m form a partial layer 10
