@@ -130,7 +130,7 @@ const std::vector<EntryMetric>& entry_table()
             [](const json& e) { return number(e, "tip_height_m"); });
         add("tip_height_envelope_m", "m", "running maximum of the tip height",
             [](const json& e) { return number(e, "tip_height_envelope_m"); });
-        add("top_pregrowth_offset", "0/1", "top pregrowth horizon offset (breached); mean = fraction of members",
+        add("top_pregrowth_offset", "0/1", "top pregrowth horizon offset (jumped or split, drapes included; not the breach criterion); mean = fraction of members",
             [](const json& e) { return number(e, "top_pregrowth_offset"); });
         add("top_pregrowth_z_m", "m", "regional height z_ref of the top pregrowth horizon", [](const json& e) {
             const json* h = top_pregrowth(e);

@@ -26,7 +26,7 @@ PANELS = [
     ("max_monocline_width_m", "max monocline zone width (m)"),
     ("max_tanh_width_m", "max tanh-fit width (m)"),
     ("tip_height_envelope_m", "fault-tip height, envelope (m)"),
-    ("top_pregrowth_offset", "fraction of members breached"),
+    ("top_pregrowth_offset", "fraction with the top pregrowth horizon offset (drapes too)"),
     ("max_syncline_width_m", "HW syncline width (m)"),
     ("max_anticline_width_m", "FW anticline width (m)"),
     ("growth1_t_min_ratio", "growth 1: T_min / T_ff"),
