@@ -1,5 +1,6 @@
 //! \file ensemble_command.cpp  `stratadem ensemble`: members as child processes, resume, MPI ranks by
 //! environment, aggregation (see ensemble_command.hpp).
+#include "core/text_file.hpp"
 #include "experiments/app/ensemble_command.hpp"
 #include "experiments/app/python_script.hpp"
 
@@ -51,15 +52,6 @@ int fail(int status, const std::string& message)
 {
     std::fprintf(stderr, "stratadem ensemble: error: %s\n", message.c_str());
     return status;
-}
-
-std::string read_text(const fs::path& p)
-{
-    std::ifstream in(p, std::ios::binary);
-    if (!in) return {};
-    std::ostringstream os;
-    os << in.rdbuf();
-    return os.str();
 }
 
 //! A resolved configuration without its comment lines: they are provenance (e.g. the absolute path an
@@ -499,7 +491,7 @@ int ensemble_command(const EnsembleOptions& o)
             } catch (const std::exception& e) {
                 return fail(2, e.what());
             }
-            if (without_comment_lines(read_text(fs::path(j.dir) / "config.resolved.toml")) !=
+            if (without_comment_lines(read_text_file(fs::path(j.dir) / "config.resolved.toml")) !=
                 without_comment_lines(expected))
                 return fail(2, "member directory '" + j.dir + "' was run with a different configuration " +
                                    "(config.resolved.toml differs from this scene and --set, comment lines aside): " +
@@ -593,7 +585,7 @@ int ensemble_command(const EnsembleOptions& o)
         while (waiting > 0) {
             for (int r = 1; r < rank.size; ++r) {
                 if (seen[static_cast<std::size_t>(r)]) continue;
-                const std::string text = read_text(rank_marker(dir, r));
+                const std::string text = read_text_file(rank_marker(dir, r));
                 if (text.empty()) continue;
                 json m = json::parse(text, nullptr, false);
                 if (m.is_discarded() || m.value("size", 0) != rank.size) continue;
@@ -644,7 +636,7 @@ int ensemble_command(const EnsembleOptions& o)
         m.log = "logs/seed-" + std::to_string(seed) + ".txt";
         const std::string run_dir = member_dir(seed);
         if (member_state(run_dir) == MemberState::analysed) {
-            m.metrics = json::parse(read_text(fs::path(run_dir) / "metrics.json"), nullptr, false);
+            m.metrics = json::parse(read_text_file(fs::path(run_dir) / "metrics.json"), nullptr, false);
             m.ok = m.metrics.is_object() && m.metrics.contains("entries");
             if (!m.ok) {
                 m.failed_step = "read metrics.json";

@@ -1,4 +1,5 @@
 //! \file study_error_time.cpp  `stratadem study error-vs-time` (see study_error_time.hpp).
+#include "core/text_file.hpp"
 #include "experiments/app/study_error_time.hpp"
 
 #include "core/atomic_file.hpp"
@@ -30,15 +31,6 @@ int fail(int status, const std::string& message)
 {
     std::fprintf(stderr, "stratadem study error-vs-time: error: %s\n", message.c_str());
     return status;
-}
-
-std::string read_text(const fs::path& p)
-{
-    std::ifstream in(p, std::ios::binary);
-    if (!in) return {};
-    std::ostringstream os;
-    os << in.rdbuf();
-    return os.str();
 }
 
 std::string g(double v)
@@ -91,7 +83,7 @@ LevelSpec parse_level(const std::string& text, double scene_safety)
 
 void splice(const std::string& doc, const std::string& table)
 {
-    std::string text = read_text(doc);
+    std::string text = read_text_file(doc);
     const std::string begin = kErrorTimeTableBegin, end = kErrorTimeTableEnd;
     const auto b = text.find(begin), e = text.find(end);
     const std::string block = begin + "\n" + table + end;
@@ -212,7 +204,7 @@ int study_error_time_command(const StudyErrorTimeOptions& o)
         e.slip_rate = l.slip_rate;
         e.safety = l.safety;
         const fs::path ld = dir / "levels" / l.slug;
-        e.ensemble = json::parse(read_text(ld / "ensemble.json"), nullptr, false);
+        e.ensemble = json::parse(read_text_file(ld / "ensemble.json"), nullptr, false);
         if (e.ensemble.is_discarded() || !e.ensemble.is_object()) {
             std::fprintf(stderr, "stratadem study error-vs-time: level %s has no ensemble.json in %s\n", l.name.c_str(),
                          ld.c_str());

@@ -40,17 +40,8 @@ RunResult run_pack(double nudge)
     h.x(h.n / 2, 0) += nudge;
     double top = 0;
     for (const auto& d : discs) top = std::max(top, d.y + d.r);
-    auto wall = [](double ax, double ay, double bx, double by) {
-        WallSegment w;
-        w.ax = ax;
-        w.ay = ay;
-        w.bx = bx;
-        w.by = by;
-        w.kn = 1.0e4;
-        return w;
-    };
-    const std::vector<WallSegment> walls = {wall(-1, 0, width + 1, 0), wall(0, -1, 0, top + 5),
-                                            wall(width, -1, width, top + 5)};
+    const std::vector<WallSegment> walls = {soft_wall(-1, 0, width + 1, 0), soft_wall(0, -1, 0, top + 5),
+                                            soft_wall(width, -1, width, top + 5)};
     EngineParams p;
     p.gx = 0;
     p.gy = -9.81;

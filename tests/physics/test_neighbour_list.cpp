@@ -118,17 +118,9 @@ void run_case(const Case& c)
     }
     double top = 0;
     for (const auto& d : discs) top = std::max(top, d.y + d.r);
-    auto wall = [](double ax, double ay, double bx, double by) {
-        WallSegment w;
-        w.ax = ax;
-        w.ay = ay;
-        w.bx = bx;
-        w.by = by;
-        w.kn = 1.0e4;
-        return w;
-    };
-    const std::vector<WallSegment> walls = {wall(-2, -1, width + 2, -1), wall(-1, -2, -1, top + 2),
-                                            wall(width + 1, -2, width + 1, top + 2), wall(-2, top + 1, width + 2, top + 1)};
+    const std::vector<WallSegment> walls = {soft_wall(-2, -1, width + 2, -1), soft_wall(-1, -2, -1, top + 2),
+                                            soft_wall(width + 1, -2, width + 1, top + 2),
+                                            soft_wall(-2, top + 1, width + 2, top + 1)};
     EngineParams p = quiet_params(1.0e-3);
     p.skin = c.skin;
     p.reorder_every = 3;

@@ -38,7 +38,7 @@ std::vector<std::pair<std::string, std::string>> contents(const std::string& dir
 {
     std::vector<std::pair<std::string, std::string>> out;
     for (const auto& e : fs::recursive_directory_iterator(dir))
-        if (e.is_regular_file()) out.emplace_back(fs::relative(e.path(), dir).string(), testing::read_file(e.path().string()));
+        if (e.is_regular_file()) out.emplace_back(fs::relative(e.path(), dir).string(), testing::read_text_file(e.path().string()));
     std::sort(out.begin(), out.end());
     return out;
 }
@@ -71,18 +71,21 @@ protected:
 
     int resume(const std::string& dir, std::string& output)
     {
-        const std::string log = dir + ".resume.txt";
+        // the log lies beside the temporary directory's own entries, never outside it
+        const std::string log = *tmp_ / ("resume-" + std::to_string(++resumes_) + ".txt");
         const int status = testing::run_stratadem({"run", "--resume", dir, "--quiet"}, log);
-        output = testing::read_file(log);
+        output = testing::read_text_file(log);
         return status;
     }
 
     static TempDir* tmp_;
     static std::string scene_, whole_;
+    static int resumes_;
 };
 
 TempDir* RestartDamaged::tmp_ = nullptr;
 std::string RestartDamaged::scene_, RestartDamaged::whole_;
+int RestartDamaged::resumes_ = 0;
 
 TEST_F(RestartDamaged, TruncatedNewestIsRefusedAndThePreviousUsed)
 {
@@ -94,7 +97,7 @@ TEST_F(RestartDamaged, TruncatedNewestIsRefusedAndThePreviousUsed)
     ASSERT_EQ(resume(dir, out), 0) << out;
     EXPECT_NE(out.find("refused checkpoint '" + ckpts[1] + "'"), std::string::npos) << out;
     EXPECT_NE(out.find("using the one before"), std::string::npos) << out;
-    EXPECT_NE(testing::read_file(dir + "/log.txt").find("resumed from " + ckpts[0]), std::string::npos);
+    EXPECT_NE(testing::read_text_file(dir + "/log.txt").find("resumed from " + ckpts[0]), std::string::npos);
     EXPECT_EQ(testing::compare_outputs(whole_, dir, "snapshots"), "");
 }
 
@@ -123,7 +126,7 @@ TEST_F(RestartDamaged, FinishedRunIsLeftAlone)
     const std::string copy = *tmp_ / "finished-loud";
     fs::copy(whole_, copy, fs::copy_options::recursive);
     ASSERT_EQ(testing::run_stratadem({"run", "--resume", copy}, copy + ".txt"), 0);
-    EXPECT_NE(testing::read_file(copy + ".txt").find("is finished"), std::string::npos);
+    EXPECT_NE(testing::read_text_file(copy + ".txt").find("is finished"), std::string::npos);
 }
 
 TEST_F(RestartDamaged, WhatCannotBeResumedSaysWhy)
@@ -169,7 +172,7 @@ TEST(CheckpointFile, FlippedByteIsCaughtByTheChecksum)
     c.put("step", std::int64_t{42});
     write_checkpoint(file, c, make_provenance(1, "flip", "", "test"));
     EXPECT_EQ(read_checkpoint(file).int64("step"), 42);
-    std::string bytes = testing::read_file(file);
+    std::string bytes = testing::read_text_file(file);
     const double v = 1.25;
     const std::size_t at = bytes.find(std::string(reinterpret_cast<const char*>(&v), sizeof v));
     ASSERT_NE(at, std::string::npos);

@@ -67,7 +67,7 @@ TEST(RestartKill, KilledFaultFoldRunResumesBitIdentical)
 {
     TempDir tmp("stratadem-restart-kill");
     const std::string whole = tmp / "whole", killed = tmp / "killed", log = tmp / "log.txt";
-    ASSERT_EQ(testing::run_stratadem(run_args(whole), log), 0) << testing::read_file(log);
+    ASSERT_EQ(testing::run_stratadem(run_args(whole), log), 0) << testing::read_text_file(log);
 
     // the same run, killed as soon as its third checkpoint (15 m of slip) is there
     const pid_t pid = spawn_stratadem(run_args(killed), log);
@@ -80,14 +80,14 @@ TEST(RestartKill, KilledFaultFoldRunResumesBitIdentical)
         nanosleep(&pause, nullptr);
         exited = waitpid(pid, &status, WNOHANG) == pid;
     }
-    ASSERT_FALSE(exited) << "the run ended before its third checkpoint: " << testing::read_file(log);
+    ASSERT_FALSE(exited) << "the run ended before its third checkpoint: " << testing::read_text_file(log);
     ASSERT_EQ(kill(pid, SIGKILL), 0);
     ASSERT_EQ(waitpid(pid, &status, 0), pid);
     ASSERT_TRUE(WIFSIGNALED(status) && WTERMSIG(status) == SIGKILL)
         << "the run finished before it could be killed (status " << status << ")";
 
     // what the kill left: complete snapshots only, each equal to the uninterrupted run's
-    const std::string log_after_kill = testing::read_file(killed + "/log.txt");
+    const std::string log_after_kill = testing::read_text_file(killed + "/log.txt");
     ASSERT_EQ(log_after_kill.find("\ndone:"), std::string::npos);
     const std::vector<std::string> before = testing::h5_names(killed, "snapshots");
     ASSERT_GE(before.size(), 2u);  // the pregrowth and the one at 10 m of slip
@@ -95,15 +95,15 @@ TEST(RestartKill, KilledFaultFoldRunResumesBitIdentical)
     // two, or three when the kill fell between writing the newest and removing the oldest
     EXPECT_LE(testing::h5_names(killed, "checkpoints").size(), 3u);
 
-    ASSERT_EQ(testing::run_stratadem({"run", "--resume", killed, "--quiet"}, log), 0) << testing::read_file(log);
-    const std::string resumed_log = testing::read_file(killed + "/log.txt");
+    ASSERT_EQ(testing::run_stratadem({"run", "--resume", killed, "--quiet"}, log), 0) << testing::read_text_file(log);
+    const std::string resumed_log = testing::read_text_file(killed + "/log.txt");
     EXPECT_NE(resumed_log.find("resumed from " + killed + "/checkpoints/ckpt_00000"), std::string::npos);
     // the depositions after the checkpoint were made again, from the saved random state
     EXPECT_GE(resumed_log.rfind("deposited "), resumed_log.find("resumed from "));
     EXPECT_EQ(testing::compare_outputs(whole, killed, "snapshots"), "");
     EXPECT_EQ(testing::compare_outputs(whole, killed, "frames"), "");
     EXPECT_EQ(testing::h5_names(killed, "checkpoints").size(), 2u);
-    EXPECT_TRUE(testing::read_file(whole + "/snapshots.xdmf") == testing::read_file(killed + "/snapshots.xdmf"))
+    EXPECT_TRUE(testing::read_text_file(whole + "/snapshots.xdmf") == testing::read_text_file(killed + "/snapshots.xdmf"))
         << "snapshots.xdmf differs";
 }
 

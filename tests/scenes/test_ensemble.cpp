@@ -27,10 +27,7 @@ namespace fs = std::filesystem;
 using testing::TempDir;
 
 const std::string kScene = "experiments/fault_fold/flexural_slip_weak_growth.toml";
-const std::vector<std::string> kOverrides{
-    "fault_fold.resolution=coarse", "fault_fold.width=1500",     "fault_fold.height=800",
-    "fault_fold.settle_time=10",    "fault_fold.slip=8",         "fault_fold.tip_x=750",
-    "fault_fold.frame_every=4",     "fault_fold.snapshot_every=4"};
+const std::vector<std::string>& kOverrides = testing::small_fault_fold_overrides();
 
 std::vector<std::string> ensemble_args(const std::string& out, const std::vector<std::string>& extra = {})
 {
@@ -45,24 +42,13 @@ std::vector<std::string> ensemble_args(const std::string& out, const std::vector
     return args;
 }
 
-std::string read_file(const std::string& path)
-{
-    std::ifstream in(path, std::ios::binary);
-    std::ostringstream os;
-    os << in.rdbuf();
-    return os.str();
-}
-
 //! Runs the binary, returns (status, its stdout + stderr).
 std::pair<int, std::string> run(const std::vector<std::string>& args, const TempDir& tmp)
 {
-    const std::string log = tmp / "last_output.txt";
-    fs::remove(log);
-    const int status = testing::run_stratadem(args, log);
-    return {status, read_file(log)};
+    return testing::run_stratadem_capture(args, tmp / "last_output.txt");
 }
 
-bool contains(const std::string& text, const std::string& what) { return text.find(what) != std::string::npos; }
+using testing::contains;
 
 //! Modification times of every member's directory, log.txt and metrics.json.
 std::map<std::string, fs::file_time_type> member_times(const std::string& ens)
@@ -88,10 +74,10 @@ TEST(Ensemble, ParallelAndMpiRanksAreBitIdenticalAndResume)
     auto [sb, out_b] = run(ensemble_args(b, {"-j", "2"}), tmp);
     ASSERT_EQ(sb, 0) << out_b;
 
-    const std::string json_a = read_file(a + "/ensemble.json");
+    const std::string json_a = read_text_file(a + "/ensemble.json");
     ASSERT_FALSE(json_a.empty());
-    EXPECT_EQ(json_a, read_file(b + "/ensemble.json")) << "-j 1 and -j 2 differ";
-    EXPECT_EQ(read_file(a + "/ensemble.md"), read_file(b + "/ensemble.md"));
+    EXPECT_EQ(json_a, read_text_file(b + "/ensemble.json")) << "-j 1 and -j 2 differ";
+    EXPECT_EQ(read_text_file(a + "/ensemble.md"), read_text_file(b + "/ensemble.md"));
     const auto e = nlohmann::json::parse(json_a);
     EXPECT_EQ(e["format"], "stratadem-ensemble-1");
     EXPECT_TRUE(e["complete"].get<bool>());
@@ -115,7 +101,7 @@ TEST(Ensemble, ParallelAndMpiRanksAreBitIdenticalAndResume)
     EXPECT_GT(z["ci95"][1].get<double>(), z["mean"].get<double>());
     if (::access("/usr/bin/python3", X_OK) == 0) {
         EXPECT_TRUE(fs::is_regular_file(a + "/figures/ensemble_boxplots.png"))
-            << read_file(a + "/logs/plot_ensemble.txt") << out_a;
+            << read_text_file(a + "/logs/plot_ensemble.txt") << out_a;
     }
 
     // two "MPI ranks" (the launcher's environment variables; rank 0 aggregates) give the same bits
@@ -131,13 +117,13 @@ TEST(Ensemble, ParallelAndMpiRanksAreBitIdenticalAndResume)
         }
         const int raw = std::system(cmd.c_str());
         ASSERT_TRUE(WIFEXITED(raw));
-        EXPECT_EQ(WEXITSTATUS(raw), 0) << read_file(tmp / "rank0.txt") << read_file(tmp / "rank1.txt");
-        EXPECT_TRUE(contains(read_file(tmp / "rank1.txt"), "ran 1, analysed 1, reused 0 of 1 members (rank 1)"))
-            << read_file(tmp / "rank1.txt");
-        EXPECT_TRUE(contains(read_file(tmp / "rank0.txt"), "ran 2, analysed 2, reused 0 of 2 members (rank 0)"))
-            << read_file(tmp / "rank0.txt");
+        EXPECT_EQ(WEXITSTATUS(raw), 0) << read_text_file(tmp / "rank0.txt") << read_text_file(tmp / "rank1.txt");
+        EXPECT_TRUE(contains(read_text_file(tmp / "rank1.txt"), "ran 1, analysed 1, reused 0 of 1 members (rank 1)"))
+            << read_text_file(tmp / "rank1.txt");
+        EXPECT_TRUE(contains(read_text_file(tmp / "rank0.txt"), "ran 2, analysed 2, reused 0 of 2 members (rank 0)"))
+            << read_text_file(tmp / "rank0.txt");
         EXPECT_TRUE(fs::is_regular_file(c + "/ranks/rank-1.json"));
-        EXPECT_EQ(read_file(c + "/ensemble.json"), json_a) << "two MPI ranks differ from -j 1";
+        EXPECT_EQ(read_text_file(c + "/ensemble.json"), json_a) << "two MPI ranks differ from -j 1";
     }
 
     // resume: a rerun reruns nothing and touches no member
@@ -146,7 +132,7 @@ TEST(Ensemble, ParallelAndMpiRanksAreBitIdenticalAndResume)
     ASSERT_EQ(s2, 0) << out2;
     EXPECT_TRUE(contains(out2, "ensemble: ran 0, analysed 0, reused 3 of 3 members")) << out2;
     EXPECT_EQ(member_times(a), times) << "a finished member was rerun";
-    EXPECT_EQ(read_file(a + "/ensemble.json"), json_a);
+    EXPECT_EQ(read_text_file(a + "/ensemble.json"), json_a);
 
     // a deleted member is rerun, the others are not
     fs::remove_all(a + "/members/seed-2");
@@ -155,13 +141,13 @@ TEST(Ensemble, ParallelAndMpiRanksAreBitIdenticalAndResume)
     EXPECT_TRUE(contains(out3, "ensemble: ran 1, analysed 1, reused 2 of 3 members")) << out3;
     for (const char* k : {"/members/seed-1", "/members/seed-3"})
         EXPECT_EQ(fs::last_write_time(a + k + "/log.txt"), times.at(a + k + "/log.txt"));
-    EXPECT_EQ(read_file(a + "/ensemble.json"), json_a) << "the rerun member gave other bits";
+    EXPECT_EQ(read_text_file(a + "/ensemble.json"), json_a) << "the rerun member gave other bits";
 
     // a half-done member (killed: no "done:" line) and a leftover staging folder are removed and redone;
     // a finished member without metrics.json is only analysed
     {
         const std::string log = a + "/members/seed-3/log.txt";
-        std::string text = read_file(log);
+        std::string text = read_text_file(log);
         text = text.substr(0, text.rfind("done:"));
         std::ofstream(log, std::ios::trunc) << text;
         fs::create_directories(a + "/members/seed-3.partial.99999/snapshots");
@@ -173,13 +159,13 @@ TEST(Ensemble, ParallelAndMpiRanksAreBitIdenticalAndResume)
     EXPECT_TRUE(contains(out4, "removing the unfinished run directory")) << out4;
     EXPECT_FALSE(fs::exists(a + "/members/seed-3.partial.99999"));
     EXPECT_EQ(fs::last_write_time(a + "/members/seed-1/log.txt"), times.at(a + "/members/seed-1/log.txt"));
-    EXPECT_EQ(read_file(a + "/ensemble.json"), json_a);
+    EXPECT_EQ(read_text_file(a + "/ensemble.json"), json_a);
 
     // a checkout elsewhere: the comment lines of a recorded configuration (where an include was read from,
     // an absolute path) do not count, the member is reused
     {
         const std::string cfg = a + "/members/seed-2/config.resolved.toml";
-        std::string text = read_file(cfg);
+        std::string text = read_text_file(cfg);
         text.insert(text.find('\n') + 1, "# [[material]] and [[pair_rule]] merged from include = [\"/elsewhere/c.toml\"]\n");
         std::ofstream(cfg, std::ios::trunc) << text;
     }
@@ -214,13 +200,13 @@ TEST(Ensemble, UnfinishedMemberWithACheckpointIsResumed)
     const std::vector<std::string> ckpt{"--set", "output.checkpoint_every_slip=2", "-j", "1"};
     auto [s1, out1] = run(ensemble_args(a, ckpt), tmp);
     ASSERT_EQ(s1, 0) << out1;
-    const std::string json_a = read_file(a + "/ensemble.json");
+    const std::string json_a = read_text_file(a + "/ensemble.json");
     ASSERT_FALSE(fs::is_empty(a + "/members/seed-2/checkpoints"));
 
     // "killed": seed 2's log loses its done: line and its metrics; seed 3 also loses every checkpoint's bytes
     auto unfinish = [&](const std::string& member) {
         const std::string log = a + "/members/" + member + "/log.txt";
-        std::string text = read_file(log);
+        std::string text = read_text_file(log);
         text = text.substr(0, text.rfind("done:"));
         std::ofstream(log, std::ios::trunc) << text;
         fs::remove(a + "/members/" + member + "/metrics.json");
@@ -236,9 +222,9 @@ TEST(Ensemble, UnfinishedMemberWithACheckpointIsResumed)
     EXPECT_TRUE(contains(out2, "seed 3: resume refused (exit 2")) << out2;  // no usable checkpoint
     EXPECT_TRUE(contains(out2, "rerunning from the start")) << out2;
     EXPECT_TRUE(contains(out2, "ensemble: ran 2, analysed 2, reused 1 of 3 members")) << out2;
-    EXPECT_TRUE(contains(read_file(a + "/members/seed-2/log.txt"), "resumed from")) << "seed 2 was not resumed";
-    EXPECT_FALSE(contains(read_file(a + "/members/seed-3/log.txt"), "resumed from")) << "seed 3 was not rerun";
-    EXPECT_EQ(read_file(a + "/ensemble.json"), json_a) << "a resumed or rerun member gave other bits";
+    EXPECT_TRUE(contains(read_text_file(a + "/members/seed-2/log.txt"), "resumed from")) << "seed 2 was not resumed";
+    EXPECT_FALSE(contains(read_text_file(a + "/members/seed-3/log.txt"), "resumed from")) << "seed 3 was not rerun";
+    EXPECT_EQ(read_text_file(a + "/ensemble.json"), json_a) << "a resumed or rerun member gave other bits";
 }
 
 TEST(Ensemble, FailingMemberIsReportedAndTheOthersKept)
@@ -266,10 +252,10 @@ TEST(Ensemble, FailingMemberIsReportedAndTheOthersKept)
     EXPECT_TRUE(contains(err, "seed 2: run failed (exit status 3); log " + o.out + "/logs/seed-2.txt")) << err;
     EXPECT_TRUE(contains(err, "1 of 3 members failed")) << err;
     EXPECT_TRUE(contains(err, "no-python not found")) << err;
-    EXPECT_TRUE(contains(read_file(o.out + "/logs/seed-2.txt"), "guard: boom"));
+    EXPECT_TRUE(contains(read_text_file(o.out + "/logs/seed-2.txt"), "guard: boom"));
     EXPECT_TRUE(fs::is_regular_file(o.out + "/members/seed-1/metrics.json"));
     EXPECT_TRUE(fs::is_regular_file(o.out + "/members/seed-3/metrics.json"));
-    const auto e = nlohmann::json::parse(read_file(o.out + "/ensemble.json"));
+    const auto e = nlohmann::json::parse(read_text_file(o.out + "/ensemble.json"));
     EXPECT_FALSE(e["complete"].get<bool>());
     EXPECT_EQ(e["members_done"], 2);
     EXPECT_EQ(e["members"][1]["status"], "failed");
@@ -277,7 +263,7 @@ TEST(Ensemble, FailingMemberIsReportedAndTheOthersKept)
     EXPECT_EQ(e["members"][1]["log"], "logs/seed-2.txt");
     EXPECT_EQ(e["summary"]["final_slip_m"]["n"], 2);
     EXPECT_TRUE(e["summary"]["final_slip_m"]["values"][1].is_null());
-    EXPECT_TRUE(contains(read_file(o.out + "/ensemble.md"), "seed 2: run exited with status 3"));
+    EXPECT_TRUE(contains(read_text_file(o.out + "/ensemble.md"), "seed 2: run exited with status 3"));
 
     // rerun with the real binary: only the failed member runs, and the ensemble is complete
     const auto t1 = fs::last_write_time(o.out + "/members/seed-1/log.txt");
@@ -287,7 +273,7 @@ TEST(Ensemble, FailingMemberIsReportedAndTheOthersKept)
     const std::string out = ::testing::internal::GetCapturedStdout();
     EXPECT_TRUE(contains(out, "ensemble: ran 1, analysed 1, reused 2 of 3 members")) << out;
     EXPECT_EQ(fs::last_write_time(o.out + "/members/seed-1/log.txt"), t1);
-    EXPECT_TRUE(nlohmann::json::parse(read_file(o.out + "/ensemble.json"))["complete"].get<bool>());
+    EXPECT_TRUE(nlohmann::json::parse(read_text_file(o.out + "/ensemble.json"))["complete"].get<bool>());
 }
 
 TEST(Ensemble, BadInputExitsTwo)

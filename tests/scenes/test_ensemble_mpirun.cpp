@@ -25,10 +25,7 @@ std::vector<std::string> ensemble_args(const std::string& out)
 {
     std::vector<std::string> args{"ensemble", testing::source_path("experiments/fault_fold/flexural_slip_weak_growth.toml"),
                                   "--seeds", "3", "-j", "1", "--wait-timeout", "120"};
-    for (const char* o : {"fault_fold.resolution=coarse", "fault_fold.width=1500", "fault_fold.height=800",
-                          "fault_fold.settle_time=10", "fault_fold.slip=8", "fault_fold.tip_x=750",
-                          "fault_fold.frame_every=4", "fault_fold.snapshot_every=4"})
-        args.insert(args.end(), {"--set", o});
+    for (const auto& o : testing::small_fault_fold_overrides()) args.insert(args.end(), {"--set", o});
     args.insert(args.end(), {"--out", out});
     return args;
 }

@@ -28,11 +28,7 @@ using testing::TempDir;
 
 const std::string kScene = "experiments/fault_fold/flexural_slip_weak_growth.toml";
 
-// a coarse 1500 x 800 m section, 8 m of slip: a few hundred elements, a few seconds of wall time
-const std::vector<std::string> kOverrides{
-    "fault_fold.resolution=coarse", "fault_fold.width=1500",     "fault_fold.height=800",
-    "fault_fold.settle_time=10",    "fault_fold.slip=8",         "fault_fold.tip_x=750",
-    "fault_fold.frame_every=4",     "fault_fold.snapshot_every=4"};
+const std::vector<std::string>& kOverrides = testing::small_fault_fold_overrides();
 
 std::vector<std::string> run_args(const std::string& out, const std::vector<std::string>& extra = {},
                                   const std::vector<std::string>& overrides = kOverrides)

@@ -1,7 +1,7 @@
 #pragma once
 // Host-side helpers shared by the physics tests: look particles up by id (the engine reorders
 // slots at rebuilds), read pair forces, brute-force neighbour search, least-squares fits, peak
-// detection and a bitwise state hash.
+// detection, a bitwise state hash and soft walls for small test boxes.
 #include "kernels/bonds.hpp"
 #include "kernels/diagnostics.hpp"
 #include "kernels/engine.hpp"
@@ -15,6 +15,19 @@
 #include <vector>
 
 namespace stratadem::testing {
+
+//! A frictionless wall segment from (ax, ay) to (bx, by) with a soft normal stiffness (1e4 N/m), for
+//! boxes that only keep small test packs in place.
+inline WallSegment soft_wall(double ax, double ay, double bx, double by)
+{
+    WallSegment w;
+    w.ax = ax;
+    w.ay = ay;
+    w.bx = bx;
+    w.by = by;
+    w.kn = 1.0e4;
+    return w;
+}
 
 //! Slot of the particle with this id in a host copy, or -1.
 inline int slot_of(const HostState& h, std::int64_t id)

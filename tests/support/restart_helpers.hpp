@@ -39,12 +39,6 @@ inline std::string compare_outputs(const std::string& a, const std::string& b, c
     return out;
 }
 
-inline std::string read_file(const std::string& path)
-{
-    std::ifstream in(path, std::ios::binary);
-    return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
-}
-
 inline void append_line(const std::string& path, const std::string& line)
 {
     std::ofstream(path, std::ios::app) << line << "\n";

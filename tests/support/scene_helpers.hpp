@@ -1,11 +1,13 @@
 #pragma once
-// Helpers shared by the scene tests (tests/scenes/): temporary directories, running the stratadem
+// Helpers shared by the scene tests (tests/scenes/): temporary directories (temp_dir.hpp), running the stratadem
 // binary, minimal fault-fold scene text, the pregrowth cover of a built fault-fold scene, and
 // bitwise comparison of snapshot frames.
 #include "core/packing.hpp"
 #include "core/snapshot_io.hpp"
+#include "core/text_file.hpp"
 #include "experiments/app/scene_builder.hpp"
 #include "kernels/state.hpp"
+#include "tests/support/temp_dir.hpp"
 
 #include <algorithm>
 #include <cstdint>
@@ -20,31 +22,6 @@
 #include <vector>
 
 namespace stratadem::testing {
-
-//! A fresh directory under /tmp, removed (with everything in it) when it goes out of scope.
-class TempDir {
-public:
-    explicit TempDir(const std::string& stem = "stratadem-scenes")
-    {
-        std::string templ = (std::filesystem::temp_directory_path() / (stem + "-XXXXXX")).string();
-        std::vector<char> buf(templ.begin(), templ.end());
-        buf.push_back('\0');
-        if (!::mkdtemp(buf.data())) throw std::runtime_error("mkdtemp failed for " + templ);
-        path_ = buf.data();
-    }
-    ~TempDir()
-    {
-        std::error_code ec;
-        std::filesystem::remove_all(path_, ec);
-    }
-    TempDir(const TempDir&) = delete;
-    TempDir& operator=(const TempDir&) = delete;
-    const std::string& path() const { return path_; }
-    std::string operator/(const std::string& name) const { return (std::filesystem::path(path_) / name).string(); }
-
-private:
-    std::string path_;
-};
 
 //! Single-quotes a word for /bin/sh.
 inline std::string shell_quote(const std::string& s)
@@ -66,14 +43,7 @@ inline int run_stratadem(const std::vector<std::string>& args, const std::string
     return WEXITSTATUS(status);
 }
 
-//! The whole content of a file ("" when it cannot be read).
-inline std::string read_text_file(const std::string& path)
-{
-    std::ifstream in(path, std::ios::binary);
-    std::ostringstream os;
-    os << in.rdbuf();
-    return os.str();
-}
+using stratadem::read_text_file;  // the whole content of a file ("" when it cannot be read)
 
 inline bool contains(const std::string& text, const std::string& what) { return text.find(what) != std::string::npos; }
 
@@ -84,6 +54,17 @@ inline std::pair<int, std::string> run_stratadem_capture(const std::vector<std::
     std::filesystem::remove(log);
     const int status = run_stratadem(args, log);
     return {status, read_text_file(log)};
+}
+
+//! `--set` overrides that shrink a fault-fold scene to a coarse 1500 x 800 m section slipping 8 m: a few
+//! hundred elements, a few seconds of wall time.
+inline const std::vector<std::string>& small_fault_fold_overrides()
+{
+    static const std::vector<std::string> overrides{
+        "fault_fold.resolution=coarse", "fault_fold.width=1500",     "fault_fold.height=800",
+        "fault_fold.settle_time=10",    "fault_fold.slip=8",         "fault_fold.tip_x=750",
+        "fault_fold.frame_every=4",     "fault_fold.snapshot_every=4"};
+    return overrides;
 }
 
 //! Path of a file in the source tree.

@@ -7,6 +7,7 @@
 #include "experiments/app/analyse_command.hpp"
 #include "repro/horizons.hpp"
 #include "repro/metrics.hpp"
+#include "tests/support/temp_dir.hpp"
 
 #include <gtest/gtest.h>
 
@@ -88,22 +89,7 @@ void fold(Frame& f, double a, double xc, double w)
     for (std::size_t i = 0; i < f.x.size(); ++i) f.y[i] -= 0.5 * a * (1.0 + std::tanh((f.x[i] - xc) / w));
 }
 
-class TempDir {
-public:
-    TempDir()
-    {
-        const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-        dir_ = fs::temp_directory_path() /
-               ("stratadem_metrics_" + std::string(info->name()) + "_" + std::to_string(::getpid()));
-        fs::remove_all(dir_);
-        fs::create_directories(dir_);
-    }
-    ~TempDir() { fs::remove_all(dir_); }
-    const fs::path& path() const { return dir_; }
-
-private:
-    fs::path dir_;
-};
+using stratadem::testing::TempDir;
 
 } // namespace
 

@@ -2,6 +2,7 @@
 #include "core/render.hpp"
 #include "core/snapshot_io.hpp"
 #include "experiments/app/render_command.hpp"
+#include "tests/support/temp_dir.hpp"
 
 #include <gtest/gtest.h>
 
@@ -21,30 +22,7 @@ using namespace stratadem;
 
 namespace {
 
-//! A fresh, empty directory per test, removed afterwards.
-class TempDir {
-public:
-    TempDir()
-    {
-        const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-        dir_ = fs::temp_directory_path() /
-               ("stratadem_render_" + std::string(info->name()) + "_" + std::to_string(::getpid()));
-        fs::remove_all(dir_);
-        fs::create_directories(dir_);
-    }
-    ~TempDir() { fs::remove_all(dir_); }
-    std::string file(const std::string& name) const { return (dir_ / name).string(); }
-    const fs::path& path() const { return dir_; }
-    std::set<std::string> names() const
-    {
-        std::set<std::string> out;
-        for (const auto& e : fs::directory_iterator(dir_)) out.insert(e.path().filename().string());
-        return out;
-    }
-
-private:
-    fs::path dir_;
-};
+using stratadem::testing::TempDir;
 
 void add_disc(Frame& f, double x, double y, double r, int layer, int package, int body)
 {

@@ -2,6 +2,7 @@
 #include "core/atomic_file.hpp"
 #include "core/provenance.hpp"
 #include "core/snapshot_io.hpp"
+#include "tests/support/temp_dir.hpp"
 
 #include <gtest/gtest.h>
 
@@ -22,24 +23,7 @@ using namespace stratadem;
 
 namespace {
 
-//! A fresh, empty directory per test, removed afterwards.
-class TempDir {
-public:
-    TempDir()
-    {
-        const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-        dir_ = fs::temp_directory_path() /
-               ("stratadem_snapshot_" + std::string(info->name()) + "_" + std::to_string(::getpid()));
-        fs::remove_all(dir_);
-        fs::create_directories(dir_);
-    }
-    ~TempDir() { fs::remove_all(dir_); }
-    std::string file(const std::string& name) const { return (dir_ / name).string(); }
-    const fs::path& path() const { return dir_; }
-
-private:
-    fs::path dir_;
-};
+using stratadem::testing::TempDir;
 
 Frame small_frame()
 {
