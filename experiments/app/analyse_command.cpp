@@ -63,6 +63,18 @@ json round_array(const std::vector<double>& v, double q)
     return a;
 }
 
+//! {"3": width, "2": ..., "5": ...}: a width per dip threshold (deg), keyed by the threshold.
+json widths_by_threshold(const std::vector<std::pair<double, double>>& widths)
+{
+    json w = json::object();
+    for (const auto& [t, width] : widths) {
+        char key[32];
+        std::snprintf(key, sizeof key, "%g", t);
+        w[key] = num(width);
+    }
+    return w;
+}
+
 json horizon_json(const Horizon& h, const HorizonMetrics& m, bool profile)
 {
     json j;
@@ -76,21 +88,10 @@ json horizon_json(const Horizon& h, const HorizonMetrics& m, bool profile)
     j["limb_dip_mean_deg"] = num(m.limb_dip_mean_deg);
     j["limb_x_m"] = num(m.limb_x);
     j["width_m"] = m.width_m;
-    json w = json::object();
-    for (const auto& [t, width] : m.widths) {
-        char key[32];
-        std::snprintf(key, sizeof key, "%g", t);
-        w[key] = width;
-    }
-    j["widths_m"] = w;
+    j["widths_m"] = widths_by_threshold(m.widths);
     j["zone_m"] = m.monocline.empty() ? json(nullptr) : json::array({m.monocline.x0, m.monocline.x1});
     if (m.fit.ok) {
-        json wf = json::object();
-        for (const auto& [t, width] : m.fit.widths) {
-            char key[32];
-            std::snprintf(key, sizeof key, "%g", t);
-            wf[key] = num(width);
-        }
+        const json wf = widths_by_threshold(m.fit.widths);
         j["tanh_fit"] = json{{"x_c_m", m.fit.x_c},          {"w_m", m.fit.w},
                              {"amplitude_m", m.fit.amplitude}, {"slope", m.fit.slope},
                              {"rms_m", m.fit.rms},            {"limb_dip_deg", num(m.fit.limb_dip_deg)},
