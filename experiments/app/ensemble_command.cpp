@@ -188,7 +188,9 @@ struct Job {
     std::string dir, log;  //!< paths (under DIR)
     enum Step { run, resume, analyse, done, failed } step = run;  //!< resume: `run --resume` from a checkpoint
     pid_t pid = -1;
-    Clock::time_point started;
+    Clock::time_point started;        //!< of the current step
+    Clock::time_point first_started;  //!< of the member's first step in this invocation
+    bool begun = false, fresh_run = false;  //!< fresh_run: its first step ran it from the start
     int exit_status = 0;
     std::string failed_step;
 };
@@ -204,11 +206,13 @@ public:
     //! Runs every job to done or failed.
     void run(std::vector<Job>& jobs)
     {
-        std::deque<Job*> queue;
+        auto& queue = queue_;
+        auto& running = running_;
+        queue.clear();
+        running.clear();
         for (Job& j : jobs)
             if (j.step == Job::run || j.step == Job::resume || j.step == Job::analyse) queue.push_back(&j);
         to_do_ = static_cast<int>(queue.size());
-        std::vector<Job*> running;
         while (!queue.empty() || !running.empty()) {
             // analyses first: a finished run is measured before the next run starts
             std::stable_partition(queue.begin(), queue.end(), [](const Job* j) { return j->step == Job::analyse; });
@@ -302,6 +306,11 @@ private:
             return false;
         }
         j.started = Clock::now();
+        if (!j.begun) {
+            j.begun = true;
+            j.first_started = j.started;
+            j.fresh_run = j.step == Job::run;
+        }
         return true;
     }
 
@@ -321,6 +330,12 @@ private:
     {
         ++finished_;
         if (j.step == Job::done) ++done_now_;
+        if (j.step == Job::done && j.begun) {
+            // members run from the start give the time per member for the ETA; resumed or only analysed
+            // ones (shorter) count only until one of those has finished
+            const double secs = std::chrono::duration<double>(Clock::now() - j.first_started).count();
+            (j.fresh_run ? fresh_ : partial_).add(secs);
+        }
         status_line(j.step == Job::done ? "seed " + std::to_string(j.seed) + " done" : "");
     }
 
@@ -330,7 +345,13 @@ private:
         if (o_.quiet) return;
         const double el = std::chrono::duration<double>(last_line_ - start_).count();
         const int left = to_do_ - finished_;
-        const double eta = finished_ > 0 ? el / finished_ * left : NAN;
+        std::vector<double> ages;
+        for (const Job* r : running_) ages.push_back(std::chrono::duration<double>(last_line_ - r->first_started).count());
+        const double mean = fresh_.n > 0 ? fresh_.mean() : partial_.mean();
+        // a queued analysis takes seconds: only queued runs count
+        const int queued_runs = static_cast<int>(
+            std::count_if(queue_.begin(), queue_.end(), [](const Job* q) { return q->step != Job::analyse; }));
+        const double eta = eta_of_equal_jobs(mean, ages, queued_runs, o_.jobs);
         std::fprintf(stderr, "ensemble: %s%s%d/%d members done (%d reused), %d to go, elapsed %s, ETA %s\n",
                      what.c_str(), what.empty() ? "" : "; ", reused_ + done_now_, own_total_, reused_, left,
                      Progress::clock(el).c_str(), left == 0 ? "00:00:00" : Progress::clock(eta).c_str());
@@ -344,8 +365,19 @@ private:
         std::fflush(stderr);
     }
 
+    //! Wall times (s) of finished members, from their first step to done.
+    struct Durations {
+        int n = 0;
+        double sum = 0;
+        void add(double s) { ++n, sum += s; }
+        double mean() const { return n > 0 ? sum / n : NAN; }
+    };
+
     const EnsembleOptions& o_;
     std::string binary_, dir_;
+    std::deque<Job*> queue_;     //!< waiting members (a finished run waits here for its analysis)
+    std::vector<Job*> running_;  //!< members with a process now
+    Durations fresh_, partial_;
     int own_total_, reused_;
     int to_do_ = 0, finished_ = 0, done_now_ = 0, ran_ = 0, analysed_ = 0;
     Clock::time_point start_, last_line_;

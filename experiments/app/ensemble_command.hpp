@@ -14,8 +14,9 @@
 //! Each member is a separate process of the same binary (/proc/self/exe), J at a time (fork/exec,
 //! waitpid; no shell), started in seed order; a member killed with the ensemble gets SIGKILL
 //! (PR_SET_PDEATHSIG). Resuming: a member whose directory holds a finished run (log.txt's last line
-//! starts with "done:") is not rerun (only analysed if metrics.json is missing); any other member directory
-//! (killed, stopped, failed; and leftover seed-K.partial.* staging folders) is removed and the member rerun.
+//! starts with "done:") is not rerun (only analysed if metrics.json is missing); an unfinished one with a
+//! restart checkpoint is continued from it (`run --resume`), and any other member directory (no usable
+//! checkpoint; leftover seed-K.partial.* staging folders) is removed and the member rerun.
 //! A member directory whose config.resolved.toml differs from what this ensemble would run is never
 //! touched: the command refuses (status 2).
 //!
@@ -56,7 +57,8 @@ struct EnsembleOptions {
 };
 
 //! Runs (or resumes) the ensemble described above. Progress on stderr ("ensemble: ..." lines with members
-//! done / total and ETA), the files written on stdout, and a last line "ensemble: ran R, analysed A,
+//! done / total, at each member's end and every 5 min, with an ETA from the mean wall time of the members
+//! finished so far, J at a time: eta_of_equal_jobs in progress.hpp), the files written on stdout, and a last line "ensemble: ran R, analysed A,
 //! reused U of N members" (on each rank, for its own members).
 int ensemble_command(const EnsembleOptions& options);
 

@@ -1,8 +1,20 @@
 #include "experiments/app/progress.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 namespace stratadem {
+
+double eta_of_equal_jobs(double mean_s, const std::vector<double>& running_age_s, int queued, int slots)
+{
+    if (!(std::isfinite(mean_s) && mean_s > 0)) return NAN;
+    // when each slot comes free: a running job's remaining time, 0 for an idle slot
+    std::vector<double> free_at(static_cast<std::size_t>(std::max(slots, 1)), 0.0);
+    for (std::size_t i = 0; i < running_age_s.size() && i < free_at.size(); ++i)
+        free_at[i] = std::max(mean_s - running_age_s[i], 0.0);
+    for (int q = 0; q < queued; ++q) *std::min_element(free_at.begin(), free_at.end()) += mean_s;
+    return *std::max_element(free_at.begin(), free_at.end());
+}
 
 double Progress::elapsed() const
 {

@@ -3,8 +3,14 @@
 #include <chrono>
 #include <cstdio>
 #include <string>
+#include <vector>
 
 namespace stratadem {
+
+//! Seconds until a batch of jobs that each take about `mean_s` ends, `slots` at a time: the running ones
+//! (ages `running_age_s`, each with max(mean_s - age, 0) left) and then `queued` more, each started on the
+//! first slot to come free. NaN when mean_s is not a positive finite number; 0 with nothing left.
+double eta_of_equal_jobs(double mean_s, const std::vector<double>& running_age_s, int queued, int slots);
 
 class Progress {
 public:
