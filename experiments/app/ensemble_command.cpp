@@ -189,8 +189,8 @@ struct Job {
     enum Step { run, resume, analyse, done, failed } step = run;  //!< resume: `run --resume` from a checkpoint
     pid_t pid = -1;
     Clock::time_point started;        //!< of the current step
-    Clock::time_point first_started;  //!< of the member's first step in this invocation
-    bool begun = false, fresh_run = false;  //!< fresh_run: its first step ran it from the start
+    Clock::time_point first_started;  //!< of the member's first step in this invocation (epoch: not begun)
+    bool fresh_run = false;           //!< its first step ran it from the start
     int exit_status = 0;
     std::string failed_step;
 };
@@ -206,26 +206,24 @@ public:
     //! Runs every job to done or failed.
     void run(std::vector<Job>& jobs)
     {
-        auto& queue = queue_;
-        auto& running = running_;
-        queue.clear();
-        running.clear();
+        queue_.clear();
+        running_.clear();
         for (Job& j : jobs)
-            if (j.step == Job::run || j.step == Job::resume || j.step == Job::analyse) queue.push_back(&j);
-        to_do_ = static_cast<int>(queue.size());
-        while (!queue.empty() || !running.empty()) {
+            if (j.step == Job::run || j.step == Job::resume || j.step == Job::analyse) queue_.push_back(&j);
+        to_do_ = static_cast<int>(queue_.size());
+        while (!queue_.empty() || !running_.empty()) {
             // analyses first: a finished run is measured before the next run starts
-            std::stable_partition(queue.begin(), queue.end(), [](const Job* j) { return j->step == Job::analyse; });
-            while (static_cast<int>(running.size()) < o_.jobs && !queue.empty()) {
-                Job* j = queue.front();
-                queue.pop_front();
+            std::stable_partition(queue_.begin(), queue_.end(), [](const Job* j) { return j->step == Job::analyse; });
+            while (static_cast<int>(running_.size()) < o_.jobs && !queue_.empty()) {
+                Job* j = queue_.front();
+                queue_.pop_front();
                 if (start(*j))
-                    running.push_back(j);
+                    running_.push_back(j);
                 else
                     finished_one(*j);
             }
             bool changed = false;
-            for (auto it = running.begin(); it != running.end();) {
+            for (auto it = running_.begin(); it != running_.end();) {
                 int st = 0;
                 const pid_t r = ::waitpid((*it)->pid, &st, WNOHANG);
                 if (r == 0 || (r < 0 && errno == EINTR)) {
@@ -233,7 +231,7 @@ public:
                     continue;
                 }
                 Job& j = **it;
-                it = running.erase(it);
+                it = running_.erase(it);
                 changed = true;
                 const int status = r < 0 ? -1000 : decode_status(st);
                 const double secs = std::chrono::duration<double>(Clock::now() - j.started).count();
@@ -244,7 +242,7 @@ public:
                         note("seed " + std::to_string(j.seed) + (resumed ? ": resumed run finished in " : ": run finished in ") +
                              Progress::clock(secs));
                         j.step = Job::analyse;
-                        queue.push_front(&j);
+                        queue_.push_front(&j);
                     } else if (resumed && status == 2) {
                         // no usable checkpoint (every one refused): start the member again from the beginning
                         note("seed " + std::to_string(j.seed) +
@@ -252,7 +250,7 @@ public:
                         std::error_code ec;
                         fs::remove_all(j.dir, ec);
                         j.step = Job::run;
-                        queue.push_front(&j);
+                        queue_.push_front(&j);
                     } else {
                         mark_failed(j, "run", status == 0 ? -1000 : status);
                     }
@@ -306,8 +304,7 @@ private:
             return false;
         }
         j.started = Clock::now();
-        if (!j.begun) {
-            j.begun = true;
+        if (j.first_started == Clock::time_point{}) {
             j.first_started = j.started;
             j.fresh_run = j.step == Job::run;
         }
@@ -330,7 +327,7 @@ private:
     {
         ++finished_;
         if (j.step == Job::done) ++done_now_;
-        if (j.step == Job::done && j.begun) {
+        if (j.step == Job::done && j.first_started != Clock::time_point{}) {
             // members run from the start give the time per member for the ETA; resumed or only analysed
             // ones (shorter) count only until one of those has finished
             const double secs = std::chrono::duration<double>(Clock::now() - j.first_started).count();

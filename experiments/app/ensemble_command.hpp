@@ -58,8 +58,8 @@ struct EnsembleOptions {
 
 //! Runs (or resumes) the ensemble described above. Progress on stderr ("ensemble: ..." lines with members
 //! done / total, at each member's end and every 5 min, with an ETA from the mean wall time of the members
-//! finished so far, J at a time: eta_of_equal_jobs in progress.hpp), the files written on stdout, and a last line "ensemble: ran R, analysed A,
-//! reused U of N members" (on each rank, for its own members).
+//! finished so far, J at a time: eta_of_equal_jobs in progress.hpp), the files written on stdout, and a
+//! last line "ensemble: ran R, analysed A, reused U of N members" (on each rank, for its own members).
 int ensemble_command(const EnsembleOptions& options);
 
 } // namespace stratadem

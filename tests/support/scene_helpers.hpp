@@ -1,7 +1,7 @@
 #pragma once
-// Helpers shared by the scene tests (tests/scenes/): temporary directories (temp_dir.hpp), running the stratadem
-// binary, minimal fault-fold scene text, the pregrowth cover of a built fault-fold scene, and
-// bitwise comparison of snapshot frames.
+// Helpers shared by the scene tests (tests/scenes/): temporary directories (temp_dir.hpp), running the
+// stratadem binary, minimal fault-fold scene text and small-scene overrides, the pregrowth cover of a
+// built fault-fold scene, and bitwise comparison of snapshot frames.
 #include "core/packing.hpp"
 #include "core/snapshot_io.hpp"
 #include "core/text_file.hpp"
