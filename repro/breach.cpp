@@ -21,6 +21,13 @@ bool persists(const std::vector<bool>& flag, std::size_t k, int persist)
 
 } // namespace
 
+int first_persistent(const std::vector<bool>& flag, int persist)
+{
+    for (std::size_t k = 0; k < flag.size(); ++k)
+        if (persists(flag, k, persist)) return static_cast<int>(k);
+    return -1;
+}
+
 BreachResult find_breach(const std::vector<BreachSample>& s, const BreachCriterion& c)
 {
     BreachResult r;

@@ -45,6 +45,10 @@ struct BreachResult {
     std::vector<bool> evidence;       //!< per entry: offset, torn_through and jump >= min_offset
 };
 
+//! Index of the first entry whose flag holds there and in each of the next `persist` entries (fewer at
+//! the end of the run, but at least one must follow when persist > 0); -1: none.
+int first_persistent(const std::vector<bool>& flag, int persist);
+
 //! The evidence per entry, and the first entry whose evidence persists (see BreachCriterion).
 BreachResult find_breach(const std::vector<BreachSample>& samples, const BreachCriterion& criterion);
 

@@ -198,6 +198,16 @@ const std::vector<SummaryMetric>& summary_table()
             [s](const json& m) { return number(s(m), "breach_slip_m"); });
         add("breach_slip_snapshots_m", "m", "breach slip over snapshots only",
             [s](const json& m) { return number(s(m), "breach_slip_snapshots_m"); });
+        add("bond_band_breached", "0/1",
+            "cross-check: the broken-bond band reaches the top pregrowth horizon at some entry (bonded covers); "
+            "mean = fraction of members",
+            [s](const json& m) {
+                const auto it = s(m).find("bond_band_available");
+                if (it == s(m).end() || !it->is_boolean() || !it->get<bool>()) return kNaN;
+                return std::isfinite(number(s(m), "bond_band_breach_slip_m")) ? 1.0 : 0.0;
+            });
+        add("bond_band_breach_slip_m", "m", "cross-check breach slip: the broken-bond band reaches the top pregrowth horizon",
+            [s](const json& m) { return number(s(m), "bond_band_breach_slip_m"); });
         add("propagation_to_slip", "1", "P/S: tip-height envelope against slip before breaching",
             [s](const json& m) { return number(s(m), "propagation_to_slip"); });
         add("max_syncline_width_after_breach_m", "m", "max HW syncline width from the breach on",

@@ -1,6 +1,8 @@
 //! \file metrics.cpp  Dips, fold zones, widths, breaching, growth thickness and particle strain.
 #include "repro/metrics.hpp"
 
+#include "repro/fault_band.hpp"
+
 #include <Eigen/Dense>
 
 #include <algorithm>
@@ -527,25 +529,11 @@ StrainTip strain_fault_tip(const StrainField& f, const FaultTrace& fault, double
     }
     if (members.empty()) return tip;
     const double near = 4.0 * rsum / n;
-    // link distance = fit radius: contact_labels links d < (1 + tol)(r_a + r_b); with tol chosen per pair
-    // that is not expressible, so use unit radii scaled to half the link distance
-    const double link = f.radius > 0 ? f.radius : near;
-    const std::vector<double> half(f.r.size(), 0.5 * link);
-    const std::vector<int> labels = contact_labels(f.x, f.y, half, members, 0.0);
-    // seeds: near the basement fault face between the tip and the hanging-wall cut-off
-    const double c = std::cos(fault.dip_deg / kDeg), sn = std::sin(fault.dip_deg / kDeg);
-    const double len = std::max(fault.slip, 0.0);
-    std::vector<char> seeded(members.size() + 1, 0);
-    for (std::size_t k = 0; k < members.size(); ++k) {
-        const int a = members[k];
-        const double px = f.x[a] - fault.tip_x, py = f.y[a];
-        const double along = std::clamp(px * c - py * sn, 0.0, len);
-        const double dx = px - along * c, dy = py + along * sn;
-        if (dx * dx + dy * dy <= near * near) seeded[labels[k]] = 1;
-    }
+    const double link = f.radius > 0 ? f.radius : near;  // the fit radius
+    const std::vector<char> in_band = fault_band(f.x, f.y, members, link, near, fault);
     double best = -std::numeric_limits<double>::infinity();
     for (std::size_t k = 0; k < members.size(); ++k) {
-        if (!seeded[labels[k]]) continue;
+        if (!in_band[k]) continue;
         const int a = members[k];
         ++tip.band_size;
         if (f.y[a] + f.r[a] > best) best = f.y[a] + f.r[a], tip.x = f.x[a];
@@ -607,6 +595,9 @@ FrameMetrics frame_metrics(const Frame& frame, const FaultTrace& fault, const Ho
         if (contiguous) fm.tip_height = fault_height(h), fm.tip_layer = h.layer;
     }
     if (fm.top_pregrowth >= 0) fm.top_pregrowth_offset = fm.horizons[fm.top_pregrowth].offset;
+    BondBandResult bonds = broken_bond_band(frame, fm.horizons, fm.top_pregrowth, fault, o.bond_band_surface_depth);
+    fm.bonds = std::move(bonds.layers);
+    fm.bond_band = bonds.band;
     // bed dip at the fault: from the horizon's own cut when offset; a continuous growth horizon from the
     // fault trace at the top of the pregrowth (the fault line at its own height lies far in the footwall,
     // where the growth thins out), a continuous pregrowth one from the fault line at its height

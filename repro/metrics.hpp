@@ -2,6 +2,7 @@
 //! \file metrics.hpp  Structural metrics of traced horizons and particle strain (SCIENCE.md §8; every
 //! definition is spelled out in docs/metrics.md). Canonical frame: hanging wall on the right (+x).
 //! Angles in degrees, lengths in metres. NaN marks "undefined" (e.g. no monocline, no growth package).
+#include "repro/bond_band.hpp"
 #include "repro/horizons.hpp"
 
 #include <cstdint>
@@ -23,6 +24,9 @@ struct MetricOptions {
     //! the fault trace at the top of the pregrowth; farther, it is a step in patchy footwall growth
     double growth_fault_reach = 500.0;
     double fault_dip_reach = 500.0;          //!< m: hanging-wall window of the bed dip at the fault
+    //! m: the broken-bond band reaches the surface with a bond of the top pregrowth horizon at most this
+    //! far below its surface (<= 0: anywhere in it); the analysis uses half a layer thickness
+    double bond_band_surface_depth = 0.0;
 };
 
 //! θ_i = atan((z_{i+h} - z_{i-h}) / (x_{i+h} - x_{i-h})) in degrees (h = half_bins >= 1); NaN unless bins i,
@@ -198,6 +202,8 @@ struct FrameMetrics {
     double max_syncline_width_m = metrics_nan, max_anticline_width_m = metrics_nan;  //!< over pregrowth
     std::vector<Horizon> package_surfaces;  //!< surfaces of packages <= 0, 1, 2 ... present
     std::vector<GrowthMetrics> growth;    //!< one per growth package present (1, 2, ...)
+    std::vector<LayerBonds> bonds;        //!< one per horizon: its own bonds, broken, in the band (repro/bond_band.hpp)
+    BondBand bond_band;                   //!< the broken-bond band from the basement fault
 };
 
 //! Horizons and all metrics of one frame (already in the canonical frame).

@@ -105,6 +105,14 @@ def main(argv):
     ax[2].plot(slips, [val(e["tip_height_m"]) for e in entries], "-o", ms=3, label="tip (contiguous offset horizons)")
     ax[2].plot(slips, [val(e.get("tip_height_envelope_m")) for e in entries], "-", lw=2, label="running maximum")
     ax[2].plot(slips, [val(e.get("highest_offset_height_m")) for e in entries], ":", label="highest offset horizon")
+    if summary.get("bond_band_available"):
+        ax[2].plot(slips, [val(e["bond_band"]["y_m"]) for e in entries], "-", color="tab:purple", lw=1,
+                   label="broken-bond band from the basement fault: highest point")
+    band_breach = summary.get("bond_band_breach_slip_m")
+    if band_breach is not None:
+        ax[2].axvline(band_breach, color="tab:purple", lw=1, ls=":")
+        ax[2].text(band_breach, 0.5 * (summary.get("geometry", {}).get("height_m") or 0),
+                   f" bond band at top {band_breach:.0f} m", color="tab:purple", fontsize=8)
     breach = summary.get("breach_slip_m")
     for a in ax:
         if breach is not None:

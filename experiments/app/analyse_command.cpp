@@ -75,7 +75,7 @@ json widths_by_threshold(const std::vector<std::pair<double, double>>& widths)
     return w;
 }
 
-json horizon_json(const Horizon& h, const HorizonMetrics& m, bool profile)
+json horizon_json(const Horizon& h, const HorizonMetrics& m, const LayerBonds& b, bool profile)
 {
     json j;
     j["layer"] = h.layer;
@@ -105,6 +105,9 @@ json horizon_json(const Horizon& h, const HorizonMetrics& m, bool profile)
     j["disconnected"] = h.disconnected;
     j["ends_apart"] = h.ends_apart;
     j["components"] = h.components;
+    j["bonds"] = b.bonds;
+    j["broken_bonds"] = b.broken;
+    j["broken_bonds_in_band"] = b.in_band;
     j["jump_m"] = h.jump;
     j["split_x_m"] = num(h.split_x);
     j["throw_m"] = num(m.throw_m);
@@ -250,6 +253,16 @@ json make_summary(json& entries, const json& geometry, double bin_width, double 
                                  {"torn_depth_m", bc.torn_depth_m},
                                  {"untorn_step_slip_m", num(br.untorn_step_slip_m)},
                                  {"torn_top_slip_m", num(br.torn_top_slip_m)}};
+    // the cross-check: the broken-bond band reaches the top pregrowth horizon, persisting like the breach
+    std::vector<bool> band_at_top;
+    bool band_available = false;
+    for (const json& e : entries) {
+        band_available = band_available || e["bond_band"]["available"].get<bool>();
+        band_at_top.push_back(e["bond_band"]["at_top"].get<bool>());
+    }
+    const int band_breach = first_persistent(band_at_top, bc.persist);
+    s["bond_band_available"] = band_available;
+    s["bond_band_breach_slip_m"] = band_breach >= 0 ? entries[band_breach]["slip_m"] : json(nullptr);
     // the first entry (normally slip 0, before faulting): what noise alone gives
     if (!entries.empty()) {
         const json& first = entries.front();
@@ -268,11 +281,12 @@ json make_summary(json& entries, const json& geometry, double bin_width, double 
     s["at_750m"] = dip_profile_at(entries, 750.0);
 
     // tip height vs slip, and its slope before breaching (propagation-to-slip ratio P/S)
-    json tip = json::array(), stip = json::array();
+    json tip = json::array(), stip = json::array(), btip = json::array();
     std::vector<double> xs, ys;
     for (const json& e : entries) {
         const double slip = e["slip_m"].get<double>();
         tip.push_back(json::array({slip, e["tip_height_m"]}));
+        if (e["bond_band"]["y_m"].is_number()) btip.push_back(json::array({slip, e["bond_band"]["y_m"]}));
         if (e.contains("strain_tip") && e["strain_tip"]["found"].get<bool>())
             stip.push_back(json::array({slip, e["strain_tip"]["y_m"]}));
         if (breach.is_null() || slip < breach.get<double>())
@@ -280,6 +294,7 @@ json make_summary(json& entries, const json& geometry, double bin_width, double 
     }
     s["tip_height_vs_slip"] = tip;
     s["strain_tip_height_vs_slip"] = stip;
+    s["bond_band_height_vs_slip"] = btip;
     const LineFit ps = fit_line(xs, ys);
     s["propagation_to_slip"] = num(ps.slope);  // slope of the tip-height envelope vs slip before breaching
 
@@ -364,6 +379,7 @@ int analyse_run_directory(const AnalyseOptions& options)
     mo.sensitivity_deg.clear();
     for (const double t : {2.0, 3.0, 5.0})
         if (std::fabs(t - options.threshold_deg) > 1e-9) mo.sensitivity_deg.push_back(t);
+    mo.bond_band_surface_depth = 0.5 * spec.fault_fold.layer_thickness * spec.fault_fold.scale();  // half a layer
 
     const fs::path figures = run_dir / "figures";
     json entries = json::array();
@@ -430,9 +446,16 @@ int analyse_run_directory(const AnalyseOptions& options)
                                      {"widens_upward", fm.widening_fit.widens_upward}};
             e["max_syncline_width_m"] = num(fm.max_syncline_width_m);
             e["max_anticline_width_m"] = num(fm.max_anticline_width_m);
+            e["bond_band"] = json{{"available", fm.bond_band.available},
+                                  {"broken", fm.bond_band.broken},
+                                  {"band_size", fm.bond_band.band_size},
+                                  {"x_m", num(fm.bond_band.x)},
+                                  {"y_m", num(fm.bond_band.y)},
+                                  {"top_depth_m", num(fm.bond_band.top_depth)},
+                                  {"at_top", fm.bond_band.at_top}};
             json hs = json::array();
             for (std::size_t k = 0; k < fm.horizons.size(); ++k)
-                hs.push_back(horizon_json(fm.horizons[k], fm.metrics[k], cur.snapshot));
+                hs.push_back(horizon_json(fm.horizons[k], fm.metrics[k], fm.bonds[k], cur.snapshot));
             e["horizons"] = hs;
             json gs = json::array();
             for (const GrowthMetrics& g : fm.growth) gs.push_back(growth_json(g));
@@ -514,7 +537,8 @@ int analyse_run_directory(const AnalyseOptions& options)
                           {"growth_window_m", mo.growth_window},
                           {"growth_fault_reach_m", mo.growth_fault_reach},
                           {"fault_dip_reach_m", mo.fault_dip_reach},
-                          {"strain_window_m", strain_window}};
+                          {"strain_window_m", strain_window},
+                          {"bond_band_surface_depth_m", mo.bond_band_surface_depth}};
     BreachCriterion bc;
     bc.persist = options.breach_persist;
     bc.torn_depth_m = options.breach_torn_depth_m;

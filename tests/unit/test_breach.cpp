@@ -116,5 +116,15 @@ TEST(Breach, EndOfRun)
     EXPECT_EQ(find_breach({}, criterion()).index, -1);
 }
 
+TEST(Breach, FirstPersistentFlag)
+{
+    const std::vector<bool> f{false, true, true, false, true, true, true};
+    EXPECT_EQ(first_persistent(f, 2), 4);  // entry 1 holds for one entry only
+    EXPECT_EQ(first_persistent(f, 1), 1);
+    EXPECT_EQ(first_persistent(f, 0), 1);
+    EXPECT_EQ(first_persistent({false, false, true}, 2), -1);  // nothing follows the last entry
+    EXPECT_EQ(first_persistent({}, 2), -1);
+}
+
 } // namespace
 } // namespace stratadem

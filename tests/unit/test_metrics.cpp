@@ -89,6 +89,28 @@ void fold(Frame& f, double a, double xc, double w)
     for (std::size_t i = 0; i < f.x.size(); ++i) f.y[i] -= 0.5 * a * (1.0 + std::tanh((f.x[i] - xc) / w));
 }
 
+//! Bonds between neighbours of one row of a layered_pack (consecutive ids at the same height and layer).
+void bond_rows(Frame& f)
+{
+    for (std::size_t i = 0; i + 1 < f.x.size(); ++i)
+        if (f.y[i + 1] == f.y[i] && f.layer[i + 1] == f.layer[i]) {
+            f.bond_a.push_back(f.id[i]);
+            f.bond_b.push_back(f.id[i + 1]);
+            f.bond_broken.push_back(0);
+        }
+}
+
+//! Breaks the bonds of layer `layer` (-1: every layer) whose two discs lie on either side of the line
+//! x = tip_x - y cot(dip) (the fault's up-dip projection).
+void break_bonds_along(Frame& f, double tip_x, double dip_deg, int layer)
+{
+    for (std::size_t b = 0; b < f.bond_a.size(); ++b) {
+        const auto i = static_cast<std::size_t>(f.bond_a[b]), j = static_cast<std::size_t>(f.bond_b[b]);  // id = slot
+        const double x = tip_x - 0.5 * (f.y[i] + f.y[j]) / std::tan(dip_deg * kPi / 180.0);
+        if ((layer < 0 || f.layer[i] == layer) && (f.x[i] - x) * (f.x[j] - x) < 0) f.bond_broken[b] = 1;
+    }
+}
+
 using stratadem::testing::TempDir;
 
 } // namespace
@@ -537,6 +559,75 @@ TEST(Metrics, LayerEndsApartAlsoWhenItsPiecesAreSmall)
     EXPECT_TRUE(h.ends_apart);
 }
 
+TEST(Metrics, BrokenBondBandGrowsFromTheBasementFault)
+{
+    FaultTrace fault;
+    fault.tip_x = 3125;
+    fault.slip = 200;
+    const MetricOptions mo;
+    Frame f = layered_pack(6000, 1000, 10, 100);  // layers 0..9 of 100 m, rows 17.3 m apart
+    EXPECT_FALSE(frame_metrics(f, fault, HorizonOptions{}, mo).bond_band.available);  // no bonds at all
+    bond_rows(f);
+    FrameMetrics fm = frame_metrics(f, fault, HorizonOptions{}, mo);
+    ASSERT_EQ(fm.horizons.size(), 10u);
+    ASSERT_EQ(fm.bonds.size(), fm.horizons.size());
+    for (std::size_t k = 0; k < fm.bonds.size(); ++k) {
+        int discs = 0, rows = 0;  // a row of m discs has m - 1 bonds
+        for (std::size_t i = 0; i < f.x.size(); ++i)
+            if (f.layer[i] == fm.horizons[k].layer) ++discs, rows += i == 0 || f.y[i] != f.y[i - 1];
+        EXPECT_EQ(fm.bonds[k].bonds, discs - rows) << k;
+        EXPECT_EQ(fm.bonds[k].broken, 0);
+    }
+    EXPECT_TRUE(fm.bond_band.available);
+    EXPECT_EQ(fm.bond_band.band_size, 0);
+    EXPECT_TRUE(std::isnan(fm.bond_band.y));
+    EXPECT_FALSE(fm.bond_band.at_top);
+
+    // the lower five layers broken along the fault's projection: one bond a row, linked row to row
+    for (int l = 0; l < 5; ++l) break_bonds_along(f, fault.tip_x, fault.dip_deg, l);
+    fm = frame_metrics(f, fault, HorizonOptions{}, mo);
+    EXPECT_EQ(fm.bond_band.band_size, fm.bond_band.broken);
+    EXPECT_GT(fm.bond_band.y, 470.0);  // the top row of layer 4
+    EXPECT_LT(fm.bond_band.y, 500.0);
+    EXPECT_NEAR(fm.bond_band.x, fault.x_at(fm.bond_band.y), 20.0);
+    EXPECT_FALSE(fm.bond_band.at_top);
+    EXPECT_EQ(fm.bonds[0].in_band, fm.bonds[0].broken);
+    EXPECT_EQ(fm.bonds[5].in_band, 0);
+
+    // a cut far from the basement fault is no part of it; the same cut from the fault up reaches the top
+    const int before = fm.bond_band.band_size;
+    break_bonds_along(f, 5900, fault.dip_deg, -1);
+    fm = frame_metrics(f, fault, HorizonOptions{}, mo);
+    EXPECT_EQ(fm.bond_band.band_size, before);
+    EXPECT_GT(fm.bond_band.broken, before);
+    EXPECT_FALSE(fm.bond_band.at_top);
+    for (int l = 5; l < 10; ++l) break_bonds_along(f, fault.tip_x, fault.dip_deg, l);
+    fm = frame_metrics(f, fault, HorizonOptions{}, mo);
+    EXPECT_TRUE(fm.bond_band.at_top);
+    EXPECT_GT(fm.bond_band.y, 970.0);
+    EXPECT_GT(fm.bonds[9].in_band, 0);
+    EXPECT_LT(fm.bond_band.top_depth, 20.0);  // the top row's bond, below the surface at ~1000 m
+
+    // with a surface depth, the top layer must break near its surface: rows below 950 m alone do not reach
+    MetricOptions shallow = mo;
+    shallow.bond_band_surface_depth = 30.0;
+    EXPECT_TRUE(frame_metrics(f, fault, HorizonOptions{}, shallow).bond_band.at_top);
+    for (std::size_t b = 0; b < f.bond_a.size(); ++b)
+        if (f.y[static_cast<std::size_t>(f.bond_a[b])] > 950.0) f.bond_broken[b] = 0;
+    const BondBand deep = frame_metrics(f, fault, HorizonOptions{}, shallow).bond_band;
+    EXPECT_FALSE(deep.at_top);
+    EXPECT_GT(deep.top_depth, 30.0);
+    EXPECT_TRUE(frame_metrics(f, fault, HorizonOptions{}, mo).bond_band.at_top);  // anywhere in the layer
+
+    // an intact layer in between (a gap of 100 m > 4 R̄ = 40 m) stops the band below it
+    for (std::size_t b = 0; b < f.bond_a.size(); ++b)
+        if (f.layer[static_cast<std::size_t>(f.bond_a[b])] == 2) f.bond_broken[b] = 0;
+    fm = frame_metrics(f, fault, HorizonOptions{}, mo);
+    EXPECT_FALSE(fm.bond_band.at_top);
+    EXPECT_LT(fm.bond_band.y, 200.0);
+    EXPECT_EQ(fm.bonds[3].in_band, 0);
+}
+
 TEST(Metrics, PregrowthSliverJoinsTheLayerBelow)
 {
     Frame f = layered_pack(6000, 1030);  // the top rows above 1000 m form a partial layer 10
@@ -631,9 +722,10 @@ TEST(Metrics, AnalyseCommand)
 TEST(Metrics, AnalyseBreachNeedsTheCoverTornThroughItsTop)
 {
     // synthetic runs on the real scene's geometry (coarse: half a layer = 110 m), seven layers of 150 m
-    // (the top one 100 m); frames every 25 m; from the 4th frame on, either a crack: the top layer alone
-    // torn at x = 3000 and its hanging-wall half dropped by 200 m, the layer below intact; or a cut: every
-    // layer right of x = 3000 dropped by 250 m, more than a layer is thick
+    // (the top one 100 m), bonded along their rows; frames every 25 m; from the 4th frame on, either a
+    // crack: the top layer alone torn along the fault's up-dip projection and its hanging-wall part dropped
+    // by 200 m, the layer below intact; or a cut: everything right of the projection dropped by 250 m,
+    // more than a layer is thick, and every layer's bonds across it broken
     const SceneSpec spec = read_scene(std::string(STRATADEM_SOURCE_DIR) + "/experiments/fault_fold/flexural_slip_weak_growth.toml");
     Provenance p;
     p.scene_name = "synthetic";
@@ -642,16 +734,19 @@ TEST(Metrics, AnalyseBreachNeedsTheCoverTornThroughItsTop)
         const fs::path run = dir.path() / "run";
         fs::create_directories(run / "frames");
         write_file_atomically((run / "config.resolved.toml").string(), to_toml(spec));
-        const Frame f = layered_pack(6000, 1000, 20, 150);
+        Frame f = layered_pack(6000, 1000, 20, 150);
+        bond_rows(f);
         for (int k = 0; k < 8; ++k) {
             Frame g = f;
             g.slip = 25.0 * k;
-            if (k >= 3)
+            if (k >= 3) {
+                break_bonds_along(g, 3125, 70, cut ? -1 : 6);  // the bonds the step tears
                 for (std::size_t i = 0; i < g.x.size(); ++i) {
-                    if (g.x[i] <= 3000) continue;
+                    if (g.x[i] <= 3125 - g.y[i] / std::tan(70 * kPi / 180)) continue;
                     if (cut) g.y[i] -= 250;
                     else if (g.layer[i] == 6) g.y[i] -= 200;
                 }
+            }
             write_snapshot((run / ("frames/frame_000" + std::to_string(k) + ".h5")).string(), g, p);
         }
         AnalyseOptions o;
@@ -663,10 +758,15 @@ TEST(Metrics, AnalyseBreachNeedsTheCoverTornThroughItsTop)
         const auto m = nlohmann::json::parse(in);
         const auto& c = m["summary"]["breach_criterion"];
         EXPECT_DOUBLE_EQ(c["torn_top_slip_m"].get<double>(), 75.0);  // the top layer is torn either way
+        EXPECT_TRUE(m["summary"]["bond_band_available"].get<bool>());
+        EXPECT_EQ(m["summary"]["bond_band_height_vs_slip"].size(), cut ? 5u : 0u);  // entries with a band
         if (cut) {
             EXPECT_DOUBLE_EQ(m["summary"]["breach_slip_m"].get<double>(), 75.0);
+            EXPECT_DOUBLE_EQ(m["summary"]["bond_band_breach_slip_m"].get<double>(), 75.0);  // the cross-check agrees
+            EXPECT_EQ(m["entries"][3]["horizons"][0]["broken_bonds_in_band"], 4);  // one bond in each of 4 rows
         } else {
             EXPECT_TRUE(m["summary"]["breach_slip_m"].is_null());  // a crack over an intact layer
+            EXPECT_TRUE(m["summary"]["bond_band_breach_slip_m"].is_null());  // nothing broke below it
             o.breach_torn_depth_m = 0;                               // without the depth: a "breach"
             ::testing::internal::CaptureStdout();
             ASSERT_EQ(analyse_run_directory(o), 0);
