@@ -189,12 +189,14 @@ const std::vector<SummaryMetric>& summary_table()
         auto add = [&](const char* key, const char* unit, const char* what, std::function<double(const json&)> f) {
             t.push_back({{key, unit, what}, std::move(f)});
         };
-        add("breached", "0/1", "the top pregrowth horizon is offset at some entry; mean = fraction of members",
+        add("breached", "0/1",
+            "the breach criterion fires (a step of half a layer in the top pregrowth horizon, the cover torn through "
+            "its top 200 m, persisting; docs/metrics.md); mean = fraction of members",
             [s](const json& m) {
                 if (!m.contains("summary")) return kNaN;
                 return std::isfinite(number(s(m), "breach_slip_m")) ? 1.0 : 0.0;
             });
-        add("breach_slip_m", "m", "breach slip: first entry with the top pregrowth horizon offset (breached members)",
+        add("breach_slip_m", "m", "breach slip: the first entry of the persisting breach (breached members)",
             [s](const json& m) { return number(s(m), "breach_slip_m"); });
         add("breach_slip_snapshots_m", "m", "breach slip over snapshots only",
             [s](const json& m) { return number(s(m), "breach_slip_snapshots_m"); });
