@@ -188,7 +188,9 @@ public:
         note("done: slip " + num(slip()) + " m, " + std::to_string(count_free()) + " elements, " +
              std::to_string(count_broken(e_.bonds())) + " of " + std::to_string(e_.bonds().count) +
              " bonds broken, " + std::to_string(e_.step_count()) + " steps, wall time " +
-             Progress::clock(progress_.elapsed()));
+             Progress::clock(progress_.elapsed()) + ", " + std::to_string(e_.rebuild_count()) +
+             " neighbour-list rebuilds (one every " +
+             std::to_string(e_.step_count() / std::max(1L, static_cast<long>(e_.rebuild_count()))) + " steps)");
     }
 
 private:
