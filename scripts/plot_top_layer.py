@@ -1,7 +1,7 @@
 #!/usr/bin/python3
 """Draw a window of particle snapshots with the top pregrowth layer highlighted, to judge breaching by eye.
 
-usage: scripts/plot_top_layer.py [--box X0,X1,Y0,Y1] [--layer L] [--label TEXT ...] --out OUT.png FILE.h5 [FILE.h5 ...]
+usage: scripts/plot_top_layer.py [--box X0,X1,Y0,Y1] [--layer L] [--label TEXT ...] [--broken-bonds] --out OUT.png FILE.h5 [FILE.h5 ...]
 
 Each FILE is a snapshot or frame written by `stratadem run` (RUN_DIR/snapshots/snap_NNNN.h5 or
 RUN_DIR/frames/frame_NNNN.h5); one panel per file, stacked top to bottom, every disc drawn to scale:
@@ -10,7 +10,9 @@ RUN_DIR/frames/frame_NNNN.h5); one panel per file, stacked top to bottom, every 
 --box: the window in m (x0,x1,y0,y1; default: the whole section; write --box=-100,... when x0 < 0). --layer: the layer to highlight
 (default: `top_pregrowth_layer` of the run's metrics.json entry at the same slip, with the sliver layers
 merged into it (docs/metrics.md, horizons step 3); without metrics.json, the highest layer of package 0).
---label: a title prefix, once for every panel or once per FILE, in order.
+--label: a title prefix, once for every panel or once per FILE, in order. --broken-bonds: draw each broken bond
+between two free pregrowth elements as a black segment between their centres (the map behind the
+broken-bond band of docs/metrics.md; the title gives how many of the pregrowth bonds are broken).
 A breach (docs/metrics.md, "Breaching") is a blue layer torn into a footwall and a hanging-wall piece
 with a step between them; a blue layer that stays connected down a steep limb is a drape.
 """
@@ -25,7 +27,7 @@ matplotlib.use(os.environ.get("MPLBACKEND", "Agg"))
 import h5py  # noqa: E402
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
-from matplotlib.collections import EllipseCollection  # noqa: E402
+from matplotlib.collections import EllipseCollection, LineCollection  # noqa: E402
 
 PREGROWTH = ("#f2d06b", "#c9503a")
 TOP = "tab:blue"
@@ -49,6 +51,9 @@ def read(path):
                 "package": np.asarray(p["package"]),
                 "body": np.asarray(p["body"]),
                 "slip": float(f.attrs["slip"]),
+                "id": np.asarray(p["id"]),
+                "bonds": (np.asarray(f["bonds/a"]), np.asarray(f["bonds/b"]), np.asarray(f["bonds/broken"]))
+                if "bonds" in f else None,
             }
     except (OSError, KeyError) as err:
         fail(f"'{path}' is not a stratadem snapshot or frame (particles/position, radius, layer, package, "
@@ -84,6 +89,22 @@ def colours(s, top):
     return c
 
 
+def broken_pregrowth_bonds(s):
+    """(segments [[x_a, y_a], [x_b, y_b]] of the broken bonds between free pregrowth elements, count of
+    all bonds between them)."""
+    if s["bonds"] is None:
+        return np.zeros((0, 2, 2)), 0
+    a, b, broken = s["bonds"]
+    slot = {int(v): k for k, v in enumerate(s["id"])}
+    pre = (s["package"] == 0) & (s["body"] < 0)
+    ia = np.array([slot.get(int(v), -1) for v in a], dtype=int)
+    ib = np.array([slot.get(int(v), -1) for v in b], dtype=int)
+    ok = (ia >= 0) & (ib >= 0)
+    ok[ok] = pre[ia[ok]] & pre[ib[ok]]
+    sel = ok & (broken != 0)
+    return np.stack([s["pos"][ia[sel]], s["pos"][ib[sel]]], axis=1), int(ok.sum())
+
+
 def parse_box(text):
     try:
         box = [float(v) for v in text.split(",")]
@@ -101,6 +122,7 @@ def main(argv):
     ap.add_argument("--box")
     ap.add_argument("--layer", type=int)
     ap.add_argument("--label", action="append", default=[])
+    ap.add_argument("--broken-bonds", action="store_true")
     a = ap.parse_args(argv)
     box = parse_box(a.box) if a.box else None
     if len(a.label) not in (0, 1, len(a.files)):
@@ -129,10 +151,15 @@ def main(argv):
         d = 2.0 * s["r"][m]
         ax.add_collection(EllipseCollection(d, d, 0.0, units="xy", offsets=s["pos"][m], offset_transform=ax.transData,
                                             facecolors=list(colours(s, top)[m]), edgecolors="k", linewidths=0.2))
+        bonds_note = ""
+        if a.broken_bonds:
+            segments, total = broken_pregrowth_bonds(s)
+            ax.add_collection(LineCollection(segments, colors="k", linewidths=1.2))
+            bonds_note = f"; {len(segments)} of {total} pregrowth bonds broken, in black"
         ax.set_xlim(box[0], box[1])
         ax.set_ylim(box[2], box[3])
         ax.set_aspect("equal")
-        title = f"{label + ': ' if label else ''}slip {s['slip']:.0f} m (top pregrowth layer {', '.join(map(str, top))} in blue)"
+        title = f"{label + ': ' if label else ''}slip {s['slip']:.0f} m (top pregrowth layer {', '.join(map(str, top))} in blue{bonds_note})"
         ax.set_title(title, fontsize=10)
         ax.set_xlabel("x (m)")
         ax.set_ylabel("y (m)")
