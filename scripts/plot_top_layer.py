@@ -51,7 +51,7 @@ def read(path):
                 "package": np.asarray(p["package"]),
                 "body": np.asarray(p["body"]),
                 "slip": float(f.attrs["slip"]),
-                "id": np.asarray(p["id"]),
+                "id": np.asarray(p["id"]) if "id" in p else np.arange(len(p["radius"])),
                 "bonds": (np.asarray(f["bonds/a"]), np.asarray(f["bonds/b"]), np.asarray(f["bonds/broken"]))
                 if "bonds" in f else None,
             }

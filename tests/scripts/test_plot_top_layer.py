@@ -66,6 +66,25 @@ class PlotTopLayer(unittest.TestCase):
         self.assertEqual(ptl.top_layer_from_metrics(self.snap, 250.0), [1, 2])  # with its merged sliver
         self.assertIsNone(ptl.top_layer_from_metrics(self.snap, 500.0))
 
+    def test_broken_pregrowth_bonds(self):
+        s = ptl.read(self.snap)
+        self.assertEqual(len(ptl.broken_pregrowth_bonds(s)[0]), 0)  # a file without bonds
+        with h5py.File(self.snap, "a") as f:
+            f["particles/id"] = np.arange(10, 16)
+            b = f.create_group("bonds")
+            # ids 11-12 broken (pregrowth), 12-13 intact (pregrowth), 13-14 broken (to growth), 10-11 broken (basement)
+            b["a"] = np.array([11, 12, 13, 10])
+            b["b"] = np.array([12, 13, 14, 11])
+            b["broken"] = np.array([1, 0, 1, 1], dtype=np.uint8)
+        segments, total = ptl.broken_pregrowth_bonds(ptl.read(self.snap))
+        self.assertEqual(total, 2)
+        self.assertEqual(segments.shape, (1, 2, 2))
+        self.assertEqual(segments[0].tolist(), [[20.0, 20.0], [40.0, 40.0]])
+        out = os.path.join(self.tmp.name, "bonds.png")
+        r = self.run_script("--broken-bonds", "--out", out, self.snap)
+        self.assertEqual(r.returncode, 0, r.stderr)
+        self.assertTrue(os.path.exists(out))
+
     def test_writes_the_figure(self):
         out = os.path.join(self.tmp.name, "fig.png")
         r = self.run_script("--box=-20,120,-20,120", "--label", "synthetic", "--out", out, self.snap, self.snap)
