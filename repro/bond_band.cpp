@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <cstdint>
+#include <numeric>
 #include <unordered_map>
 
 namespace stratadem {
@@ -38,14 +39,8 @@ BondBandResult broken_bond_band(const Frame& frame, const std::vector<Horizon>& 
         for (const int l : h.merged) horizon_of_layer[l] = static_cast<int>(k);
     }
     std::unordered_map<std::int64_t, int> slot_of_id;  // free pregrowth elements only
-    double rsum = 0;
-    int nfree = 0;
-    for (std::size_t i = 0; i < frame.id.size(); ++i) {
-        if (frame.body[i] >= 0) continue;
-        rsum += frame.radius[i];
-        ++nfree;
-        if (frame.package[i] == 0) slot_of_id[frame.id[i]] = static_cast<int>(i);
-    }
+    for (std::size_t i = 0; i < frame.id.size(); ++i)
+        if (frame.body[i] < 0 && frame.package[i] == 0) slot_of_id[frame.id[i]] = static_cast<int>(i);
     auto horizon_of = [&](int slot) {
         const auto it = horizon_of_layer.find(frame.layer[slot]);
         return it == horizon_of_layer.end() ? -1 : it->second;
@@ -68,11 +63,11 @@ BondBandResult broken_bond_band(const Frame& frame, const std::vector<Horizon>& 
         owner.push_back(h);
     }
     out.band.broken = static_cast<int>(mx.size());
-    if (mx.empty() || nfree == 0) return out;
+    if (mx.empty()) return out;
 
-    const double reach = 4.0 * rsum / nfree;  // 4 R̄: link and seed distance, as the strain band
+    const double reach = 4.0 * mean_free_radius(frame);  // 4 R̄: link and seed distance, as the strain band
     std::vector<int> members(mx.size());
-    for (std::size_t k = 0; k < members.size(); ++k) members[k] = static_cast<int>(k);
+    std::iota(members.begin(), members.end(), 0);
     const std::vector<char> in_band = fault_band(mx, my, members, reach, reach, fault);
     for (std::size_t k = 0; k < mx.size(); ++k) {
         if (!in_band[k]) continue;

@@ -4,9 +4,9 @@
 //! midpoint of its two elements, are linked when closer than 4 R̄ (as the strain band); the band is every
 //! component with a midpoint within 4 R̄ of the basement fault between the tip and the hanging-wall
 //! cut-off. It reaches the surface when it holds a bond of the top pregrowth horizon (two elements of its
-//! layer or of a sliver merged into it) at most `surface_depth` below that horizon's surface. Unlike the offset criterion it sees only what broke: a layer
-//! that parts along a joint it was never bonded across has no broken bond there. Covers without bonds
-//! (the frictional-cohesive ones) have no band.
+//! layer or of a sliver merged into it) at most `surface_depth` below that horizon's surface. Unlike the
+//! offset criterion it sees only what broke: a layer that parts along a joint it was never bonded across
+//! has no broken bond there. A cover without bonds between its elements has no band.
 #include "core/snapshot_io.hpp"
 #include "repro/horizons.hpp"
 

@@ -5,6 +5,9 @@
 #include <cmath>
 
 namespace stratadem {
+namespace {
+constexpr double kPi = 3.14159265358979323846;
+} // namespace
 
 std::vector<char> fault_band(const std::vector<double>& x, const std::vector<double>& y,
                              const std::vector<int>& members, double link, double near, const FaultTrace& fault)
@@ -12,7 +15,7 @@ std::vector<char> fault_band(const std::vector<double>& x, const std::vector<dou
     // contact_labels links d < (1 + tol)(r_a + r_b): radii of half the link distance, tol 0
     const std::vector<double> half(x.size(), 0.5 * link);
     const std::vector<int> labels = contact_labels(x, y, half, members, 0.0);
-    const double rad = fault.dip_deg * 3.14159265358979323846 / 180.0;
+    const double rad = fault.dip_deg * kPi / 180.0;
     const double c = std::cos(rad), sn = std::sin(rad);
     const double len = std::max(fault.slip, 0.0);
     std::vector<char> seeded(members.size() + 1, 0);
