@@ -690,8 +690,9 @@ void read_fault_fold(const Tab& root, SceneSpec& s) {
     FaultFoldSpec& f = s.fault_fold;
     t.allow({"resolution", "width", "height", "dip", "tip_x", "hanging_wall", "slip", "slip_rate", "radius_min",
              "radius_max", "radius_classes", "layer_thickness", "cover", "growth", "growth_material",
-             "growth_interval", "sea_level_offset", "early_late_slip", "bond_tolerance", "grip_eps_b", "settle_time",
-             "settle_max_speed", "deposit_settle_time", "deposit_settle_speed", "snapshot_every", "frame_every"});
+             "growth_interval", "sea_level_offset", "early_late_slip", "bond_tolerance", "merge_top_sliver",
+             "grip_eps_b", "settle_time", "settle_max_speed", "deposit_settle_time", "deposit_settle_speed",
+             "snapshot_every", "frame_every"});
     const FaultFoldSpec d;
     f.enabled = true;
     f.resolution = kResolutionNames[t.choice("resolution", 2, kResolutionNames)];  // radii x1, x2, x4
@@ -726,6 +727,7 @@ void read_fault_fold(const Tab& root, SceneSpec& s) {
     f.sea_level_offset = t.number("sea_level_offset", d.sea_level_offset, Bound::finite, "m");  // above the top
     f.early_late_slip = t.number("early_late_slip", d.early_late_slip, Bound::non_negative, "m of slip");
     f.bond_tolerance = t.number("bond_tolerance", d.bond_tolerance, Bound::non_negative, "m at paper resolution");
+    f.merge_top_sliver = t.flag("merge_top_sliver", d.merge_top_sliver);            // thin top layer joins the next
     f.grip_eps_b = t.number("grip_eps_b", d.grip_eps_b, Bound::positive, "dimensionless");  // basement grip
     f.settle_time = t.number("settle_time", d.settle_time, Bound::non_negative, "s");        // s of model time
     f.settle_max_speed = t.number("settle_max_speed", d.settle_max_speed, Bound::non_negative, "m/s");
@@ -974,6 +976,7 @@ std::string to_toml(const SceneSpec& s) {
         w.put("sea_level_offset", num(f.sea_level_offset));
         w.put("early_late_slip", num(f.early_late_slip));
         w.put("bond_tolerance", num(f.bond_tolerance));
+        w.put("merge_top_sliver", flag(f.merge_top_sliver));
         w.put("grip_eps_b", num(f.grip_eps_b));
         w.put("settle_time", num(f.settle_time));
         w.put("settle_max_speed", num(f.settle_max_speed));

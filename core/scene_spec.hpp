@@ -166,6 +166,9 @@ struct FaultFoldSpec {
     double early_late_slip = 475.0;  //!< slip at which the late growth package starts, m
     double bond_tolerance = 0.1;     //!< m at paper resolution: pairs with gap below it bond (keep it
                                      //!< below eps_b (r_i + r_j), or new bonds break at once)
+    //! true: a top layer thinner than half a layer (centres within layer_thickness / 2 of its base) joins
+    //! the layer below before bonding, so the cover's top is one bonded layer, not a loose veneer
+    bool merge_top_sliver = false;
     double grip_eps_b = 0.5;         //!< breaking strain of the cover-basement grip bonds
     double settle_time = 100.0;      //!< s of gravity settling before faulting (upper bound)
     double settle_max_speed = 0.02;  //!< m/s: settling ends once every particle is slower

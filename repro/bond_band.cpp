@@ -1,6 +1,7 @@
 //! \file bond_band.cpp  Broken bonds between pregrowth elements, and the band they form from the fault.
 #include "repro/bond_band.hpp"
 
+#include "repro/bonded_blocks.hpp"
 #include "repro/fault_band.hpp"
 
 #include <cmath>
@@ -45,6 +46,11 @@ BondBandResult broken_bond_band(const Frame& frame, const std::vector<Horizon>& 
         const auto it = horizon_of_layer.find(frame.layer[slot]);
         return it == horizon_of_layer.end() ? -1 : it->second;
     };
+
+    std::vector<int> group(frame.id.size(), -1);
+    for (const auto& [id, slot] : slot_of_id) group[slot] = horizon_of(slot);
+    const std::vector<GroupBlocks> blocks = bonded_blocks(frame, group, static_cast<int>(horizons.size()));
+    for (std::size_t k = 0; k < horizons.size(); ++k) out.layers[k].blocks = blocks[k].blocks;
 
     // the broken bonds at their midpoints; bonds inside one horizon counted per horizon
     std::vector<double> mx, my;

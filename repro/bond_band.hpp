@@ -19,6 +19,7 @@ struct LayerBonds {
     int bonds = 0;    //!< bonds with both ends among them
     int broken = 0;   //!< of those, broken
     int in_band = 0;  //!< of those, broken and in the broken-bond band
+    int blocks = 0;   //!< bonded blocks among its elements (repro/bonded_blocks.hpp): 1 = one piece
 };
 
 struct BondBand {

@@ -1,6 +1,8 @@
 //! \file horizons.cpp  Horizon extraction: binning, running median, fault window, offset and split.
 #include "repro/horizons.hpp"
 
+#include "repro/disjoint_sets.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <numeric>
@@ -21,22 +23,6 @@ void check_frame(const Frame& f)
     for (const std::size_t m : {f.y.size(), f.radius.size(), f.layer.size(), f.package.size(), f.body.size()})
         if (m != n) throw std::invalid_argument("horizons: per-particle vectors of the frame differ in length");
 }
-
-//! Union-find with path halving.
-struct DisjointSets {
-    std::vector<int> parent;
-    explicit DisjointSets(int n) : parent(n) { std::iota(parent.begin(), parent.end(), 0); }
-    int find(int a)
-    {
-        while (parent[a] != a) a = parent[a] = parent[parent[a]];
-        return a;
-    }
-    void unite(int a, int b)
-    {
-        a = find(a), b = find(b);
-        if (a != b) parent[std::max(a, b)] = std::min(a, b);
-    }
-};
 
 struct Grid {
     double origin = 0, w = 0;

@@ -108,6 +108,7 @@ json horizon_json(const Horizon& h, const HorizonMetrics& m, const LayerBonds& b
     j["bonds"] = b.bonds;
     j["broken_bonds"] = b.broken;
     j["broken_bonds_in_band"] = b.in_band;
+    j["bonded_blocks"] = b.blocks;
     j["jump_m"] = h.jump;
     j["split_x_m"] = num(h.split_x);
     j["throw_m"] = num(m.throw_m);

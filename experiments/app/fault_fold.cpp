@@ -10,6 +10,7 @@
 #include "experiments/app/run_directory.hpp"
 #include "kernels/diagnostics.hpp"
 #include "kernels/particles.hpp"
+#include "repro/bonded_blocks.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -174,6 +175,7 @@ public:
         if (phase_ == Phase::settle) {
             settle("settle", f_.settle_time, f_.settle_max_speed, true);
             assign_layers_by_height(e_, 0.0, g_.layer_thickness);
+            if (f_.merge_top_sliver) merge_top_sliver();
             const int bonds = e_.create_bonds(g_.bond_tolerance);
             choose_time_step(scene_, "after bonding");
             sea_level_ = surface_height() + f_.sea_level_offset;
@@ -181,6 +183,7 @@ public:
             note("pregrowth: " + std::to_string(count_free()) + " elements, " + std::to_string(bonds) +
                  " bonds, sea level " + num(sea_level_) + " m, dt = " + num(scene_.dt) + " s (critical " +
                  num(scene_.critical.dt) + " s)");
+            note(bonded_blocks_line());
             snapshot();
             start_fault();
         }
@@ -198,6 +201,39 @@ private:
     {
         const Body& b = e_.bodies()[g_.hanging_wall];
         return std::hypot(b.dx, b.dy);
+    }
+
+    //! fault_fold.merge_top_sliver: the top layer joins the one below when the surface lies less than half
+    //! a layer above its base (layers are assigned by centre height, so it holds one element or two).
+    void merge_top_sliver()
+    {
+        const double t = g_.layer_thickness;
+        const int top = static_cast<int>(std::floor(surface_height() / t));
+        const double thick = surface_height() - top * t;
+        if (top < 1 || thick >= 0.5 * t) return;
+        auto layer = e_.state().layer;
+        auto body = e_.state().body;
+        int moved = 0;
+        Kokkos::parallel_reduce(
+            "dem::fault::merge_top_sliver", RangePolicy(0, e_.state().n),
+            KOKKOS_LAMBDA(int i, int& c) {
+                if (body(i) >= 0 || layer(i) < top) return;
+                layer(i) = top - 1;
+                ++c;
+            },
+            moved);
+        if (moved > 0)
+            note("top layer " + std::to_string(top) + " (" + num(thick) + " m thick, under half a layer): its " +
+                 std::to_string(moved) + " elements join layer " + std::to_string(top - 1) + " before bonding");
+    }
+
+    //! Whether bonding left each layer in one piece (repro/bonded_blocks.hpp), as a log line.
+    std::string bonded_blocks_line() const
+    {
+        const Frame fr = frame_of(scene_, "bonded");
+        int layers = 0;
+        const std::vector<int> group = free_element_layers(fr, layers);
+        return bonded_blocks_summary(bonded_blocks(fr, group, layers));
     }
 
     int count_free() const

@@ -12,11 +12,13 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -193,6 +195,47 @@ TEST(FaultFold, RunDirectoryContents)
     std::size_t entries = 0;
     for (const auto& e : fs::directory_iterator(tmp.path())) entries += e.path().filename() != "run.log";
     EXPECT_EQ(entries, 1u);
+}
+
+//! Layer ids and bonds of the pregrowth snapshot (the first one) of a run directory.
+Frame pregrowth_snapshot(const std::string& out)
+{
+    const auto snaps = testing::files_with_suffix(out + "/snapshots", ".h5");
+    if (snaps.empty()) throw std::runtime_error("no snapshot in " + out);
+    return read_snapshot(snaps.front());
+}
+
+int top_layer(const Frame& f)
+{
+    int top = -1;
+    for (std::size_t i = 0; i < f.layer.size(); ++i)
+        if (f.body[i] < 0) top = std::max(top, f.layer[i]);
+    return top;
+}
+
+TEST(FaultFold, ThinTopLayerJoinsTheLayerBelowOnlyWhenAskedTo)
+{
+    // a 750 m cover of 220 m layers settles to about 727 m, some 67 m above the base of layer 3
+    TempDir tmp;
+    std::vector<std::string> thin = kOverrides, merged;
+    thin.push_back("fault_fold.height=750");
+    merged = thin;
+    merged.push_back("fault_fold.merge_top_sliver=true");
+    ASSERT_EQ(testing::run_stratadem(run_args(tmp / "keep", {}, thin), tmp / "keep.log"), 0);
+    ASSERT_EQ(testing::run_stratadem(run_args(tmp / "merge", {}, merged), tmp / "merge.log"), 0);
+    const Frame keep = pregrowth_snapshot(tmp / "keep"), merge = pregrowth_snapshot(tmp / "merge");
+    ASSERT_EQ(keep.x.size(), merge.x.size());
+    EXPECT_TRUE(testing::same_bits(keep.y, merge.y)) << "the pack before bonding must not change";
+    EXPECT_EQ(top_layer(keep), 3);
+    EXPECT_EQ(top_layer(merge), 2);
+    // within-layer bonds (flexural slip) now also join the old top layer to the one below
+    EXPECT_GT(merge.bond_a.size(), keep.bond_a.size());
+    const std::string log = read_text_file(tmp / "merge/log.txt");
+    EXPECT_NE(log.find("top layer 3 ("), std::string::npos) << log;
+    EXPECT_NE(log.find("join layer 2 before bonding"), std::string::npos) << log;
+    EXPECT_NE(log.find("bonded blocks of 5+ elements: "), std::string::npos) << log;
+    EXPECT_EQ(read_text_file(tmp / "keep/log.txt").find("before bonding"), std::string::npos);
+    EXPECT_TRUE(read_scene(tmp / "merge/config.resolved.toml").fault_fold.merge_top_sliver);
 }
 
 TEST(FaultFold, BadInputExitsTwoAndLeavesNoRunDirectory)

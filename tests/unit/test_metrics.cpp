@@ -5,6 +5,7 @@
 #include "core/snapshot_io.hpp"
 #include "core/strain_map.hpp"
 #include "experiments/app/analyse_command.hpp"
+#include "repro/bonded_blocks.hpp"
 #include "repro/horizons.hpp"
 #include "repro/metrics.hpp"
 #include "tests/support/temp_dir.hpp"
@@ -13,6 +14,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -109,6 +111,26 @@ void break_bonds_along(Frame& f, double tip_x, double dip_deg, int layer)
         const double x = tip_x - 0.5 * (f.y[i] + f.y[j]) / std::tan(dip_deg * kPi / 180.0);
         if ((layer < 0 || f.layer[i] == layer) && (f.x[i] - x) * (f.x[j] - x) < 0) f.bond_broken[b] = 1;
     }
+}
+
+//! Bonds every pair of discs of one layer whose gap is below `tolerance` (a lattice-solid bonding).
+void bond_touching(Frame& f, double tolerance)
+{
+    for (std::size_t i = 0; i < f.x.size(); ++i)
+        for (std::size_t j = i + 1; j < f.x.size(); ++j)
+            if (f.layer[i] == f.layer[j] &&
+                std::hypot(f.x[i] - f.x[j], f.y[i] - f.y[j]) - f.radius[i] - f.radius[j] < tolerance) {
+                f.bond_a.push_back(f.id[i]);
+                f.bond_b.push_back(f.id[j]);
+                f.bond_broken.push_back(0);
+            }
+}
+
+std::vector<GroupBlocks> blocks_of_layers(const Frame& f)
+{
+    int layers = 0;
+    const std::vector<int> group = free_element_layers(f, layers);
+    return bonded_blocks(f, group, layers);
 }
 
 using stratadem::testing::TempDir;
@@ -559,6 +581,48 @@ TEST(Metrics, LayerEndsApartAlsoWhenItsPiecesAreSmall)
     EXPECT_TRUE(h.ends_apart);
 }
 
+TEST(Metrics, BondedBlocksOfALayerAreItsBondComponents)
+{
+    Frame f = layered_pack(600, 300, 10, 100);  // layers 0, 1, 2 of 100 m, hexagonal: neighbours touch
+    for (std::size_t i = 0; i < f.x.size(); ++i)  // a joint 1 m wide through layer 2 at x = 300 m
+        if (f.layer[i] == 2 && f.x[i] > 300.0) f.x[i] += 1.0;
+    for (int k = 0; k < 3; ++k) {  // three grains in layer 1, 0.05 m apart: too few for a block
+        f.x.push_back(2000.0 + 20.05 * k), f.y.push_back(150.0), f.radius.push_back(10.0), f.layer.push_back(1);
+        f.package.push_back(0), f.body.push_back(-1), f.material.push_back(0);
+        f.id.push_back(static_cast<std::int64_t>(f.id.size()));
+    }
+    f.vx.assign(f.x.size(), 0.0), f.vy.assign(f.x.size(), 0.0);
+    EXPECT_EQ(blocks_of_layers(f)[0].blocks, 0);  // no bonds: loose grains only
+    bond_touching(f, 0.1);
+    std::vector<GroupBlocks> b = blocks_of_layers(f);
+    ASSERT_EQ(b.size(), 3u);
+    EXPECT_EQ(b[0].blocks, 1);
+    EXPECT_EQ(b[1].blocks, 1);  // the pack, not the three grains bonded to each other
+    EXPECT_EQ(b[2].blocks, 2);  // no bond across the joint: two blocks joined by contact only
+    EXPECT_EQ(b[1].elements, std::count(f.layer.begin(), f.layer.end(), 1));
+    int layers = 0;
+    const std::vector<int> group = free_element_layers(f, layers);
+    EXPECT_EQ(bonded_blocks(f, group, layers, 3)[1].blocks, 2);  // blocks of 3 elements or more
+    EXPECT_EQ(bonded_blocks_summary(b),
+              "bonded blocks of 5+ elements: one in 2 of 3 layers; layer 2: 2 (joined by contacts only, "
+              "across gaps above the bond tolerance)");
+
+    // breaking the bonds across x = 205 m (between centres) splits layer 0; bonds between layers never join blocks
+    for (std::size_t k = 0; k < f.bond_a.size(); ++k) {
+        const auto i = static_cast<std::size_t>(f.bond_a[k]), j = static_cast<std::size_t>(f.bond_b[k]);
+        if (f.layer[i] == 0 && (f.x[i] - 205.0) * (f.x[j] - 205.0) < 0) f.bond_broken[k] = 1;
+    }
+    f.bond_a.push_back(0), f.bond_b.push_back(static_cast<std::int64_t>(f.x.size() - 10)), f.bond_broken.push_back(0);
+    b = blocks_of_layers(f);
+    EXPECT_EQ(b[0].blocks, 2);
+    EXPECT_EQ(b[2].blocks, 2);
+
+    Frame whole = layered_pack(600, 300, 10, 100);
+    bond_touching(whole, 0.1);
+    EXPECT_EQ(bonded_blocks_summary(blocks_of_layers(whole)),
+              "bonded blocks of 5+ elements: one in each of the 3 layers");
+}
+
 TEST(Metrics, BrokenBondBandGrowsFromTheBasementFault)
 {
     FaultTrace fault;
@@ -577,6 +641,7 @@ TEST(Metrics, BrokenBondBandGrowsFromTheBasementFault)
             if (f.layer[i] == fm.horizons[k].layer) ++discs, rows += i == 0 || f.y[i] != f.y[i - 1];
         EXPECT_EQ(fm.bonds[k].bonds, discs - rows) << k;
         EXPECT_EQ(fm.bonds[k].broken, 0);
+        EXPECT_EQ(fm.bonds[k].blocks, rows) << k;  // each row a chain of its own
     }
     EXPECT_TRUE(fm.bond_band.available);
     EXPECT_EQ(fm.bond_band.band_size, 0);
