@@ -309,8 +309,32 @@ private:
             if (fastest_particle(e_.state()).speed < max_speed) break;
             if (resumable) maybe_checkpoint();
         }
-        dir_.log(name + ": " + num(e_.time() - t0) + " s, max speed " + num(fastest_particle(e_.state()).speed) +
-                 " m/s");
+        const double fastest = fastest_particle(e_.state()).speed;
+        std::string line = name + ": " + num(e_.time() - t0) + " s, max speed " + num(fastest) + " m/s";
+        if (!(fastest < max_speed) && max_speed > 0) {
+            line += "; stopped at the bound of " + num(duration) + " s with " +
+                    std::to_string(count_faster(max_speed)) + " of " + std::to_string(count_free()) +
+                    " free elements still faster than " + num(max_speed) + " m/s";
+            if (resumable) line += " (a longer fault_fold.settle_time lets the pack come to rest before bonding)";
+        }
+        if (resumable)
+            note(line);  // the pregrowth settle, once a run: worth a line on the terminal too
+        else
+            dir_.log(line);
+    }
+
+    int count_faster(double speed) const
+    {
+        const auto v = e_.state().v;
+        const auto body = e_.state().body;
+        int n = 0;
+        Kokkos::parallel_reduce(
+            "dem::fault::count_faster", RangePolicy(0, e_.state().n),
+            KOKKOS_LAMBDA(int i, int& c) {
+                c += body(i) < 0 && v(i, 0) * v(i, 0) + v(i, 1) * v(i, 1) >= speed * speed ? 1 : 0;
+            },
+            n);
+        return n;
     }
 
     //! Median over columns (2 r_max wide) of the highest disc top of the cover.

@@ -234,8 +234,25 @@ TEST(FaultFold, ThinTopLayerJoinsTheLayerBelowOnlyWhenAskedTo)
     EXPECT_NE(log.find("top layer 3 ("), std::string::npos) << log;
     EXPECT_NE(log.find("join layer 2 before bonding"), std::string::npos) << log;
     EXPECT_NE(log.find("bonded blocks of 5+ elements: "), std::string::npos) << log;
-    EXPECT_EQ(read_text_file(tmp / "keep/log.txt").find("before bonding"), std::string::npos);
+    EXPECT_EQ(read_text_file(tmp / "keep/log.txt").find("elements join layer"), std::string::npos);
     EXPECT_TRUE(read_scene(tmp / "merge/config.resolved.toml").fault_fold.merge_top_sliver);
+}
+
+TEST(FaultFold, SettlingStoppedByItsTimeBoundSaysSo)
+{
+    // 10 s of settling (the small overrides) leaves the pack moving; a speed criterion of 100 m/s does not
+    TempDir tmp;
+    std::vector<std::string> loose = kOverrides;
+    loose.push_back("fault_fold.settle_max_speed=100");
+    ASSERT_EQ(testing::run_stratadem(run_args(tmp / "short"), tmp / "short.log"), 0);
+    ASSERT_EQ(testing::run_stratadem(run_args(tmp / "loose", {}, loose), tmp / "loose.log"), 0);
+    const std::string log = read_text_file(tmp / "short/log.txt");
+    EXPECT_NE(log.find("stopped at the bound of 10 s with "), std::string::npos) << log;
+    EXPECT_NE(log.find(" free elements still faster than 0.02 m/s"), std::string::npos) << log;
+    EXPECT_NE(log.find("a longer fault_fold.settle_time"), std::string::npos) << log;
+    const std::string loose_log = read_text_file(tmp / "loose/log.txt");
+    EXPECT_NE(loose_log.find("settle: "), std::string::npos) << loose_log;
+    EXPECT_EQ(loose_log.find("stopped at the bound"), std::string::npos) << loose_log;
 }
 
 TEST(FaultFold, BadInputExitsTwoAndLeavesNoRunDirectory)
