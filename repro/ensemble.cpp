@@ -210,6 +210,9 @@ const std::vector<SummaryMetric>& summary_table()
             });
         add("bond_band_breach_slip_m", "m", "cross-check breach slip: the broken-bond band reaches the top pregrowth horizon",
             [s](const json& m) { return number(s(m), "bond_band_breach_slip_m"); });
+        add("top_pregrowth_bonded_blocks_at_start", "1",
+            "bonded blocks the top pregrowth horizon starts in (1: one piece; more: joints no bond crosses)",
+            [s](const json& m) { return number(s(m), "top_pregrowth_bonded_blocks_at_start"); });
         add("propagation_to_slip", "1", "P/S: tip-height envelope against slip before breaching",
             [s](const json& m) { return number(s(m), "propagation_to_slip"); });
         add("max_syncline_width_after_breach_m", "m", "max HW syncline width from the breach on",

@@ -277,6 +277,12 @@ json make_summary(json& entries, const json& geometry, double bin_width, double 
                                 {"median_limb_dip_p95_deg", num(median_of(p95))},
                                 {"max_limb_dip_p95_deg", p95.empty() ? json(nullptr) : json(*std::max_element(p95.begin(), p95.end()))},
                                 {"median_width_m", num(median_of(width))}};
+        // how many bonded blocks the top pregrowth horizon starts in (1: one piece; docs/metrics.md)
+        s["top_pregrowth_bonded_blocks_at_start"] = nullptr;
+        for (const json& h : first["horizons"])
+            if (h["layer"] == first["top_pregrowth_layer"] && h["package"].get<int>() == 0 &&
+                h["bonds"].get<int>() > 0)
+                s["top_pregrowth_bonded_blocks_at_start"] = h["bonded_blocks"];
     }
     s["at_250m"] = dip_profile_at(entries, 250.0);
     s["at_750m"] = dip_profile_at(entries, 750.0);

@@ -19,6 +19,7 @@
 #include <filesystem>
 #include <fstream>
 #include <random>
+#include <set>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -825,6 +826,11 @@ TEST(Metrics, AnalyseBreachNeedsTheCoverTornThroughItsTop)
         EXPECT_DOUBLE_EQ(c["torn_top_slip_m"].get<double>(), 75.0);  // the top layer is torn either way
         EXPECT_TRUE(m["summary"]["bond_band_available"].get<bool>());
         EXPECT_EQ(m["summary"]["bond_band_height_vs_slip"].size(), cut ? 5u : 0u);  // entries with a band
+        std::set<double> top_rows;  // bonded along rows only: each row of the top layer is a block
+        for (std::size_t i = 0; i < f.y.size(); ++i)
+            if (f.layer[i] == m["entries"][0]["top_pregrowth_layer"].get<int>()) top_rows.insert(f.y[i]);
+        EXPECT_GE(top_rows.size(), 2u);
+        EXPECT_EQ(m["summary"]["top_pregrowth_bonded_blocks_at_start"].get<std::size_t>(), top_rows.size());
         if (cut) {
             EXPECT_DOUBLE_EQ(m["summary"]["breach_slip_m"].get<double>(), 75.0);
             EXPECT_DOUBLE_EQ(m["summary"]["bond_band_breach_slip_m"].get<double>(), 75.0);  // the cross-check agrees
