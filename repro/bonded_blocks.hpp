@@ -23,7 +23,7 @@ struct GroupBlocks {
 //! an element of none. Returns the elements and bonded blocks of each group. Bonds whose ids are not in
 //! the frame, or broken, are skipped.
 std::vector<GroupBlocks> bonded_blocks(const Frame& frame, const std::vector<int>& group, int ngroups,
-                               int min_size = bonded_block_min_elements);
+                                       int min_size = bonded_block_min_elements);
 
 //! The groups of a freshly bonded cover: the layer id of every free element (-1 for bodies); ngroups is
 //! the largest layer id + 1.

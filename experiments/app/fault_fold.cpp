@@ -208,8 +208,9 @@ private:
     void merge_top_sliver()
     {
         const double t = g_.layer_thickness;
-        const int top = static_cast<int>(std::floor(surface_height() / t));
-        const double thick = surface_height() - top * t;
+        const double surface = surface_height();  // copies the state to the host: once
+        const int top = static_cast<int>(std::floor(surface / t));
+        const double thick = surface - top * t;
         if (top < 1 || thick >= 0.5 * t) return;
         auto layer = e_.state().layer;
         auto body = e_.state().body;
