@@ -150,7 +150,7 @@ void Engine::compute_forces(double dt_increment)
     d.cohesion_in_cap = params_.cohesion_in_cap;
     compute_pair_forces<Bonded, Friction>(d, nl_.npairs);
     gather_forces(state_.f, state_.x, state_.radius, state_.mass, nl_, fpair_, walls_,
-                  static_cast<int>(walls_host_.size()), near_wall_, params_.gx, params_.gy);
+                  static_cast<int>(walls_host_.size()), near_wall_, params_.gx, params_.gy, params_.portable_forces);
 }
 
 void Engine::dispatch_forces(double dt_increment)

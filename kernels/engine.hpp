@@ -30,6 +30,8 @@ struct EngineParams {
     double guard_max_speed = 1e3; //!< m/s
     int guard_every = 100;        //!< steps
     DomainBox guard_domain;       //!< free particles must stay in it (kernels/guard_domain.hpp); default off
+    bool portable_forces = false; //!< true: always the portable per-particle gather, never a backend's fast
+                                  //!< path (same bits either way; kernels/forces.hpp, for the test of that)
 };
 
 //! A rigid body translating at a prescribed velocity (m/s); walls and kinematic particles follow it.

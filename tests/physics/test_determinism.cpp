@@ -1,7 +1,9 @@
 // Test 9: determinism. The same frictional, bonded, polydisperse pack settling under gravity in a
 // walled box, run twice through several hundred steps (many rebuilds and reorders), ends in a
 // bit-identical state: a hash of every state array (in id order), the bond flags and the tangential
-// history. Nudging one particle by 1e-9 m gives a different hash.
+// history. Nudging one particle by 1e-9 m gives a different hash. The backend's fast force path (the
+// serial scatter on Serial) and the portable gather give the same bits, with kinematic particles and a
+// moving wall too.
 #include "../support/engine_fixtures.hpp"
 #include "../support/physics_helpers.hpp"
 
@@ -26,7 +28,13 @@ struct RunResult {
     bool reordered = false;  //!< slots no longer in id order at the end
 };
 
-RunResult run_pack(double nudge)
+struct RunOptions {
+    double nudge = 0;         //!< m, added to one particle's x
+    bool portable = false;    //!< EngineParams::portable_forces
+    bool kinematic = false;   //!< the bottom discs and the right wall ride a body moving right and down
+};
+
+RunResult run_pack(const RunOptions& o)
 {
     const double width = 20.0, height = 16.0;
     Random rng(777);
@@ -37,11 +45,15 @@ RunResult run_pack(double nudge)
         h.v(i, 1) = rng.uniform(-1.0, 1.0);
         h.layer(i) = static_cast<int>(h.x(i, 1) / 4.0);
     }
-    h.x(h.n / 2, 0) += nudge;
+    h.x(h.n / 2, 0) += o.nudge;
+    if (o.kinematic)
+        for (int i = 0; i < h.n; ++i) h.body(i) = h.x(i, 1) < 2.0 ? 0 : -1;
     double top = 0;
     for (const auto& d : discs) top = std::max(top, d.y + d.r);
-    const std::vector<WallSegment> walls = {soft_wall(-1, 0, width + 1, 0), soft_wall(0, -1, 0, top + 5),
-                                            soft_wall(width, -1, width, top + 5)};
+    std::vector<WallSegment> walls = {soft_wall(-1, 0, width + 1, 0), soft_wall(0, -1, 0, top + 5),
+                                      soft_wall(width, -1, width, top + 5)};
+    if (o.kinematic) walls[2].body = 0;
+    const std::vector<Body> bodies = o.kinematic ? std::vector<Body>{{0.5, -0.2, 0, 0}} : std::vector<Body>{};
     EngineParams p;
     p.gx = 0;
     p.gy = -9.81;
@@ -49,8 +61,9 @@ RunResult run_pack(double nudge)
     p.dt = 2.0e-3;  // 0.4 sqrt(m_min / kn); 600 steps = 1.2 s: the pack lands and packs
     p.reorder_every = 2;
     p.cohesion_in_cap = true;
+    p.portable_forces = o.portable;
     // frictional-cohesive, bonded within a layer (rule.bond = 2)
-    Engine e(p, h, one_rule(1.0e4, 0.5e4, 0.5, 20.0, 0.01, 2), 1, walls, {});
+    Engine e(p, h, one_rule(1.0e4, 0.5e4, 0.5, 20.0, 0.01, 2), 1, walls, bodies);
     RunResult r;
     r.n = h.n;
     r.bonds = e.create_bonds(0.05);
@@ -70,8 +83,8 @@ RunResult run_pack(double nudge)
 
 TEST(Determinism, SameSetUpGivesBitIdenticalState)
 {
-    const RunResult a = run_pack(0.0);
-    const RunResult b = run_pack(0.0);
+    const RunResult a = run_pack({});
+    const RunResult b = run_pack({});
     std::printf("determinism: %d particles, %d bonds (%d broken), %d rebuilds, %d pairs with friction history, hash "
                 "%016llx\n",
                 a.n, a.bonds, a.broken, a.rebuilds, a.sticking_pairs, static_cast<unsigned long long>(a.hash));
@@ -87,7 +100,27 @@ TEST(Determinism, SameSetUpGivesBitIdenticalState)
 
 TEST(Determinism, NudgedParticleGivesDifferentState)
 {
-    const RunResult a = run_pack(0.0);
-    const RunResult c = run_pack(1.0e-9);
+    const RunResult a = run_pack({});
+    RunOptions nudged;
+    nudged.nudge = 1.0e-9;
+    const RunResult c = run_pack(nudged);
     EXPECT_NE(a.hash, c.hash) << "a 1e-9 m nudge left the final state unchanged";
+}
+
+TEST(Determinism, FastForcePathGivesTheBitsOfThePortableGather)
+{
+    RunOptions fast, portable;
+    fast.kinematic = portable.kinematic = true;
+    portable.portable = true;
+    const RunResult a = run_pack(fast);
+    const RunResult b = run_pack(portable);
+    std::printf("force paths (%s backend): %d particles, %d bonds (%d broken), %d rebuilds, hash %016llx / %016llx\n",
+                Kokkos::DefaultExecutionSpace::name(), a.n, a.bonds, a.broken, a.rebuilds,
+                static_cast<unsigned long long>(a.hash), static_cast<unsigned long long>(b.hash));
+    EXPECT_GE(a.rebuilds, 8);
+    EXPECT_GT(a.bonds, 20);
+    EXPECT_GT(a.broken, 0) << "the moving body should break some bonds";
+    EXPECT_GT(a.sticking_pairs, 20);
+    EXPECT_EQ(a.hash, b.hash) << "the fast force path and the portable gather differ";
+    EXPECT_EQ(a.broken, b.broken);
 }
