@@ -47,7 +47,10 @@ add_library(stratadem_options INTERFACE)
 target_compile_features(stratadem_options INTERFACE cxx_std_17)
 target_compile_options(stratadem_options INTERFACE -Wall -Wextra
   # sqrt without errno lets gcc vectorise the pair loop; it changes no result (never use -ffast-math)
-  -fno-math-errno)
+  -fno-math-errno
+  # no fused multiply-add contraction: a -march=native (AVX2/AVX-512) build then gives the bits of the
+  # baseline x86-64 build, which has no FMA (and an aarch64 build, where gcc would contract, does too)
+  -ffp-contract=off)
 if(STRATADEM_NATIVE)
   target_compile_options(stratadem_options INTERFACE -march=native)
 endif()

@@ -24,6 +24,7 @@ namespace {
 // Bump when the recipe or the file layout changes: old caches are then rebuilt, never misread.
 constexpr std::uint32_t kFormat = 4;
 constexpr char kMagic[8] = {'S', 'D', 'B', 'P', 'A', 'C', 'K', '\0'};
+constexpr int kTileDiscs = 50000;  // the settled pack larger packs are tiled from
 
 struct Header {
     char magic[8];
@@ -102,9 +103,9 @@ std::unique_ptr<Engine> repulsion_engine(const SettledPack& pack, const HostStat
     return e;
 }
 
-void settle(SettledPack& pack, const PackRecipe& rc)
+//! The loose start of a pack: n discs dropped into a box of width aspect x the settled height.
+std::vector<Disc> loose_start(SettledPack& pack, const PackRecipe& rc)
 {
-    const auto t0 = std::chrono::steady_clock::now();
     const double h = std::sqrt(pack.n * mean_disc_area(rc) / (rc.fill * rc.aspect));
     pack.width = rc.aspect * h;
     Random rng(pack.seed);
@@ -113,6 +114,28 @@ void settle(SettledPack& pack, const PackRecipe& rc)
         loose_pack(0.0, 0.0, pack.width, 1.05 * h, rc.rmin, rc.rmax, rc.classes, rc.fill, rng);
     if (static_cast<int>(discs.size()) < pack.n) throw std::runtime_error("bench pack: loose_pack gave too few discs");
     discs.resize(static_cast<std::size_t>(pack.n));
+    return discs;
+}
+
+//! The start of a pack too large to settle from a loose fall in reasonable time: copies of the settled
+//! pack `tile` side by side (their side walls removed), which then only needs a short settle.
+std::vector<Disc> tiled_start(SettledPack& pack, const SettledPack& tile)
+{
+    const int copies = pack.n / tile.n;
+    std::vector<Disc> discs;
+    discs.reserve(static_cast<std::size_t>(pack.n));
+    for (int c = 0; c < copies; ++c)
+        for (Disc d : tile.discs) {
+            d.x += c * tile.width;
+            discs.push_back(d);
+        }
+    pack.width = copies * tile.width;
+    return discs;
+}
+
+void settle(SettledPack& pack, std::vector<Disc> discs, const PackRecipe& rc)
+{
+    const auto t0 = std::chrono::steady_clock::now();
     double top = 0;
     for (const auto& d : discs) top = std::max(top, d.y + d.r);
     pack.wall_height = 1.1 * top;
@@ -202,7 +225,10 @@ const SettledPack& settled_pack(int n, std::uint64_t seed, const std::string& ca
         std::fprintf(stderr, "# pack of %d discs (seed %llu) read from %s\n", n, static_cast<unsigned long long>(seed),
                      pack.cache_path.c_str());
     } else {
-        settle(pack, PackRecipe{});
+        const PackRecipe rc;
+        // above 100k discs: whole copies of the settled 50k pack side by side (1M: 20 copies)
+        const bool tiled = n > 100000 && n % kTileDiscs == 0;
+        settle(pack, tiled ? tiled_start(pack, settled_pack(kTileDiscs, seed, cache_dir)) : loose_start(pack, rc), rc);
         try {
             write_cache(pack.cache_path, pack);
             std::fprintf(stderr, "# pack cached in %s\n", pack.cache_path.c_str());

@@ -6,7 +6,8 @@
 //! W = 2.5 H where W H * 0.8 holds the disc area (loose_pack fill 0.8), three walls (base, two sides),
 //! gravity -9.81 m/s^2, repulsion-only contacts kn = 2e9 N/m, dt = 0.35 * critical_step(6), settled
 //! until the fastest disc is slower than
-//! `settled_speed` (light drag while the pack falls, heavier drag once it has landed).
+//! `settled_speed` (light drag while the pack falls, heavier drag once it has landed). Packs of more than
+//! 100k discs (1M) start instead from copies of the settled 50k pack side by side, then settle the same way.
 #include "core/packing.hpp"
 #include "kernels/contact_law.hpp"
 #include "kernels/engine.hpp"

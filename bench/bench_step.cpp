@@ -1,6 +1,6 @@
 //! \file bench_step.cpp  Whole-step throughput of the engine: Step/<model>/<N>.
 //!
-//! Each benchmark builds an Engine on the settled pack of bench_pack.hpp (N = 10k, 50k, 100k discs in a
+//! Each benchmark builds an Engine on the settled pack of bench_pack.hpp (N = 10k, 50k, 100k, 1M discs in a
 //! three-wall box under gravity, damping 0.5 1/s), runs kWarmup steps, then times kStepsPerIteration calls
 //! of Engine::step() per iteration. Neighbour-list rebuilds (and the reorder by cell every 10th rebuild)
 //! happen inside step() when the skin is used up, so their cost is amortised into the figure.
@@ -11,7 +11,10 @@
 //!        stratadem_bench --stratadem_profile[=frictional/50000]   (time per Kokkos kernel instead)
 //!        stratadem_bench --stratadem_checksum[=50000]             (hash of the final state instead)
 //! The settled packs are cached in $STRATADEM_BENCH_CACHE or next to the executable.
+#include "bench/bench_fault_fold.hpp"
 #include "bench/bench_pack.hpp"
+#include "bench/kernel_profile.hpp"
+#include "bench/step_timer.hpp"
 
 #include "core/provenance.hpp"
 #include "kernels/diagnostics.hpp"
@@ -42,13 +45,6 @@ constexpr long kStepsPerIteration = 200;
 constexpr double kDamping = 0.5;        // 1/s
 constexpr double kBondTolerance = 0.5;  // m
 constexpr double kMinTime = 2.0;        // s of timed steps per benchmark (default --benchmark_min_time)
-
-double thread_cpu_seconds()
-{
-    timespec ts{};
-    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
-    return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
-}
 
 enum class Model { repulsion, bonded, frictional };
 
@@ -100,25 +96,9 @@ void BM_Step(benchmark::State& st, Model model, int n)
     }
     const int rebuilds0 = engine->rebuild_count();
     const int contacts0 = touching_pairs(*engine);  // for the contact rate (the pack barely changes)
-    double seconds = 0, cpu_seconds = 0;
-    long steps = 0;
-    for (auto _ : st) {
-        Kokkos::fence();
-        const double c0 = thread_cpu_seconds();
-        const auto t0 = std::chrono::steady_clock::now();
-        try {
-            engine->run(kStepsPerIteration);
-        } catch (const GuardError& e) {
-            st.SkipWithError(e.what());
-            break;
-        }
-        Kokkos::fence();
-        const double dt = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-        st.SetIterationTime(dt);
-        seconds += dt;
-        cpu_seconds += thread_cpu_seconds() - c0;
-        steps += kStepsPerIteration;
-    }
+    const TimedSteps t = time_steps(st, *engine, kStepsPerIteration);
+    const double seconds = t.seconds, cpu_seconds = t.cpu_seconds;
+    const long steps = t.steps;
     if (steps == 0) return;
     using benchmark::Counter;
     const double nd = static_cast<double>(n);
@@ -135,91 +115,18 @@ void BM_Step(benchmark::State& st, Model model, int n)
     st.counters["rebuilds_per_1000_steps"] = 1000.0 * (engine->rebuild_count() - rebuilds0) / static_cast<double>(steps);
     st.counters["dt_ms"] = engine->params().dt * 1e3;
     st.counters["max_speed"] = fastest_particle(engine->state()).speed;
+    st.counters["rss_MB"] = resident_megabytes();  // the whole process, the cached packs of earlier cases included
 }
 
 
-// ---- --stratadem_profile: time every Kokkos kernel of the step through the Kokkos Tools callbacks ----
-namespace profile {
 
-using Clock = std::chrono::steady_clock;
-struct Total {
-    double seconds = 0;
-    long calls = 0;
-};
-std::map<std::string, Total> kernels, regions;
-std::vector<std::pair<std::string, Clock::time_point>> open_kernels, open_regions;
-
-void begin_kernel(const char* name, std::uint32_t, std::uint64_t* id)
-{
-    *id = open_kernels.size();
-    open_kernels.emplace_back(name, Clock::now());
-}
-void end_kernel(std::uint64_t)
-{
-    const auto t = Clock::now();
-    auto& k = kernels[open_kernels.back().first];
-    k.seconds += std::chrono::duration<double>(t - open_kernels.back().second).count();
-    ++k.calls;
-    open_kernels.pop_back();
-}
-void push_region(const char* name) { open_regions.emplace_back(name, Clock::now()); }
-void pop_region()
-{
-    const auto t = Clock::now();
-    auto& r = regions[open_regions.back().first];
-    r.seconds += std::chrono::duration<double>(t - open_regions.back().second).count();
-    ++r.calls;
-    open_regions.pop_back();
-}
-
-void set_callbacks(bool on)
-{
-    namespace kt = Kokkos::Tools::Experimental;
-    kt::set_begin_parallel_for_callback(on ? begin_kernel : nullptr);
-    kt::set_begin_parallel_reduce_callback(on ? begin_kernel : nullptr);
-    kt::set_begin_parallel_scan_callback(on ? begin_kernel : nullptr);
-    kt::set_end_parallel_for_callback(on ? end_kernel : nullptr);
-    kt::set_end_parallel_reduce_callback(on ? end_kernel : nullptr);
-    kt::set_end_parallel_scan_callback(on ? end_kernel : nullptr);
-    kt::set_push_region_callback(on ? push_region : nullptr);
-    kt::set_pop_region_callback(on ? pop_region : nullptr);
-}
-
-//! Runs kWarmup steps, then `steps` steps with every kernel timed; prints ns per particle-step per kernel.
-void run(Model m, int n, long steps)
+//! --stratadem_profile for one case: kWarmup steps, then `steps` timed kernel by kernel.
+void profile_case(Model m, int n, long steps)
 {
     auto engine = make_engine(m, settled_pack(n, kSeed, default_cache_dir()));
     engine->run(kWarmup);
-    kernels.clear();
-    regions.clear();
-    const int rebuilds0 = engine->rebuild_count();
-    set_callbacks(true);
-    Kokkos::fence();
-    const auto t0 = Clock::now();
-    engine->run(steps);
-    Kokkos::fence();
-    const double wall = std::chrono::duration<double>(Clock::now() - t0).count();
-    set_callbacks(false);
-    const double per = 1e9 / (static_cast<double>(n) * static_cast<double>(steps));
-    std::vector<std::pair<std::string, Total>> rows(kernels.begin(), kernels.end());
-    std::sort(rows.begin(), rows.end(), [](const auto& a, const auto& b) { return a.second.seconds > b.second.seconds; });
-    double in_kernels = 0;
-    for (const auto& r : rows) in_kernels += r.second.seconds;
-    std::printf("\nprofile Step/%s/%d: %ld steps, %d rebuilds, %.2f ns per particle-step (wall, timers on)\n",
-                model_name(m), n, steps, engine->rebuild_count() - rebuilds0, wall * per);
-    std::printf("  %-44s %8s %12s %7s\n", "kernel", "calls", "ns/(N step)", "share");
-    for (const auto& r : rows)
-        std::printf("  %-44s %8ld %12.3f %6.1f%%\n", r.first.c_str(), r.second.calls, r.second.seconds * per,
-                    100.0 * r.second.seconds / wall);
-    std::printf("  %-44s %8s %12.3f %6.1f%%\n", "(host code between kernels)", "", (wall - in_kernels) * per,
-                100.0 * (wall - in_kernels) / wall);
-    for (const auto& r : regions)
-        std::printf("  region %-37s %8ld %12.3f %6.1f%%  (its kernels included above)\n", r.first.c_str(),
-                    r.second.calls, r.second.seconds * per, 100.0 * r.second.seconds / wall);
-    std::fflush(stdout);
+    profile_steps(*engine, std::string("Step/") + model_name(m) + "/" + std::to_string(n), n, steps);
 }
-
-} // namespace profile
 
 //! --stratadem_checksum: a hash of the bits of x and v after kWarmup + 2 kStepsPerIteration steps, to check
 //! that a faster kernel gives the same result (the engine promises bit-identical results).
@@ -281,15 +188,16 @@ int main(int argc, char** argv)
         --argc;
         --k;
     }
-    constexpr int kSizes[] = {10000, 50000, 100000};
+    constexpr int kSizes[] = {10000, 50000, 100000, 1000000};
     constexpr Model kModels[] = {Model::repulsion, Model::bonded, Model::frictional};
     if (profiling || checksums) {
         for (int n : kSizes)
             for (Model m : kModels)
                 if ((std::string(model_name(m)) + "/" + std::to_string(n)).find(profile_filter) != std::string::npos) {
-                    if (profiling) profile::run(m, n, 2 * kStepsPerIteration);
+                    if (profiling) profile_case(m, n, 2 * kStepsPerIteration);
                     if (checksums) checksum(m, n);
                 }
+        if (profiling) profile_fault_fold(profile_filter, 2 * kStepsPerIteration);
         return 0;
     }
 
@@ -300,6 +208,8 @@ int main(int argc, char** argv)
                 ->UseManualTime()
                 ->Unit(benchmark::kMillisecond);
         }
+
+    register_fault_fold_benchmarks();
 
     // default --benchmark_min_time (a per-benchmark MinTime() would append "/min_time:..." to the names)
     std::vector<char*> args(argv, argv + argc);

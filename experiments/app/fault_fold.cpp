@@ -8,11 +8,13 @@
 #include "experiments/app/progress.hpp"
 #include "experiments/app/run_checkpoint.hpp"
 #include "experiments/app/run_directory.hpp"
+#include "experiments/app/stage_clock.hpp"
 #include "kernels/diagnostics.hpp"
 #include "kernels/particles.hpp"
 #include "repro/bonded_blocks.hpp"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -62,6 +64,7 @@ FaultFoldGeometry fault_fold_geometry(const SceneSpec& spec)
 
 Scene build_fault_fold(const SceneSpec& spec)
 {
+    const auto t0 = std::chrono::steady_clock::now();
     const FaultFoldSpec& f = spec.fault_fold;
     const FaultFoldGeometry g = fault_fold_geometry(spec);
     Scene scene;
@@ -145,6 +148,7 @@ Scene build_fault_fold(const SceneSpec& spec)
 
     scene.engine = std::make_unique<Engine>(engine_params(spec), h, rules, nm + 1, walls, bodies);
     choose_time_step(scene, "start");
+    scene.build_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     return scene;
 }
 
@@ -161,6 +165,12 @@ public:
     {
     }
 
+    //! Adds the wall time and engine steps until the end of the enclosing scope to `stage`.
+    auto timed(const char* stage)
+    {
+        return time_stage(stages_, stage, [this] { return e_.step_count(); });
+    }
+
     //! From the start, or (resume) from a checkpoint whose engine state is already restored.
     void run(const Checkpoint* resume)
     {
@@ -171,13 +181,18 @@ public:
                  num(g_.rmin) + "-" + num(g_.rmax) + " m, layers " + num(g_.layer_thickness) + " m), " +
                  std::to_string(e_.state().n) + " elements before settling, dt = " + num(scene_.dt) + " s");
             settle_t0_ = e_.time();
+            stages_.add("deposition", scene_.build_seconds);
         }
         if (phase_ == Phase::settle) {
             settle("settle", f_.settle_time, f_.settle_max_speed, true);
-            assign_layers_by_height(e_, 0.0, g_.layer_thickness);
-            if (f_.merge_top_sliver) merge_top_sliver();
-            const int bonds = e_.create_bonds(g_.bond_tolerance);
-            choose_time_step(scene_, "after bonding");
+            int bonds = 0;
+            {
+                const auto t = timed("bonding");
+                assign_layers_by_height(e_, 0.0, g_.layer_thickness);
+                if (f_.merge_top_sliver) merge_top_sliver();
+                bonds = e_.create_bonds(g_.bond_tolerance);
+                choose_time_step(scene_, "after bonding");
+            }
             sea_level_ = surface_height() + f_.sea_level_offset;
             next_layer_ = static_cast<int>(std::ceil(f_.height / g_.layer_thickness)) + 1;
             note("pregrowth: " + std::to_string(count_free()) + " elements, " + std::to_string(bonds) +
@@ -194,6 +209,7 @@ public:
              Progress::clock(progress_.elapsed()) + ", " + std::to_string(e_.rebuild_count()) +
              " neighbour-list rebuilds (one every " +
              std::to_string(e_.step_count() / std::max(1L, static_cast<long>(e_.rebuild_count()))) + " steps)");
+        note(stages_.summary() + (resume ? " (since the resume)" : ""));
     }
 
 private:
@@ -288,6 +304,7 @@ private:
     void maybe_checkpoint()
     {
         if (!clock_.due(slip())) return;
+        const auto t = timed("checkpoints");
         clock_.written(slip());
         Checkpoint c;
         save_schedule(c);
@@ -298,6 +315,7 @@ private:
     //! settling is `resumable`: its progress is part of the schedule and it may write checkpoints.
     void settle(const std::string& name, double duration, double max_speed, bool resumable = false)
     {
+        const auto t = timed(resumable ? "settle" : "growth settle");
         e_.set_bodies_moving(false);
         const long nsteps = static_cast<long>(std::ceil(duration / scene_.dt));
         long local_done = 0;
@@ -356,6 +374,7 @@ private:
 
     void snapshot()
     {
+        const auto t = timed("snapshots");
         Frame fr = frame_of(scene_, "slip " + num(std::round(slip())) + " m");
         fr.slip = slip();
         const std::string file = dir_.write_snapshot(fr, prov_);
@@ -371,6 +390,7 @@ private:
 
     void light_frame()
     {
+        const auto t = timed("frames");
         Frame fr = frame_of(scene_, "frame");
         fr.slip = slip();
         fr.vx.assign(fr.vx.size(), 0.0);  // light frames: positions, layers and bonds are what metrics need
@@ -378,7 +398,19 @@ private:
         dir_.write_frame(fr, prov_);
     }
 
+    //! A growth layer deposited into the accommodation space and settled.
     void deposit_growth()
+    {
+        {
+            const auto t = timed("growth deposition");
+            if (!add_growth_layer()) return;
+        }
+        settle("settle-growth", f_.deposit_settle_time, f_.deposit_settle_speed);
+        e_.set_bodies_moving(true);
+    }
+
+    //! Deposits growth elements up to sea level; false when none fit.
+    bool add_growth_layer()
     {
         const HostState h = to_host(e_.state());
         std::vector<Disc> existing = discs_of(h);
@@ -389,7 +421,7 @@ private:
         lim.sea_level = sea_level_;
         const RadiusDraw draw(g_.rmin, g_.rmax, f_.radius_classes);
         const std::vector<Disc> added = deposit(existing, lim, draw.sizes(), [&] { return draw.next(rng_); });
-        if (added.empty()) return;
+        if (added.empty()) return false;
         const bool lithified = f_.growth == "lithified";
         const int mat = material_index(scene_.spec, lithified ? f_.cover : f_.growth_material);
         std::vector<double> density;
@@ -409,8 +441,7 @@ private:
         dir_.log("deposited " + std::to_string(extra.n) + " growth elements (layer " + std::to_string(next_layer_ - 1) +
                  ", package " + std::to_string(package) + ", " + std::to_string(bonds) + " bonds) at slip " +
                  num(slip()) + " m");
-        settle("settle-growth", f_.deposit_settle_time, f_.deposit_settle_speed);
-        e_.set_bodies_moving(true);
+        return true;
     }
 
     void start_fault()
@@ -433,8 +464,11 @@ private:
         while (slip() < f_.slip - 0.5 * ds) {
             const double next = std::min({next_snap, next_frame, next_growth, f_.slip});
             const long n = std::max(1L, std::min(200L, static_cast<long>(std::ceil((next - slip()) / ds - 1e-9))));
-            e_.run(n);
-            progress_.update("fault", slip(), f_.slip, "m slip", e_.step_count());
+            {
+                const auto t = timed("fault steps");
+                e_.run(n);
+                progress_.update("fault", slip(), f_.slip, "m slip", e_.step_count());
+            }
             const double s = slip() + 0.5 * ds;
             if (s >= next_growth) {
                 deposit_growth();
@@ -470,6 +504,7 @@ private:
     double settle_t0_ = 0;  //!< model time it began, s
     double next_snap_ = 0, next_frame_ = 0, next_growth_ = 0;  //!< m of slip
     CheckpointClock clock_;
+    StageClock stages_;  //!< wall time by stage, for the last log line
 };
 
 } // namespace

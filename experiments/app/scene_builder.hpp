@@ -17,6 +17,7 @@ struct Scene {
     std::vector<std::string> material_names;
     CriticalStep critical;  //!< estimate used for the time step
     double dt = 0;          //!< s
+    double build_seconds = 0;  //!< wall time the build took (a fault-fold pack's deposition), s
 };
 
 //! Engine parameters (gravity, damping, cohesion mode, neighbour and guard settings) of a scene.
