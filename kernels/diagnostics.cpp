@@ -4,6 +4,20 @@
 
 namespace stratadem {
 
+namespace detail {
+View1<double> sum_blocks(int nblocks)
+{
+    static View1<double> blocks;
+    static bool hooked = false;
+    if (!hooked) {
+        Kokkos::push_finalize_hook([] { blocks = View1<double>(); });  // free before Kokkos goes
+        hooked = true;
+    }
+    if (static_cast<int>(blocks.extent(0)) < nblocks) blocks = View1<double>("dem::diag::sum_blocks", nblocks);
+    return blocks;
+}
+} // namespace detail
+
 double kinetic_energy(const State& s)
 {
     const auto v = s.v;
@@ -18,19 +32,17 @@ FastestParticle fastest_particle(const State& s)
 {
     const auto v = s.v;
     const auto body = s.body;
-    using Loc = Kokkos::MaxLoc<double, int>;
-    typename Loc::value_type best;
+    ValueSlot best;
     Kokkos::parallel_reduce(
         "dem::diag::fastest", RangePolicy(0, s.n),
-        KOKKOS_LAMBDA(int i, typename Loc::value_type& m) {
+        KOKKOS_LAMBDA(int i, ValueSlot& m) {
             const double v2 = body(i) >= 0 ? 0.0 : v(i, 0) * v(i, 0) + v(i, 1) * v(i, 1);
-            // ties resolved to the lowest slot so the answer is order-independent
-            if (v2 > m.val || (v2 == m.val && i < m.loc)) {
+            if (MaxLowestSlot::better(v2, i, m.val, m.loc)) {
                 m.val = v2;
                 m.loc = i;
             }
         },
-        Loc(best));
+        MaxLowestSlot(best));
     return {std::sqrt(best.val > 0 ? best.val : 0.0), best.loc};
 }
 
@@ -74,6 +86,40 @@ void wall_reaction(const State& s, const View1<WallSegment>& walls, int w, doubl
     };
     fx = deterministic_sum("dem::diag::wall_fx", s.n, wall_fx);
     fy = deterministic_sum("dem::diag::wall_fy", s.n, wall_fy);
+}
+
+
+int count_free(const State& s)
+{
+    const auto body = s.body;
+    int n = 0;
+    Kokkos::parallel_reduce(
+        "dem::diag::count_free", RangePolicy(0, s.n), KOKKOS_LAMBDA(int i, int& c) { c += body(i) < 0 ? 1 : 0; }, n);
+    return n;
+}
+
+int count_faster(const State& s, double speed)
+{
+    const auto v = s.v;
+    const auto body = s.body;
+    int n = 0;
+    Kokkos::parallel_reduce(
+        "dem::diag::count_faster", RangePolicy(0, s.n),
+        KOKKOS_LAMBDA(int i, int& c) {
+            c += body(i) < 0 && v(i, 0) * v(i, 0) + v(i, 1) * v(i, 1) >= speed * speed ? 1 : 0;
+        },
+        n);
+    return n;
+}
+
+std::int64_t id_limit(const State& s)
+{
+    const auto id = s.id;
+    std::int64_t m = -1;
+    Kokkos::parallel_reduce(
+        "dem::id_limit", RangePolicy(0, s.n), KOKKOS_LAMBDA(int i, std::int64_t& v) { v = id(i) > v ? id(i) : v; },
+        Kokkos::Max<std::int64_t>(m));
+    return m + 1;
 }
 
 } // namespace stratadem

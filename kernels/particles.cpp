@@ -34,4 +34,33 @@ std::vector<Disc> discs_of(const HostState& h)
     return d;
 }
 
+void layers_by_height(State& s, double y0, double thickness)
+{
+    const auto x = s.x;
+    const auto layer = s.layer;
+    const auto body = s.body;
+    Kokkos::parallel_for(
+        "dem::layers::by_height", RangePolicy(0, s.n), KOKKOS_LAMBDA(int i) {
+            if (body(i) >= 0) return;
+            const double l = (x(i, 1) - y0) / thickness;
+            layer(i) = l < 0 ? 0 : static_cast<int>(l);
+        });
+}
+
+int merge_layers_from(State& s, int top)
+{
+    const auto layer = s.layer;
+    const auto body = s.body;
+    int moved = 0;
+    Kokkos::parallel_reduce(
+        "dem::layers::merge_from", RangePolicy(0, s.n),
+        KOKKOS_LAMBDA(int i, int& c) {
+            if (body(i) >= 0 || layer(i) < top) return;
+            layer(i) = top - 1;
+            ++c;
+        },
+        moved);
+    return moved;
+}
+
 } // namespace stratadem

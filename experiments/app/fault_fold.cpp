@@ -212,17 +212,7 @@ private:
         const int top = static_cast<int>(std::floor(surface / t));
         const double thick = surface - top * t;
         if (top < 1 || thick >= 0.5 * t) return;
-        auto layer = e_.state().layer;
-        auto body = e_.state().body;
-        int moved = 0;
-        Kokkos::parallel_reduce(
-            "dem::fault::merge_top_sliver", RangePolicy(0, e_.state().n),
-            KOKKOS_LAMBDA(int i, int& c) {
-                if (body(i) >= 0 || layer(i) < top) return;
-                layer(i) = top - 1;
-                ++c;
-            },
-            moved);
+        const int moved = merge_layers_from(e_.state(), top);
         if (moved > 0)
             note("top layer " + std::to_string(top) + " (" + num(thick) + " m thick, under half a layer): its " +
                  std::to_string(moved) + " elements join layer " + std::to_string(top - 1) + " before bonding");
@@ -237,15 +227,7 @@ private:
         return bonded_blocks_summary(bonded_blocks(fr, group, layers));
     }
 
-    int count_free() const
-    {
-        const auto body = e_.state().body;
-        int n = 0;
-        Kokkos::parallel_reduce(
-            "dem::fault::count_free", RangePolicy(0, e_.state().n),
-            KOKKOS_LAMBDA(int i, int& c) { c += body(i) < 0 ? 1 : 0; }, n);
-        return n;
-    }
+    int count_free() const { return stratadem::count_free(e_.state()); }
 
     void note(const std::string& line)
     {
@@ -324,19 +306,7 @@ private:
             dir_.log(line);
     }
 
-    int count_faster(double speed) const
-    {
-        const auto v = e_.state().v;
-        const auto body = e_.state().body;
-        int n = 0;
-        Kokkos::parallel_reduce(
-            "dem::fault::count_faster", RangePolicy(0, e_.state().n),
-            KOKKOS_LAMBDA(int i, int& c) {
-                c += body(i) < 0 && v(i, 0) * v(i, 0) + v(i, 1) * v(i, 1) >= speed * speed ? 1 : 0;
-            },
-            n);
-        return n;
-    }
+    int count_faster(double speed) const { return stratadem::count_faster(e_.state(), speed); }
 
     //! Median over columns (2 r_max wide) of the highest disc top of the cover.
     double surface_height() const

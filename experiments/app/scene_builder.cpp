@@ -177,16 +177,7 @@ void choose_time_step(Scene& scene, const std::string& when)
 
 void assign_layers_by_height(Engine& engine, double y0, double thickness)
 {
-    State& s = engine.state();
-    auto x = s.x;
-    auto layer = s.layer;
-    auto body = s.body;
-    Kokkos::parallel_for(
-        "dem::layers::by_height", RangePolicy(0, s.n), KOKKOS_LAMBDA(int i) {
-            if (body(i) >= 0) return;
-            const double l = (x(i, 1) - y0) / thickness;
-            layer(i) = l < 0 ? 0 : static_cast<int>(l);
-        });
+    layers_by_height(engine.state(), y0, thickness);
 }
 
 Frame frame_of(const Scene& scene, const std::string& label)
