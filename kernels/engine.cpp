@@ -26,10 +26,10 @@ Engine::Engine(const EngineParams& params, const HostState& particles, const std
     Kokkos::deep_copy(rules_, hr);
     cutoff_scale_ = 1.0 + eps_max;  // the list must hold every intact bond (r < r0)
     walls_ = View1<WallSegment>("dem::walls", walls.size());
-    auto hw = Kokkos::create_mirror_view(walls_);
-    for (std::size_t w = 0; w < walls.size(); ++w) hw(w) = walls[w];
-    Kokkos::deep_copy(walls_, hw);
+    walls_mirror_ = Kokkos::create_mirror_view(walls_);
+    copy_walls_to_device();
     body_velocity_ = VecView("dem::body_velocity", std::max<std::size_t>(bodies.size(), 1));
+    body_velocity_host_ = Kokkos::create_mirror_view(body_velocity_);
     set_particles(particles);
 }
 
@@ -64,15 +64,7 @@ void Engine::append_particles(const HostState& extra)
     refresh_forces();
 }
 
-std::int64_t Engine::id_limit() const
-{
-    const auto id = state_.id;
-    std::int64_t m = -1;
-    Kokkos::parallel_reduce(
-        "dem::id_limit", RangePolicy(0, state_.n), KOKKOS_LAMBDA(int i, std::int64_t& v) { v = id(i) > v ? id(i) : v; },
-        Kokkos::Max<std::int64_t>(m));
-    return m + 1;
-}
+std::int64_t Engine::id_limit() const { return stratadem::id_limit(state_); }
 
 void Engine::set_body_velocity(int b, double vx, double vy)
 {
@@ -98,32 +90,31 @@ CriticalStep Engine::critical_step(int min_coordination) const
 void Engine::rebuild()
 {
     Kokkos::Profiling::pushRegion("dem::rebuild");
-    const NeighbourList old = nl_;
+    const NeighbourList old = nl_;  // stays intact: the workspace builds into its other arrays
     View1<int> perm;
     // history survives a rebuild, also after particles were appended (their slots come after the old ones)
     const bool same_particles = old.x_at_build.data() != nullptr && old.n <= state_.n;
     if (params_.reorder_every > 0 && rebuilds_ % params_.reorder_every == 0)
-        perm = reorder_by_cell(state_, cell_size(state_, params_.skin, cutoff_scale_));
-    build_neighbour_list(state_, params_.skin, cutoff_scale_, nl_);
+        perm = reorder_by_cell(state_, cell_size(state_, params_.skin, cutoff_scale_), nl_work_);
+    build_neighbour_list(state_, params_.skin, cutoff_scale_, nl_, nl_work_);
     if (friction_) {
-        View1<double> fresh("dem::tangential_history", nl_.npairs);
-        if (same_particles && history_.data() != nullptr) {
-            const auto match = match_old_pairs(old, nl_, perm);
-            const auto old_h = history_;
-            Kokkos::parallel_for(
-                "dem::rebuild::remap_history", RangePolicy(0, nl_.npairs),
-                KOKKOS_LAMBDA(int p) { fresh(p) = match(p) >= 0 ? old_h(match(p)) : 0.0; });
-        }
+        // written into the spare buffer, which then holds the history: the old one is read meanwhile
+        const View1<double> fresh = leading(history_spare_, nl_.npairs, "dem::tangential_history");
+        if (same_particles && history_.data() != nullptr)
+            remap_pair_values(match_old_pairs(old, nl_, perm, nl_work_), history_, fresh);
+        else
+            Kokkos::deep_copy(fresh, 0.0);
+        std::swap(history_store_, history_spare_);
         history_ = fresh;
     }
     if (bonds_.count > 0) {
         pair_bond_ = bonds_of_pairs(state_, nl_, bonds_);
         break_unlisted_bonds(nl_, pair_bond_, bonds_);
     }
-    fpair_ = VecView("dem::pair_force", nl_.npairs);
+    fpair_ = leading(fpair_store_, nl_.npairs, "dem::pair_force");  // every entry is written before use
     // walls are tested only for the particles near one: particles and walls each move less than
     // half the skin before the next rebuild, so r + skin is enough
-    near_wall_ = View1<int>("dem::near_wall", state_.n);
+    near_wall_ = leading(near_wall_store_, state_.n, "dem::near_wall");
     flag_near_walls(state_, walls_, static_cast<int>(walls_host_.size()), params_.skin, near_wall_);
     walls_at_build_ = walls_host_;
     ++rebuilds_;
@@ -172,7 +163,7 @@ void Engine::refresh_forces() { dispatch_forces(0.0); }
 void Engine::move_bodies()
 {
     if (bodies_.empty()) return;
-    auto hv = Kokkos::create_mirror_view(body_velocity_);
+    auto& hv = body_velocity_host_;
     for (std::size_t b = 0; b < bodies_.size(); ++b) {
         const double s = bodies_moving_ ? 1.0 : 0.0;
         hv(b, 0) = s * bodies_[b].vx;
@@ -192,11 +183,13 @@ void Engine::move_bodies()
         w.by += dy;
         any_wall_moves = true;
     }
-    if (any_wall_moves) {
-        auto hw = Kokkos::create_mirror_view(walls_);
-        for (std::size_t w = 0; w < walls_host_.size(); ++w) hw(w) = walls_host_[w];
-        Kokkos::deep_copy(walls_, hw);
-    }
+    if (any_wall_moves) copy_walls_to_device();
+}
+
+void Engine::copy_walls_to_device()
+{
+    for (std::size_t w = 0; w < walls_host_.size(); ++w) walls_mirror_(w) = walls_host_[w];
+    Kokkos::deep_copy(walls_, walls_mirror_);
 }
 
 double Engine::wall_moved2() const

@@ -103,6 +103,8 @@ private:
     void dispatch_forces(double dt_increment);
     void rebuild();
     void move_bodies();
+    //! walls_host_ -> walls_ (through walls_mirror_).
+    void copy_walls_to_device();
     //! Largest squared displacement of a wall since the last rebuild, m^2.
     double wall_moved2() const;
 
@@ -117,14 +119,22 @@ private:
     double cutoff_scale_ = 1.0;
     std::vector<WallSegment> walls_host_;
     View1<WallSegment> walls_;
+    View1<WallSegment>::host_mirror_type walls_mirror_;
     std::vector<Body> bodies_;
     VecView body_velocity_;
+    VecView::host_mirror_type body_velocity_host_;  //!< staging for move_bodies
     bool bodies_moving_ = true;
     View1<double> history_;
     View1<int> pair_bond_;
     View1<int> near_wall_;                  //!< per slot: within r + skin of a wall at the last rebuild
     std::vector<WallSegment> walls_at_build_;  //!< wall positions at the last rebuild
     VecView fpair_;
+    // persistent buffers behind history_, fpair_ and near_wall_ (rebuild takes their leading part;
+    // history is remapped from one buffer into the other), and the neighbour list's work arrays
+    View1<double> history_store_, history_spare_;
+    VecView fpair_store_;
+    View1<int> near_wall_store_;
+    NeighbourWorkspace nl_work_;
     long steps_ = 0;
     double time_ = 0;
     int rebuilds_ = 0;

@@ -175,12 +175,11 @@ void Engine::restore(const Checkpoint& c)
     restore_view(c, "engine.near_wall", near_wall_, "dem::near_wall");
     restore_view(c, "engine.pair_force", fpair_, "dem::pair_force");
     restore_view(c, "engine.body_velocity", body_velocity_, "dem::body_velocity");
+    body_velocity_host_ = Kokkos::create_mirror_view(body_velocity_);
 
     walls_host_ = walls_of(walls);
     walls_at_build_ = walls_of(c.f64s("engine.walls_at_build"));
-    auto hw = Kokkos::create_mirror_view(walls_);
-    for (std::size_t w = 0; w < walls_host_.size(); ++w) hw(w) = walls_host_[w];
-    Kokkos::deep_copy(walls_, hw);
+    copy_walls_to_device();
     for (std::size_t k = 0; k < bodies_.size(); ++k)
         bodies_[k] = {bodies[4 * k], bodies[4 * k + 1], bodies[4 * k + 2], bodies[4 * k + 3]};
 }

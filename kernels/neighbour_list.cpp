@@ -70,11 +70,12 @@ struct Binning {
     View1<int> cell_start;  // nx*ny + 1
 };
 
-Binning bin_particles(const State& s, const Grid& g)
+//! The order lies in order_buffer, everything else in ws.
+Binning bin_particles(const State& s, const Grid& g, NeighbourWorkspace& ws, View1<int>& order_buffer)
 {
     const int n = s.n;
     auto x = s.x;
-    View1<std::int64_t> key("dem::neigh::key", n);
+    const auto key = leading(ws.key, n, "dem::neigh::key");
     Kokkos::parallel_for(
         "dem::neigh::key", RangePolicy(0, n), KOKKOS_LAMBDA(int i) {
             const std::int64_t c = static_cast<std::int64_t>(g.cy(x(i, 1))) * g.nx + g.cx(x(i, 0));
@@ -82,8 +83,8 @@ Binning bin_particles(const State& s, const Grid& g)
         });
     Kokkos::sort(key);
     Binning b;
-    b.order = View1<int>("dem::neigh::order", n);
-    View1<int> cell_of("dem::neigh::cell_of", n);
+    b.order = leading(order_buffer, n, "dem::neigh::order");
+    const auto cell_of = leading(ws.cell_of, n, "dem::neigh::cell_of");
     auto order = b.order;
     Kokkos::parallel_for(
         "dem::neigh::order", RangePolicy(0, n), KOKKOS_LAMBDA(int k) {
@@ -91,7 +92,7 @@ Binning bin_particles(const State& s, const Grid& g)
             cell_of(k) = static_cast<int>(key(k) / n);
         });
     const int ncell = g.nx * g.ny;
-    b.cell_start = View1<int>("dem::neigh::cell_start", ncell + 1);
+    b.cell_start = leading(ws.cell_start, ncell + 1, "dem::neigh::cell_start");
     auto start = b.cell_start;
     Kokkos::parallel_for(
         "dem::neigh::cell_start", RangePolicy(0, ncell + 1), KOKKOS_LAMBDA(int c) {
@@ -165,30 +166,32 @@ double cell_size(const State& s, double skin, double cutoff_scale)
     return 2.0 * bounds_of(s).rmax * cutoff_scale + skin;
 }
 
-void build_neighbour_list(const State& s, double skin, double scale, NeighbourList& nl)
+void build_neighbour_list(const State& s, double skin, double scale, NeighbourList& nl, NeighbourWorkspace& ws)
 {
     Kokkos::Profiling::pushRegion("dem::neigh::build");
     const int n = s.n;
     const Bounds bb = bounds_of(s);
     const Grid g = make_grid(bb, 2.0 * bb.rmax * scale + skin);
-    const Binning bins = bin_particles(s, g);
+    const Binning bins = bin_particles(s, g, ws, ws.order);
+    NeighbourArrays& out = ws.lists[ws.next];
+    ws.next = 1 - ws.next;
     auto x = s.x;
     auto r = s.radius;
     auto order = bins.order;
     auto start = bins.cell_start;
 
     // 1. count, scan, fill the full list; sort each row by partner slot
-    View1<int> count("dem::neigh::count", n);
+    const auto count = leading(ws.count, n, "dem::neigh::count");
     Kokkos::parallel_for(
         "dem::neigh::count", RangePolicy(0, n), KOKKOS_LAMBDA(int i) {
             int c = 0;
             for_each_candidate(i, x, r, g, order, start, scale, skin, [&](int) { ++c; });
             count(i) = c;
         });
-    View1<int> row("dem::neigh::row_offset", n + 1);
+    const auto row = leading(out.row_offset, n + 1, "dem::neigh::row_offset");
     const int nnz = exclusive_scan(count, row, n);
-    View1<int> nb("dem::neigh::neighbour", nnz);
-    View1<int> upper("dem::neigh::upper_start", n);
+    const auto nb = leading(out.neighbour, nnz, "dem::neigh::neighbour");
+    const auto upper = leading(out.upper_start, n, "dem::neigh::upper_start");
     Kokkos::parallel_for(
         "dem::neigh::fill", RangePolicy(0, n), KOKKOS_LAMBDA(int i) {
             int k = row(i);
@@ -209,10 +212,11 @@ void build_neighbour_list(const State& s, double skin, double scale, NeighbourLi
         });
 
     // 2. half list of pairs (i < j) and the signed slot -> pair map
-    View1<int> pair_offset("dem::neigh::pair_offset", n + 1);
+    const auto pair_offset = leading(ws.pair_offset, n + 1, "dem::neigh::pair_offset");
     const int npairs = exclusive_scan(count, pair_offset, n);
-    View1<int> pi("dem::neigh::pair_i", npairs), pj("dem::neigh::pair_j", npairs);
-    View1<int> slot_pair("dem::neigh::slot_pair", nnz);
+    const auto pi = leading(out.pair_i, npairs, "dem::neigh::pair_i");
+    const auto pj = leading(out.pair_j, npairs, "dem::neigh::pair_j");
+    const auto slot_pair = leading(out.slot_pair, nnz, "dem::neigh::slot_pair");
     Kokkos::parallel_for(
         "dem::neigh::pairs", RangePolicy(0, n), KOKKOS_LAMBDA(int i) {
             for (int k = upper(i); k < row(i + 1); ++k) {
@@ -240,9 +244,15 @@ void build_neighbour_list(const State& s, double skin, double scale, NeighbourLi
     nl.slot_pair = slot_pair;
     nl.pair_i = pi;
     nl.pair_j = pj;
-    nl.x_at_build = VecView("dem::neigh::x_at_build", n);
+    nl.x_at_build = leading(out.x_at_build, n, "dem::neigh::x_at_build");
     Kokkos::deep_copy(nl.x_at_build, s.x);
     Kokkos::Profiling::popRegion();
+}
+
+void build_neighbour_list(const State& s, double skin, double scale, NeighbourList& nl)
+{
+    NeighbourWorkspace ws;
+    build_neighbour_list(s, skin, scale, nl, ws);
 }
 
 namespace {
@@ -265,17 +275,37 @@ void permute_view(V& view, const View1<int>& perm)
 }
 } // namespace
 
-View1<int> reorder_by_cell(State& s, double cell)
+View1<int> reorder_by_cell(State& s, double cell, NeighbourWorkspace& ws)
 {
     const Grid g = make_grid(bounds_of(s), cell);
-    const Binning bins = bin_particles(s, g);
+    const Binning bins = bin_particles(s, g, ws, ws.perm);  // perm outlives the next build
     for_each_array(s, [&](auto& view, const char*) { permute_view(view, bins.order); });
     return bins.order;
 }
 
+View1<int> reorder_by_cell(State& s, double cell)
+{
+    NeighbourWorkspace ws;
+    return reorder_by_cell(s, cell, ws);
+}
+
 View1<int> match_old_pairs(const NeighbourList& old_nl, const NeighbourList& nl, const View1<int>& perm)
 {
-    View1<int> match("dem::neigh::match", nl.npairs);
+    NeighbourWorkspace ws;
+    return match_old_pairs(old_nl, nl, perm, ws);
+}
+
+void remap_pair_values(const View1<int>& match, const View1<double>& old_values, const View1<double>& values)
+{
+    Kokkos::parallel_for(
+        "dem::rebuild::remap_history", RangePolicy(0, static_cast<int>(values.extent(0))),
+        KOKKOS_LAMBDA(int p) { values(p) = match(p) >= 0 ? old_values(match(p)) : 0.0; });
+}
+
+View1<int> match_old_pairs(const NeighbourList& old_nl, const NeighbourList& nl, const View1<int>& perm,
+                           NeighbourWorkspace& ws)
+{
+    const auto match = leading(ws.match, nl.npairs, "dem::neigh::match");
     if (old_nl.npairs == 0) {
         Kokkos::deep_copy(match, -1);
         return match;

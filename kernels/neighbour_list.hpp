@@ -24,23 +24,48 @@ struct NeighbourList {
     VecView x_at_build;          //!< positions at the last build, m
 };
 
+//! The arrays a list is built into.
+struct NeighbourArrays {
+    View1<int> row_offset, upper_start, neighbour, slot_pair, pair_i, pair_j;
+    VecView x_at_build;
+};
+
+//! Work arrays kept from one build to the next and grown when too small. The list is built into
+//! lists[next], which then flips: a list stays valid until the second build after it.
+struct NeighbourWorkspace {
+    View1<std::int64_t> key;
+    View1<int> order, cell_of, cell_start, count, pair_offset, match;
+    View1<int> perm;  //!< reorder_by_cell's permutation
+    NeighbourArrays lists[2];
+    int next = 0;
+};
+
 //! Pair index of a slot_pair entry (branch-free: s >= 0 gives s, s < 0 gives ~s).
 KOKKOS_INLINE_FUNCTION int slot_pair_index(int s) { return s ^ (s >> 31); }
 //! +1 when the slot's particle is the pair's first (pair_i), -1 when it is the second.
 KOKKOS_INLINE_FUNCTION double slot_pair_sign(int s) { return static_cast<double>((s >> 31) | 1); }
 
 //! Build the list from the current positions (cutoff as above). Deterministic.
+void build_neighbour_list(const State& s, double skin, double cutoff_scale, NeighbourList& nl, NeighbourWorkspace& ws);
+//! The same with fresh arrays.
 void build_neighbour_list(const State& s, double skin, double cutoff_scale, NeighbourList& nl);
 
 //! Cell size for this state: 2 r_max cutoff_scale + skin.
 double cell_size(const State& s, double skin, double cutoff_scale);
 
 //! Reorder particles by cell (row-major cells, ties by current slot) for memory locality.
-//! Returns perm with perm(new slot) = old slot; every State array is permuted.
+//! Returns perm with perm(new slot) = old slot (in ws.perm); every State array is permuted.
+View1<int> reorder_by_cell(State& s, double cell, NeighbourWorkspace& ws);
 View1<int> reorder_by_cell(State& s, double cell);
 
 //! Old pair index of every new pair, or -1 if the pair is new. `perm` maps new slot -> old slot
 //! (empty = identity; entries >= old.n are new particles).
+//! The result lies in ws.match (valid until the next call).
+View1<int> match_old_pairs(const NeighbourList& old_nl, const NeighbourList& new_nl, const View1<int>& perm,
+                           NeighbourWorkspace& ws);
 View1<int> match_old_pairs(const NeighbourList& old_nl, const NeighbourList& new_nl, const View1<int>& perm);
+
+//! values(p) = old_values(match(p)) for an old pair, 0 for a new one (match from match_old_pairs).
+void remap_pair_values(const View1<int>& match, const View1<double>& old_values, const View1<double>& values);
 
 } // namespace stratadem
