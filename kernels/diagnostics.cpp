@@ -10,7 +10,10 @@ View1<double> sum_blocks(int nblocks)
     static View1<double> blocks;
     static bool hooked = false;
     if (!hooked) {
-        Kokkos::push_finalize_hook([] { blocks = View1<double>(); });  // free before Kokkos goes
+        Kokkos::push_finalize_hook([] {  // free it before Kokkos goes (once per initialize)
+            blocks = View1<double>();
+            hooked = false;
+        });
         hooked = true;
     }
     if (static_cast<int>(blocks.extent(0)) < nblocks) blocks = View1<double>("dem::diag::sum_blocks", nblocks);
