@@ -10,8 +10,11 @@
 //! Usage: stratadem_bench [google-benchmark flags], e.g. --benchmark_filter='Step/frictional/.*'.
 //!        stratadem_bench --stratadem_profile[=frictional/50000]   (time per Kokkos kernel instead)
 //!        stratadem_bench --stratadem_checksum[=50000]             (hash of the final state instead)
+//!        stratadem_bench --stratadem_lammps_data=frictional/50000:PATH   (the pack for LAMMPS, bench_lammps.hpp)
+//!        stratadem_bench --stratadem_run=frictional/50000 --steps=2000    (one timed run from the pack at rest)
 //! The settled packs are cached in $STRATADEM_BENCH_CACHE or next to the executable.
-#include "bench/bench_pack.hpp"
+#include "bench/bench_lammps.hpp"
+#include "bench/bench_models.hpp"
 
 #include "core/provenance.hpp"
 #include "kernels/diagnostics.hpp"
@@ -23,6 +26,7 @@
 #include <chrono>
 #include <ctime>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <map>
 #include <memory>
@@ -36,11 +40,8 @@ namespace {
 using namespace stratadem;
 using namespace stratadem::bench;
 
-constexpr std::uint64_t kSeed = 20240501;
 constexpr long kWarmup = 200;
 constexpr long kStepsPerIteration = 200;
-constexpr double kDamping = 0.5;        // 1/s
-constexpr double kBondTolerance = 0.5;  // m
 constexpr double kMinTime = 2.0;        // s of timed steps per benchmark (default --benchmark_min_time)
 
 double thread_cpu_seconds()
@@ -48,44 +49,6 @@ double thread_cpu_seconds()
     timespec ts{};
     clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
     return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
-}
-
-enum class Model { repulsion, bonded, frictional };
-
-const char* model_name(Model m)
-{
-    switch (m) {
-    case Model::repulsion: return "repulsion";
-    case Model::bonded: return "bonded";
-    case Model::frictional: return "frictional";
-    }
-    return "?";
-}
-
-PairRule rule_of(Model m)
-{
-    const PackRecipe rc;
-    PairRule r;
-    r.kn = rc.kn;
-    if (m == Model::bonded) {
-        r.bond = 1;
-        r.eps_b = 0.01;
-    } else if (m == Model::frictional) {
-        r.ks = 0.5 * rc.kn;
-        r.mu = 0.6;
-        r.c0 = 0.0;
-    }
-    return r;
-}
-
-std::unique_ptr<Engine> make_engine(Model m, const SettledPack& pack)
-{
-    const PackRecipe rc;
-    auto e = std::make_unique<Engine>(bench_params(kDamping), pack_particles(pack, rc), std::vector<PairRule>{rule_of(m)},
-                                      1, box_walls(pack, rc.kn), std::vector<Body>{});
-    if (m == Model::bonded) e->create_bonds(kBondTolerance);
-    e->set_time_step(rc.dt_factor * e->critical_step(6).dt);  // after bonding: bonds count in Z
-    return e;
 }
 
 void BM_Step(benchmark::State& st, Model model, int n)
@@ -263,6 +226,28 @@ int main(int argc, char** argv)
     benchmark::AddCustomContext("kokkos_version", prov.kokkos_version);
     benchmark::AddCustomContext("kokkos_backend", prov.kokkos_backend);
     benchmark::AddCustomContext("kokkos_concurrency", std::to_string(prov.threads));
+
+    // --stratadem_lammps_data=<model>/<N>:PATH, --stratadem_run=<model>/<N> [--steps=S]: the side-by-side
+    // comparison with LAMMPS (bench_lammps.hpp) instead of the benchmarks.
+    std::string lammps_data, run_name;
+    long run_steps = 2000;
+    for (int k = 1; k < argc; ++k) {
+        const std::string a = argv[k];
+        const auto value = [&](const char* f) { return a.substr(std::strlen(f)); };
+        if (a.rfind("--stratadem_lammps_data=", 0) == 0) lammps_data = value("--stratadem_lammps_data=");
+        else if (a.rfind("--stratadem_run=", 0) == 0) run_name = value("--stratadem_run=");
+        else if (a.rfind("--steps=", 0) == 0) run_steps = std::atol(value("--steps=").c_str());
+    }
+    if (!lammps_data.empty() || !run_name.empty()) {
+        try {
+            if (!lammps_data.empty()) write_lammps_case(lammps_data);
+            if (!run_name.empty()) run_case(run_name, run_steps);
+        } catch (const std::exception& e) {
+            std::fprintf(stderr, "stratadem_bench: %s\n", e.what());
+            return 2;
+        }
+        return 0;
+    }
 
     // --stratadem_profile[=SUBSTRING]: instead of the benchmarks, time each kernel of the cases whose
     // name (e.g. "frictional/50000") contains SUBSTRING, over kProfileSteps steps.
