@@ -9,6 +9,7 @@
 
 #include <chrono>
 #include <cstdio>
+#include <filesystem>
 #include <stdexcept>
 
 namespace stratadem::bench {
@@ -20,7 +21,7 @@ void write_lammps_case(const std::string& case_and_path)
         throw std::invalid_argument("--stratadem_lammps_data=" + case_and_path +
                                     ": expected <model>/<N>:PATH, e.g. frictional/50000:/tmp/pack");
     const Case c = parse_case(case_and_path.substr(0, colon));
-    const std::string path = case_and_path.substr(colon + 1);
+    const std::string path = std::filesystem::absolute(case_and_path.substr(colon + 1)).string();  // read_data from any directory
     if (c.model == Model::bonded)
         throw std::invalid_argument("--stratadem_lammps_data: the bonded model has no LAMMPS counterpart here "
                                     "(Debian's LAMMPS has no BPM package); use repulsion or frictional");
