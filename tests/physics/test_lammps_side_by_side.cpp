@@ -150,8 +150,8 @@ TEST(LammpsSideBySide, FrictionlessPackAgreesWithLammpsFor200Steps)
     EXPECT_LT(std::fabs(ke_ours - ke_theirs), 1e-8 * ke_ours) << "kinetic energy " << ke_ours << " J, LAMMPS "
                                                                << ke_theirs << " J";
     std::printf("LAMMPS side by side: %d discs, %d contacts, %ld steps: largest position difference %.3g m, "
-                "kinetic energy %.10g J (LAMMPS %.10g J), largest displacement %.3g m\n",
-                start.n, contacts, kSteps, max_dx, ke_ours, ke_theirs, max_moved);
+                "kinetic energy %.10g J (relative difference to LAMMPS %.3g), largest displacement %.3g m\n",
+                start.n, contacts, kSteps, max_dx, ke_ours, std::fabs(ke_ours - ke_theirs) / ke_ours, max_moved);
 }
 
 } // namespace
