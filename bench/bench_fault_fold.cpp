@@ -1,6 +1,7 @@
 //! \file bench_fault_fold.cpp  FaultFold/<resolution> (see bench_fault_fold.hpp).
 #include "bench/bench_fault_fold.hpp"
 
+#include "bench/bench_models.hpp"
 #include "bench/bench_pack.hpp"
 #include "bench/fault_fold_state.hpp"
 #include "bench/kernel_profile.hpp"
@@ -61,7 +62,7 @@ void profile_fault_fold(const std::string& filter, long steps)
 {
     for (const char* res : kResolutions) {
         const std::string name = std::string("FaultFold/") + res;
-        if (name.find(filter) == std::string::npos) continue;
+        if (!case_selected(name, filter)) continue;
         Scene scene = fault_fold_state(res, default_cache_dir());
         scene.engine->run(kWarmup);
         profile_steps(*scene.engine, name, free_elements(*scene.engine), steps);

@@ -11,7 +11,7 @@ namespace stratadem::bench {
 //! Registers FaultFold/coarse, FaultFold/medium and FaultFold/paper.
 void register_fault_fold_benchmarks();
 
-//! --stratadem_profile for the FaultFold cases whose name contains `filter`.
+//! --stratadem_profile for the FaultFold cases selected by `filter` (case_selected, bench_models.hpp).
 void profile_fault_fold(const std::string& filter, long steps);
 
 } // namespace stratadem::bench

@@ -66,4 +66,11 @@ Case parse_case(const std::string& text)
     return c;
 }
 
+bool case_selected(const std::string& name, const std::string& filter)
+{
+    if (filter.empty() || filter.back() != '$') return name.find(filter) != std::string::npos;
+    const std::string tail = filter.substr(0, filter.size() - 1);
+    return name.size() >= tail.size() && name.compare(name.size() - tail.size(), tail.size(), tail) == 0;
+}
+
 } // namespace stratadem::bench

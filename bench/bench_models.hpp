@@ -29,6 +29,10 @@ struct Case {
     int n = 0;
     std::string name() const { return std::string(model_name(model)) + "/" + std::to_string(n); }
 };
+//! Whether the case `name` is selected by `filter` (--stratadem_profile / --stratadem_checksum): it
+//! contains the filter, or, when the filter ends in '$', it ends with the rest ("bonded/10000$": 10k only).
+bool case_selected(const std::string& name, const std::string& filter);
+
 //! Parses "<model>/<N>"; throws std::invalid_argument with the accepted form.
 Case parse_case(const std::string& text);
 

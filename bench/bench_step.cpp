@@ -156,9 +156,10 @@ int main(int argc, char** argv)
         return 0;
     }
 
-    // --stratadem_profile[=SUBSTRING]: instead of the benchmarks, time each kernel of the cases whose
-    // name (e.g. "frictional/50000") contains SUBSTRING, over kProfileSteps steps.
-    // --stratadem_checksum[=SUBSTRING]: print a hash of the final state of those cases instead.
+    // --stratadem_profile[=FILTER]: instead of the benchmarks, time each kernel of the cases (FaultFold/<res>
+    // too) selected by FILTER (case_selected: a substring such as "frictional/50000", or "bonded/10000$"
+    // for N = 10k alone), over 2 kStepsPerIteration steps.
+    // --stratadem_checksum[=FILTER]: print a hash of the final state of those cases instead.
     bool profiling = false, checksums = false;
     std::string profile_filter;
     for (int k = 1; k < argc; ++k) {
@@ -178,7 +179,7 @@ int main(int argc, char** argv)
     if (profiling || checksums) {
         for (int n : kSizes)
             for (Model m : kModels)
-                if ((std::string(model_name(m)) + "/" + std::to_string(n)).find(profile_filter) != std::string::npos) {
+                if (case_selected(std::string(model_name(m)) + "/" + std::to_string(n), profile_filter)) {
                     if (profiling) profile_case(m, n, 2 * kStepsPerIteration);
                     if (checksums) checksum(m, n);
                 }
