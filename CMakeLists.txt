@@ -11,7 +11,7 @@ endif()
 
 option(STRATADEM_ENABLE_TESTS "Build the GoogleTest suite" ON)
 option(STRATADEM_ENABLE_BENCH "Build the Google Benchmark programs" ON)
-option(STRATADEM_NATIVE "Compile for the host CPU (-march=native); results stay deterministic for one binary" OFF)
+option(STRATADEM_NATIVE "Compile for the host CPU (-march=native; the release and bench presets): with -ffp-contract=off the results are the bits of a generic x86-64 build" OFF)
 option(STRATADEM_SANITIZE "Build with address and undefined-behaviour sanitizers" OFF)
 option(STRATADEM_ENABLE_FUZZ "Build the libFuzzer targets of tests/fuzz (clang only; the fuzz preset)" OFF)
 

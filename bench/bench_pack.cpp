@@ -117,20 +117,26 @@ std::vector<Disc> loose_start(SettledPack& pack, const PackRecipe& rc)
     return discs;
 }
 
-//! The start of a pack too large to settle from a loose fall in reasonable time: copies of the settled
-//! pack `tile` side by side (their side walls removed), which then only needs a short settle.
-std::vector<Disc> tiled_start(SettledPack& pack, const SettledPack& tile)
+//! A pack too large to settle from a loose fall in reasonable time: `copies` of the settled pack `tile`
+//! side by side, each in its own box (box_walls gives every tile its two side walls), so it is settled as
+//! it stands. The boxes are one r_max apart: the discs pressed into a side wall (by about 0.2 m at the
+//! base of a 3 km pack) must not press into those of the next box as well.
+void tile_pack(SettledPack& pack, const SettledPack& tile, int copies)
 {
-    const int copies = pack.n / tile.n;
-    std::vector<Disc> discs;
-    discs.reserve(static_cast<std::size_t>(pack.n));
+    pack.discs.clear();
+    pack.discs.reserve(static_cast<std::size_t>(pack.n));
+    pack.tile_width = tile.width;
+    pack.tile_pitch = tile.width + PackRecipe{}.rmax;
     for (int c = 0; c < copies; ++c)
         for (Disc d : tile.discs) {
-            d.x += c * tile.width;
-            discs.push_back(d);
+            d.x += c * pack.tile_pitch;
+            pack.discs.push_back(d);
         }
-    pack.width = copies * tile.width;
-    return discs;
+    pack.tiles = copies;
+    pack.width = (copies - 1) * pack.tile_pitch + tile.width;
+    pack.height = tile.height;
+    pack.wall_height = tile.wall_height;
+    pack.max_speed = tile.max_speed;
 }
 
 void settle(SettledPack& pack, std::vector<Disc> discs, const PackRecipe& rc)
@@ -204,7 +210,13 @@ EngineParams bench_params(double damping)
 std::vector<WallSegment> box_walls(const SettledPack& pack, double kn)
 {
     const double w = pack.width, h = pack.wall_height;
-    return {WallSegment{0, 0, w, 0, kn, -1}, WallSegment{0, 0, 0, h, kn, -1}, WallSegment{w, 0, w, h, kn, -1}};
+    if (pack.tiles <= 1)
+        return {WallSegment{0, 0, w, 0, kn, -1}, WallSegment{0, 0, 0, h, kn, -1}, WallSegment{w, 0, w, h, kn, -1}};
+    std::vector<WallSegment> walls{WallSegment{0, 0, w, 0, kn, -1}};
+    for (int c = 0; c < pack.tiles; ++c)  // each tile's two sides
+        for (double x : {c * pack.tile_pitch, c * pack.tile_pitch + pack.tile_width})
+            walls.push_back(WallSegment{x, 0, x, h, kn, -1});
+    return walls;
 }
 
 HostState pack_particles(const SettledPack& pack, const PackRecipe& recipe)
@@ -224,11 +236,14 @@ const SettledPack& settled_pack(int n, std::uint64_t seed, const std::string& ca
     if (read_cache(pack.cache_path, n, seed, pack)) {
         std::fprintf(stderr, "# pack of %d discs (seed %llu) read from %s\n", n, static_cast<unsigned long long>(seed),
                      pack.cache_path.c_str());
+    } else if (n > 100000 && n % kTileDiscs == 0) {  // 1M: 20 boxes of the settled 50k pack, not cached
+        tile_pack(pack, settled_pack(kTileDiscs, seed, cache_dir), n / kTileDiscs);
+        std::fprintf(stderr, "# pack of %d discs: %d copies of the settled %d-disc pack in boxes side by side\n", n,
+                     pack.tiles, kTileDiscs);
+        return packs.emplace(key, std::move(pack)).first->second;
     } else {
         const PackRecipe rc;
-        // above 100k discs: whole copies of the settled 50k pack side by side (1M: 20 copies)
-        const bool tiled = n > 100000 && n % kTileDiscs == 0;
-        settle(pack, tiled ? tiled_start(pack, settled_pack(kTileDiscs, seed, cache_dir)) : loose_start(pack, rc), rc);
+        settle(pack, loose_start(pack, rc), rc);
         try {
             write_cache(pack.cache_path, pack);
             std::fprintf(stderr, "# pack cached in %s\n", pack.cache_path.c_str());

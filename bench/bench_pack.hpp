@@ -6,8 +6,8 @@
 //! W = 2.5 H where W H * 0.8 holds the disc area (loose_pack fill 0.8), three walls (base, two sides),
 //! gravity -9.81 m/s^2, repulsion-only contacts kn = 2e9 N/m, dt = 0.35 * critical_step(6), settled
 //! until the fastest disc is slower than
-//! `settled_speed` (light drag while the pack falls, heavier drag once it has landed). Packs of more than
-//! 100k discs (1M) start instead from copies of the settled 50k pack side by side, then settle the same way.
+//! `settled_speed` (light drag while the pack falls, heavier drag once it has landed). A pack of more than
+//! 100k discs (1M) is instead copies of the settled 50k pack, each in its own box, side by side, r_max apart.
 #include "core/packing.hpp"
 #include "kernels/contact_law.hpp"
 #include "kernels/engine.hpp"
@@ -43,6 +43,8 @@ struct SettledPack {
     double width = 0;         //!< box [0, width] x [0, ...], m
     double height = 0;        //!< highest disc top after settling, m
     double wall_height = 0;   //!< height of the side walls, m
+    int tiles = 1;            //!< boxes side by side (each a copy of one settled pack, with its own side walls)
+    double tile_width = 0, tile_pitch = 0;  //!< m: a box's width and the distance from one box to the next
     std::vector<Disc> discs;
     long settle_steps = 0;    //!< steps it took (0 when loaded from the cache)
     double settle_seconds = 0;
@@ -59,7 +61,7 @@ const SettledPack& settled_pack(int n, std::uint64_t seed, const std::string& ca
 //! (inside the build tree), else the current directory.
 std::string default_cache_dir();
 
-//! The three walls of the box (base, left, right), all of stiffness kn.
+//! The walls of the box (base, left, right; with tiles, each tile's left and right), all of stiffness kn.
 std::vector<WallSegment> box_walls(const SettledPack& pack, double kn);
 
 //! Engine parameters of the benchmark scenes: gravity, damping 0.5 1/s, dt unset.

@@ -291,6 +291,8 @@ private:
         Checkpoint c;
         save_schedule(c);
         write_run_checkpoint(scene_, dir_, prov_, c);
+        dir_.log(stages_.summary() + " so far, at slip " + num(slip()) + " m, " + std::to_string(count_free()) +
+                 " elements");  // a long run's breakdown before it ends
     }
 
     //! Bodies paused until quasi-static (every free speed < max_speed) or `duration` s. The first
