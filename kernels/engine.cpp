@@ -86,13 +86,42 @@ int Engine::create_bonds(double tolerance, std::int64_t min_id)
     const int added = stratadem::create_bonds(state_, nl_, rules_, nmat_, tolerance, bonds_, min_id);
     pair_bond_ = bonds_of_pairs(state_, nl_, bonds_);
     refresh_forces();  // the next half-kick must feel the new bonds
+    verify_time_step("bond creation");
     return added;
 }
 
-CriticalStep Engine::critical_step(int min_coordination) const
+CriticalStep Engine::critical_step(int min_coordination, StepEstimate estimate) const
 {
+    if (estimate == StepEstimate::local) {
+        const CriticalStep c = local_critical_step(stiffness_input());
+        if (c.lambda > 0) return c;  // else nothing is within the skin of touching: the global one bounds what comes
+    }
     const int z = max_coordination(state_, nl_, pair_bond_, bonds_.broken, walls_, static_cast<int>(walls_host_.size()));
     return stratadem::critical_step(state_, z, min_coordination, rules_host_, walls_host_);
+}
+
+StiffnessInput Engine::stiffness_input() const
+{
+    return {state_, nl_, pair_bond_, bonds_.broken, rules_, nmat_, walls_, static_cast<int>(walls_host_.size()), nl_.skin};
+}
+
+double Engine::stiffness_eigenvalue(int iterations) const
+{
+    return stratadem::stiffness_eigenvalue(stiffness_input(), iterations);
+}
+
+void Engine::verify_time_step(const char* when)
+{
+    if (!step_check_.on || !(params_.dt > 0)) return;
+    const CriticalStep c = critical_step(step_check_.min_coordination, step_check_.estimate);
+    ++step_check_.evaluations;
+    if (step_check_.smallest == 0 || c.dt < step_check_.smallest) step_check_.smallest = c.dt;
+    if (params_.dt <= c.dt) return;
+    std::ostringstream msg;
+    msg << "stability guard at step " << steps_ << " (t = " << time_ << " s, dt = " << params_.dt
+        << " s): the time step is above the critical step " << c.dt << " s re-estimated at the " << when << " ("
+        << describe(c) << "); use a smaller time.safety or time.dt";
+    throw GuardError(msg.str());
 }
 
 void Engine::rebuild()
@@ -128,6 +157,7 @@ void Engine::rebuild()
     walls_at_build_ = walls_host_;
     ++rebuilds_;
     Kokkos::Profiling::popRegion();
+    verify_time_step("neighbour-list rebuild");
 }
 
 template <bool Bonded, bool Friction>

@@ -47,8 +47,16 @@ public:
     //! Bond the pairs that are closer than tolerance (m) and allowed by their rule, skipping pairs
     //! whose ids are both below min_id. Returns how many.
     int create_bonds(double tolerance, std::int64_t min_id = 0);
-    //! Critical step estimate for the current configuration.
-    CriticalStep critical_step(int min_coordination) const;
+    //! Critical step estimate for the current configuration (kernels/time_step.hpp): the global
+    //! one with Z floored at min_coordination, or the local one (pairs within the skin of touching;
+    //! the global one when no free particle has a partner that near).
+    CriticalStep critical_step(int min_coordination, StepEstimate estimate = StepEstimate::global) const;
+    //! Largest eigenvalue of M^-1 K by power iteration (kernels/time_step.hpp), 1/s^2.
+    double stiffness_eigenvalue(int iterations) const;
+    //! Re-estimate the critical step at every neighbour-list rebuild (so also after particles are
+    //! appended) and bond creation; a step above it throws GuardError. check.on = false: never.
+    void check_time_step(const StepCheck& check) { step_check_ = check; }
+    const StepCheck& time_step_check() const { return step_check_; }
     void set_time_step(double dt) { params_.dt = dt; }
     //! Bodies move (true) or are paused (false, e.g. while settling).
     void set_bodies_moving(bool moving) { bodies_moving_ = moving; }
@@ -102,6 +110,9 @@ private:
     void compute_forces(double dt_increment);
     void dispatch_forces(double dt_increment);
     void rebuild();
+    //! The re-estimate of step_check_ (a GuardError naming `when` if dt is above it).
+    void verify_time_step(const char* when);
+    StiffnessInput stiffness_input() const;
     void move_bodies();
     //! Largest squared displacement of a wall since the last rebuild, m^2.
     double wall_moved2() const;
@@ -128,6 +139,7 @@ private:
     long steps_ = 0;
     double time_ = 0;
     int rebuilds_ = 0;
+    StepCheck step_check_;
 };
 
 } // namespace stratadem

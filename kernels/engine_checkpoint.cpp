@@ -79,6 +79,10 @@ void Engine::save(Checkpoint& c) const
     c.put("engine.steps", static_cast<std::int64_t>(steps_));
     c.put("engine.time", time_);
     c.put("engine.rebuilds", rebuilds_);
+    const StepCheck& k = step_check_;
+    c.i32["engine.step_check"] = {k.on ? 1 : 0, static_cast<int>(k.estimate), k.min_coordination};
+    c.put("engine.step_check.evaluations", static_cast<std::int64_t>(k.evaluations));
+    c.put("engine.step_check.smallest", k.smallest);
 
     c.put("engine.state.n", state_.n);
     State s = state_;  // shallow: for_each_array wants a mutable reference
@@ -136,6 +140,16 @@ void Engine::restore(const Checkpoint& c)
     steps_ = static_cast<long>(c.int64("engine.steps"));
     time_ = c.real("engine.time");
     rebuilds_ = c.int32("engine.rebuilds");
+    step_check_ = StepCheck{};  // checkpoints written before the re-estimate existed: no check
+    if (c.has("engine.step_check")) {
+        const auto& k = c.i32s("engine.step_check");
+        if (k.size() != 3 || k[1] < 0 || k[1] > 1) mismatch("time-step check of another version");
+        step_check_.on = k[0] != 0;
+        step_check_.estimate = static_cast<StepEstimate>(k[1]);
+        step_check_.min_coordination = k[2];
+        step_check_.evaluations = static_cast<long>(c.int64("engine.step_check.evaluations"));
+        step_check_.smallest = c.real("engine.step_check.smallest");
+    }
 
     State s;
     for_each_array(s, [&](auto& view, const char* label) {

@@ -33,6 +33,9 @@ std::string write_run_checkpoint(const Scene& scene, RunDirectory& dir, const Pr
     c.put("scene.dt", scene.dt);
     c.f64["scene.critical"] = {scene.critical.dt, scene.critical.k_max, scene.critical.m_min};
     c.i32["scene.critical.coordination"] = {scene.critical.coordination, scene.critical.measured};
+    c.put("scene.critical.lambda", scene.critical.lambda);
+    c.i64["scene.critical.local"] = {static_cast<std::int64_t>(scene.critical.estimate), scene.critical.id,
+                                     scene.critical.partners};
     const std::string file = dir.write_checkpoint(c, prov);
     dir.log("checkpoint " + file + " (step " + std::to_string(scene.engine->step_count()) + ")");
     return file;
@@ -45,7 +48,17 @@ void restore_run(Scene& scene, RunDirectory& dir, const Checkpoint& c)
     const auto& cr = c.f64s("scene.critical");
     const auto& cz = c.i32s("scene.critical.coordination");
     if (cr.size() != 3 || cz.size() != 2) throw std::runtime_error("checkpoint '" + c.source + "': bad scene.critical");
-    scene.critical = {cr[0], cr[1], cr[2], cz[0], cz[1]};
+    CriticalStep& k = scene.critical;
+    k = CriticalStep{};
+    k.dt = cr[0], k.k_max = cr[1], k.m_min = cr[2], k.coordination = cz[0], k.measured = cz[1];
+    if (c.has("scene.critical.local")) {  // written since time.estimate exists
+        const auto& l = c.i64s("scene.critical.local");
+        if (l.size() != 3 || l[0] < 0 || l[0] > 1) throw std::runtime_error("checkpoint '" + c.source + "': bad scene.critical.local");
+        k.estimate = static_cast<StepEstimate>(l[0]);
+        k.id = l[1];
+        k.partners = static_cast<int>(l[2]);
+        k.lambda = c.real("scene.critical.lambda");
+    }
     dir.restore(c);
 }
 
