@@ -22,6 +22,7 @@ const std::vector<std::string> kCohesionNames{"cap", "spring"};          // Cohe
 const std::vector<std::string> kBondNames{"none", "all", "within_layer"};  // BondRule order
 const std::vector<std::string> kSourceNames{"pack", "hex", "file"};        // ParticleSource order
 const std::vector<std::string> kBondAtNames{"start", "after_settle"};
+const std::vector<std::string> kEstimateNames{"global", "local"};  // StepEstimate order
 const std::vector<std::string> kResolutionNames{"paper", "medium", "coarse"};  // FaultFoldSpec::scale 1, 2, 4
 const std::vector<std::string> kSideNames{"right", "left"};                    // hanging-wall side
 const std::vector<std::string> kGrowthNames{"none", "weak", "lithified"};
@@ -633,12 +634,13 @@ void read_bodies(const Tab& root, SceneSpec& s) {
 
 void read_run(const Tab& root, SceneSpec& s) {
     const Tab t = root.table("time");
-    t.allow({"dt", "safety", "min_coordination"});
+    t.allow({"dt", "safety", "min_coordination", "estimate"});
     const toml::node* dt = t.get("dt");  // time step, s, or "auto"
     s.time.dt_auto = !dt || (dt->is_string() && dt->as_string()->get() == "auto");
     if (!s.time.dt_auto) s.time.dt = t.number("dt", {}, Bound::positive, "s", " or \"auto\"");
     s.time.safety = t.number("safety", s.time.safety, Bound::fraction, "dimensionless");  // of the critical step
     s.time.min_coordination = int(t.integer("min_coordination", s.time.min_coordination, 1));  // contacts
+    s.time.estimate = kEstimateNames[t.choice("estimate", 0, kEstimateNames)];  // critical-step estimate, no unit
 
     const Tab g = root.table("stages");
     StagesSpec& st = s.stages;
@@ -1061,6 +1063,7 @@ std::string to_toml(const SceneSpec& s) {
     w.put("dt", s.time.dt_auto ? str("auto") : num(s.time.dt));
     w.put("safety", num(s.time.safety));
     w.put("min_coordination", whole(s.time.min_coordination));
+    w.put("estimate", str(s.time.estimate));
     if (!s.fault_fold.enabled && !s.lab.enabled) {
     w.section("[stages]");
     w.put("settle_time", num(s.stages.settle_time));

@@ -105,7 +105,8 @@ struct TimeSpec {
     bool dt_auto = true;
     double dt = 0;             //!< s, used when dt_auto is false; refused above the critical step
     double safety = 0.35;      //!< dt = safety * critical step when auto
-    int min_coordination = 6;  //!< coordination assumed at least, for the critical-step estimate
+    int min_coordination = 6;  //!< coordination assumed at least, for the global critical-step estimate
+    std::string estimate = "global";  //!< critical-step estimate: "global" or "local" (kernels/time_step.hpp)
 };
 
 //! The run: optional settling (bodies paused), bond creation, then the loading stage.

@@ -169,7 +169,8 @@ public:
         } else {
             note("fault-fold scene '" + scene_.spec.name + "', resolution " + f_.resolution + " (radii " +
                  num(g_.rmin) + "-" + num(g_.rmax) + " m, layers " + num(g_.layer_thickness) + " m), " +
-                 std::to_string(e_.state().n) + " elements before settling, dt = " + num(scene_.dt) + " s");
+                 std::to_string(e_.state().n) + " elements before settling, dt = " + num(scene_.dt) +
+                 " s (critical step estimates " + both_estimates(scene_) + ")");
             settle_t0_ = e_.time();
         }
         if (phase_ == Phase::settle) {
@@ -182,7 +183,7 @@ public:
             next_layer_ = static_cast<int>(std::ceil(f_.height / g_.layer_thickness)) + 1;
             note("pregrowth: " + std::to_string(count_free()) + " elements, " + std::to_string(bonds) +
                  " bonds, sea level " + num(sea_level_) + " m, dt = " + num(scene_.dt) + " s (critical " +
-                 num(scene_.critical.dt) + " s)");
+                 num(scene_.critical.dt) + " s, " + scene_.spec.time.estimate + "; " + both_estimates(scene_) + ")");
             note(bonded_blocks_line());
             snapshot();
             start_fault();

@@ -38,8 +38,11 @@ public:
             restore_schedule(*resume);
         } else {
             note("particles: " + std::to_string(e.state().n) + ", bonds: " + std::to_string(e.bonds().count) +
-                 ", dt = " + num(scene_.dt) + " s (critical " + num(scene_.critical.dt) + " s, coordination " +
-                 std::to_string(scene_.critical.coordination) + ")");
+                 ", dt = " + num(scene_.dt) + " s (critical " + num(scene_.critical.dt) + " s, " +
+                 (scene_.critical.estimate == StepEstimate::local
+                      ? describe(scene_.critical)
+                      : "coordination " + std::to_string(scene_.critical.coordination)) +
+                 ")");
             snapshot("initial");
             stage_t0_ = e.time();
             if (st.settle_time > 0) e.set_bodies_moving(false);

@@ -150,7 +150,8 @@ Scene build_scene(const SceneSpec& spec)
 void choose_time_step(Scene& scene, const std::string& when)
 {
     const TimeSpec& t = scene.spec.time;
-    scene.critical = scene.engine->critical_step(t.min_coordination);
+    const StepEstimate estimate = t.estimate == "local" ? StepEstimate::local : StepEstimate::global;
+    scene.critical = scene.engine->critical_step(t.min_coordination, estimate);
     if (!(scene.critical.dt > 0) || !std::isfinite(scene.critical.dt)) {  // e.g. radii so small that r^2 underflows
         std::ostringstream os;
         os << "a scene whose critical time step at " << when << " is finite and > 0, not " << scene.critical.dt
@@ -163,9 +164,8 @@ void choose_time_step(Scene& scene, const std::string& when)
     } else {
         if (t.dt > scene.critical.dt) {
             std::ostringstream os;
-            os << "at most the critical time step " << scene.critical.dt << " s at " << when << " (k_max = "
-               << scene.critical.k_max << " N/m, m_min = " << scene.critical.m_min << " kg, coordination "
-               << scene.critical.coordination << "); use dt = \"auto\" or a smaller step";
+            os << "at most the critical time step " << scene.critical.dt << " s at " << when << " ("
+               << describe(scene.critical) << "); use dt = \"auto\" or a smaller step";
             std::ostringstream v;
             v << t.dt;
             throw ConfigError(scene.spec.source_file, "time.dt", v.str(), os.str());
@@ -173,6 +173,21 @@ void choose_time_step(Scene& scene, const std::string& when)
         scene.dt = t.dt;
     }
     scene.engine->set_time_step(scene.dt);
+    // from here on the engine re-estimates at every rebuild, deposition and bonding (a step above stops the run)
+    StepCheck check = scene.engine->time_step_check();
+    check.on = true;
+    check.estimate = estimate;
+    check.min_coordination = t.min_coordination;
+    scene.engine->check_time_step(check);
+}
+
+std::string both_estimates(const Scene& scene)
+{
+    const int z = scene.spec.time.min_coordination;
+    std::ostringstream os;
+    os << "local " << scene.engine->critical_step(z, StepEstimate::local).dt << " s, global "
+       << scene.engine->critical_step(z, StepEstimate::global).dt << " s";
+    return os.str();
 }
 
 void assign_layers_by_height(Engine& engine, double y0, double thickness)

@@ -36,6 +36,9 @@ Scene build_scene(const SceneSpec& spec);
 //! critical step is refused with a ConfigError naming the key. `when` says at which stage.
 void choose_time_step(Scene& scene, const std::string& when);
 
+//! Both critical-step estimates of the current configuration, for logs: "local L s, global G s".
+std::string both_estimates(const Scene& scene);
+
 //! Layer ids by height for a generated pack: floor((y - y0) / thickness) for free particles.
 void assign_layers_by_height(Engine& engine, double y0, double thickness);
 

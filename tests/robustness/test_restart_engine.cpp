@@ -25,9 +25,11 @@ using testing::TempDir;
 
 const std::string kScene = "tests/data/restart_block.toml";
 
-Scene make_scene()
+Scene make_scene(const std::string& estimate = "global")
 {
-    Scene s = build_scene(read_scene(testing::source_path(kScene)));
+    SceneSpec spec = read_scene(testing::source_path(kScene));
+    spec.time.estimate = estimate;
+    Scene s = build_scene(spec);
     s.engine->set_bodies_moving(true);
     return s;
 }
@@ -74,6 +76,10 @@ std::vector<std::string> differences(const Engine& a, const Engine& b)
     const double ta = a.time(), tb = b.time();
     check(std::memcmp(&ta, &tb, sizeof(double)) == 0, "time");
     check(a.rebuild_count() == b.rebuild_count(), "rebuilds");
+    const StepCheck &ca = a.time_step_check(), &cb = b.time_step_check();
+    check(ca.on == cb.on && ca.estimate == cb.estimate && ca.min_coordination == cb.min_coordination &&
+              ca.evaluations == cb.evaluations && std::memcmp(&ca.smallest, &cb.smallest, sizeof(double)) == 0,
+          "time-step check");
     std::vector<double> wa, wb;  // field by field: WallSegment has padding
     for (const auto& w : a.walls()) wa.insert(wa.end(), {w.ax, w.ay, w.bx, w.by, w.kn, double(w.body)});
     for (const auto& w : b.walls()) wb.insert(wb.end(), {w.ax, w.ay, w.bx, w.by, w.kn, double(w.body)});
@@ -98,12 +104,12 @@ struct TwoRuns {
     int rebuilds_at_n = 0, broken_at_n = 0;
 };
 
-TwoRuns two_runs(long n)
+TwoRuns two_runs(long n, const std::string& estimate = "global")
 {
     TwoRuns r;
-    r.whole = make_scene();
+    r.whole = make_scene(estimate);
     r.whole.engine->run(2 * n);
-    Scene first = make_scene();
+    Scene first = make_scene(estimate);
     first.engine->run(n);
     first.engine->save(r.at_n);
     r.rebuilds_at_n = first.engine->rebuild_count();
@@ -130,6 +136,21 @@ TEST(RestartEngine, TwoNStepsEqualNStepsCheckpointRestartNSteps)
     ASSERT_GT(nonzero(flat(whole.tangential_history())), 10);
     ASSERT_LT(whole.walls()[2].ax, 120.0 - 1.0);
 
+    const auto diff = differences(whole, *second.engine);
+    EXPECT_TRUE(diff.empty()) << "differ after restart: " << ::testing::PrintToString(diff);
+}
+
+TEST(RestartEngine, LocalEstimateAndItsRebuildChecksRestartBitIdentically)
+{
+    const long n = 1200;
+    const TwoRuns r = two_runs(n, "local");
+    Scene second = make_scene("local");
+    second.engine->restore(r.at_n);
+    second.engine->run(n);
+    const Engine& whole = *r.whole.engine;
+    EXPECT_EQ(whole.time_step_check().estimate, StepEstimate::local);
+    ASSERT_GT(whole.time_step_check().evaluations, r.rebuilds_at_n) << "the step is re-estimated at every rebuild";
+    EXPECT_GT(whole.time_step_check().smallest, whole.params().dt);
     const auto diff = differences(whole, *second.engine);
     EXPECT_TRUE(diff.empty()) << "differ after restart: " << ::testing::PrintToString(diff);
 }
