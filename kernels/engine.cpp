@@ -96,13 +96,16 @@ CriticalStep Engine::critical_step(int min_coordination, StepEstimate estimate) 
         const CriticalStep c = local_critical_step(stiffness_input());
         if (c.lambda > 0) return c;  // else nothing is within the skin of touching: the global one bounds what comes
     }
-    const int z = max_coordination(state_, nl_, pair_bond_, bonds_.broken, walls_, static_cast<int>(walls_host_.size()));
+    const StiffnessInput in = stiffness_input();
+    const int z = max_coordination(state_, nl_, in.pair_bond, bonds_.broken, walls_, in.nwalls);
     return stratadem::critical_step(state_, z, min_coordination, rules_host_, walls_host_);
 }
 
 StiffnessInput Engine::stiffness_input() const
 {
-    return {state_, nl_, pair_bond_, bonds_.broken, rules_, nmat_, walls_, static_cast<int>(walls_host_.size()), nl_.skin};
+    // pair_bond_ is refreshed at rebuilds only while there are bonds: without any it may be stale
+    const View1<int> pair_bond = bonds_.count > 0 ? pair_bond_ : View1<int>();
+    return {state_, nl_, pair_bond, bonds_.broken, rules_, nmat_, walls_, static_cast<int>(walls_host_.size()), nl_.skin};
 }
 
 double Engine::stiffness_eigenvalue(int iterations) const

@@ -202,3 +202,23 @@ TEST(LocalTimeStep, ReEstimateAtBondingStopsAStepThatIsTooLong)
     EXPECT_EQ(ok.time_step_check().evaluations, 2);
     EXPECT_NEAR(ok.time_step_check().smallest, 2.0 / std::sqrt(12.0 * kKn), 1e-12);
 }
+
+TEST(LocalTimeStep, ReEstimateWithoutBondsIgnoresTheStaleBondTable)
+{
+    // create_bonds with no bonding rule leaves a pair-to-bond table that rebuilds do not refresh
+    // (no bonds): the re-estimate after a rebuild with more pairs must not read it (it crashed)
+    Engine e = engine_of(hex_block(4, 4, 1.0, 0, 0), unit_density(1.0), one_rule(kKn));
+    ASSERT_EQ(e.create_bonds(0.01), 0);
+    e.set_time_step(1e-6);
+    for (const StepEstimate est : {StepEstimate::global, StepEstimate::local}) {
+        StepCheck check = e.time_step_check();
+        check.on = true;
+        check.estimate = est;
+        e.check_time_step(check);
+        std::vector<Disc> more = hex_block(4, 4, 1.0, 0, 0);  // on top: the lattice continues
+        for (auto& d : more) d.y += 4 * std::sqrt(3.0) * (est == StepEstimate::global ? 1 : 2);
+        EXPECT_NO_THROW(e.append_particles(make_particles(more, {unit_density(1.0)})));
+    }
+    EXPECT_EQ(e.time_step_check().evaluations, 2);
+    EXPECT_NEAR(e.time_step_check().smallest, 2.0 / std::sqrt(12.0 * kKn), 1e-12);  // both: Z = 6, 12 kn / m
+}
