@@ -1,5 +1,6 @@
 #include "experiments/app/stability_cases.hpp"
 
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <regex>
@@ -89,6 +90,21 @@ std::vector<StabilityCase> stability_cases()
         c.onset_reference = std::sqrt(2.0);
         c.onset_reference_text = "the hex lattice's exact bound 2 / sqrt(6 kn/m) = sqrt 2 x estimate";
         c.expected = "energy blows up within 10% of 2 / sqrt(6 kn/m), above the estimate";
+        cs.push_back(c);
+    }
+    const std::vector<std::array<std::string, 3>> margin_scenes{
+        {"chain", "chain_free.toml", "bonded chain of 32 (the local estimate is exact for its interior)"},
+        {"hex", "hex_free.toml", "bonded hex block 8 x 8 (local = global with ks = 0: sqrt 2 below the lattice)"},
+        {"fault_fold", "fault_fold_small.toml", "settled and bonded small coarse fault-fold pack, before faulting"}};
+    for (const auto& [name, scene, what] : margin_scenes) {
+        StabilityCase c = stable_case("local_" + name, scene, {"time.estimate=local"},
+                                      "time.estimate = \"local\": dt scanned upward, then 0.9 x for 1e5 steps and 1.1, "
+                                      "1.25, 1.5, 2 x for 3e4 steps with the guard on; " + what);
+        c.mode = CaseMode::margin;
+        c.margin_factors = {0.9, 1.1, 1.25, 1.5, 2.0};
+        c.expected = "onset at or above the local estimate; 0.9 x bounded for 1e5 steps; each factor above the "
+                     "measured onset stopped by the guard naming step, particle id and cause, each one below it stable";
+        c.wall_limit_s = 300;
         cs.push_back(c);
     }
     {
@@ -182,6 +198,26 @@ void judge(const StabilityCase& c, CaseResult& r)
                         c.onset_reference_text);
         if (!(r.onset_unstable >= 1.0)) return fail("unstable below the estimate (" + fmt("%.4f", r.onset_unstable) + ")");
         why = "onset " + fmt("%.4f", f) + " x estimate, " + fmt("%+.2f%%", 100 * err) + " from " + c.onset_reference_text;
+    }
+    if (c.mode == CaseMode::margin) {
+        if (!(r.onset_stable >= 1.0)) return fail("unstable below the estimate (" + fmt("%.4f", r.onset_stable) + ")");
+        if (r.margin.size() != c.margin_factors.size()) return fail("the runs at factors of the estimate are missing");
+        const double onset = 0.5 * (r.onset_stable + r.onset_unstable);
+        why = "onset " + fmt("%.4f", onset) + " x local estimate = " + fmt("%.4f", onset * r.dt_critical / r.dt_global) +
+              " x global = " + fmt("%.4f", onset * r.dt_critical / r.dt_power) + " x power iteration";
+        for (std::size_t k = 0; k < r.margin.size(); ++k) {
+            const FactorRun& f = r.margin[k];
+            const std::string at = fmt("%g x", f.factor);
+            const bool caught = f.outcome == "guard" && std::regex_search(f.message, std::regex("at step [0-9]+")) &&
+                                std::regex_search(f.message, std::regex("particle id [0-9]+"));
+            if (k == 0 || f.factor < r.onset_stable) {
+                if (f.outcome != "stable") return fail(at + " (below the onset) " + f.outcome + ": " + f.message);
+                why += "; " + at + " bounded for " + std::to_string(f.steps) + " steps";
+            } else if (f.factor > r.onset_unstable) {
+                if (!caught) return fail(at + " (above the onset) not stopped by the guard naming step and particle: " + f.outcome);
+                why += "; " + at + " stopped by the guard at step " + std::to_string(f.steps);
+            }
+        }
     }
     if (r.energy && c.max_growth >= 0) {
         if (!(r.growth() <= c.max_growth))

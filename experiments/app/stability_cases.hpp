@@ -19,6 +19,7 @@ enum class CaseMode {
     engine,   //!< in process over the Engine, energy sampled (generic scenes)
     command,  //!< through `stratadem run` (run_scene_command): exit status, run directory, log
     onset,    //!< scan dt upward for the onset of instability
+    margin,   //!< the onset, then runs at factors of the estimate (0.9 long, then above 1) with the guard on
     offset    //!< the scene and its reference (same scene at the origin) compared particle by particle
 };
 
@@ -44,7 +45,18 @@ struct StabilityCase {
     std::string onset_reference_text;    //!< ... in words
     double onset_tolerance = 0.10;       //!< onset: relative
     long onset_steps = 3000;             //!< onset: steps per trial
+    std::vector<double> margin_factors;  //!< margin: the first must stay bounded, the others are judged by the onset
+    long margin_first_steps = 100000;    //!< margin: steps of the first factor
+    long margin_steps = 30000;           //!< margin: steps of the others (the guard stops them when unstable)
     double wall_limit_s = 60;            //!< the child is killed after this (a hang is a failure)
+};
+
+//! A run at dt = factor x estimate (margin cases).
+struct FactorRun {
+    double factor = 0;
+    std::string outcome;  //!< "stable", "guard", "unbounded"
+    std::string message;  //!< the guard's message
+    long steps = 0;       //!< steps run
 };
 
 //! What a case measured (written by the child as JSON, judged by the parent).
@@ -65,6 +77,8 @@ struct CaseResult {
     double max_speed = 0;     //!< m/s, largest sampled free speed
     double onset_stable = 0, onset_unstable = 0;  //!< onset: dt / estimate
     double offset_error = -1; //!< offset: m
+    double dt_local = 0, dt_global = 0, dt_power = 0;  //!< onset, margin: the estimates of the start state, s
+    std::vector<FactorRun> margin;  //!< margin: in the case's order
     double wall_s = 0;
     bool pass = false;
     std::string verdict;      //!< why it passed or failed

@@ -3,6 +3,7 @@
 #include "core/config_error.hpp"
 #include "core/scene_reader.hpp"
 #include "core/snapshot_io.hpp"
+#include "experiments/app/fault_fold.hpp"
 #include "experiments/app/run_command.hpp"
 #include "experiments/app/scene_builder.hpp"
 #include "kernels/diagnostics.hpp"
@@ -72,7 +73,10 @@ private:
     void apply_factor()
     {
         r_.dt_critical = scene_.critical.dt;
-        if (factor_ > 0) e_.set_time_step(factor_ * scene_.critical.dt);  // study only: past the build check
+        if (factor_ > 0) {  // study only: past the build check and the re-estimate at rebuilds
+            e_.set_time_step(factor_ * scene_.critical.dt);
+            e_.check_time_step(StepCheck{});
+        }
         r_.dt = e_.params().dt;
     }
 
@@ -274,36 +278,100 @@ void run_offset_case(const StabilityCase& c, const std::string& dir, CaseResult&
 
 } // namespace
 
-bool bounded_at(const SceneSpec& spec, double factor, long steps)
+TrialStart::TrialStart(const SceneSpec& spec) : spec_(spec)
 {
-    Scene scene = build_scene(spec);
+    if (!fault_fold()) return;
+    Scene scene = build_fault_fold(spec_);
+    Engine& e = *scene.engine;
+    const FaultFoldSpec& f = spec_.fault_fold;
+    const FaultFoldGeometry g = fault_fold_geometry(spec_);
+    e.set_bodies_moving(false);
+    const long nsteps = static_cast<long>(std::ceil(f.settle_time / scene.dt));
+    for (long done = 0; done < nsteps; done += 100) {
+        e.run(std::min(100L, nsteps - done));
+        if (fastest_particle(e.state()).speed < f.settle_max_speed) break;
+    }
+    assign_layers_by_height(e, 0.0, g.layer_thickness);
+    e.create_bonds(g.bond_tolerance);
+    e.save(settled_);
+}
+
+Scene TrialStart::make() const
+{
+    Scene scene = fault_fold() ? build_fault_fold(spec_) : build_scene(spec_);
+    if (fault_fold()) {
+        scene.engine->restore(settled_);
+        choose_time_step(scene, "after bonding");
+    }
+    scene.engine->check_time_step(StepCheck{});
+    return scene;
+}
+
+FactorRun run_at(const TrialStart& start, double factor, long steps, bool criterion)
+{
+    FactorRun out;
+    out.factor = factor;
+    Scene scene = start.make();
     Engine& e = *scene.engine;
     e.set_time_step(factor * scene.critical.dt);
-    const std::vector<PairRule> rules = pair_rule_table(spec);
-    const int nmat = static_cast<int>(spec.materials.size());
-    const double e0 = energy_budget(e, rules, nmat).total();
+    const long s0 = e.step_count();
+    // the criterion of unbounded: the energy (generic scenes) or the fastest free speed (fault fold,
+    // whose basement pair rules are the builder's, not the scene's table)
+    const bool by_speed = start.fault_fold();
+    const std::vector<PairRule> rules = by_speed ? std::vector<PairRule>{} : pair_rule_table(start.spec());
+    const int nmat = static_cast<int>(start.spec().materials.size());
+    const double e0 = by_speed ? 0.0 : energy_budget(e, rules, nmat).total();
+    const double v_limit = std::max(1.0, 100 * fastest_particle(e.state()).speed);
+    out.outcome = "stable";
     try {
         for (long done = 0; done < steps; done += 10) {
-            e.run(10);
-            const double en = energy_budget(e, rules, nmat).total();
-            if (!std::isfinite(en) || en > 1e3 * std::fabs(e0)) return false;
+            e.run(std::min(10L, steps - done));
+            if (!criterion) continue;
+            if (by_speed) {
+                const double v = fastest_particle(e.state()).speed;
+                if (!(v <= v_limit)) out.outcome = "unbounded";
+            } else {
+                const double en = energy_budget(e, rules, nmat).total();
+                if (!std::isfinite(en) || en > 1e3 * std::fabs(e0)) out.outcome = "unbounded";
+            }
+            if (out.outcome != "stable") break;
         }
-    } catch (const GuardError&) {
-        return false;
+    } catch (const GuardError& err) {
+        out.outcome = "guard";
+        out.message = err.what();
     }
-    return true;
+    out.steps = e.step_count() - s0;
+    return out;
+}
+
+bool bounded_at(const SceneSpec& spec, double factor, long steps)
+{
+    return run_at(TrialStart(spec), factor, steps).outcome == "stable";
 }
 
 OnsetScan scan_onset(const SceneSpec& spec, long steps, double lo, double hi, double resolution)
 {
+    return scan_onset(TrialStart(spec), steps, lo, hi, resolution);
+}
+
+OnsetScan scan_onset(const TrialStart& start, long steps, double lo, double hi, double resolution)
+{
+    constexpr int kStartIterations = 3000;
     OnsetScan s;
-    s.estimate = build_scene(spec).critical.dt;
-    while (!bounded_at(spec, lo, steps) && lo > 1e-3) {
+    {
+        const Scene scene = start.make();
+        s.estimate = scene.critical.dt;
+        s.local = scene.engine->critical_step(start.spec().time.min_coordination, StepEstimate::local).dt;
+        s.global = scene.engine->critical_step(start.spec().time.min_coordination, StepEstimate::global).dt;
+        s.power = 2.0 / std::sqrt(scene.engine->stiffness_eigenvalue(kStartIterations));
+    }
+    const auto bounded = [&](double f) { return run_at(start, f, steps).outcome == "stable"; };
+    while (!bounded(lo) && lo > 1e-3) {
         hi = lo;
         lo *= 0.5;
         ++s.trials;
     }
-    while (bounded_at(spec, hi, steps) && hi < 64) {
+    while (bounded(hi) && hi < 64) {
         lo = hi;
         hi *= 2;
         ++s.trials;
@@ -311,13 +379,60 @@ OnsetScan scan_onset(const SceneSpec& spec, long steps, double lo, double hi, do
     s.trials += 2;
     while (hi - lo > resolution) {
         const double mid = 0.5 * (lo + hi);
-        (bounded_at(spec, mid, steps) ? lo : hi) = mid;
+        (bounded(mid) ? lo : hi) = mid;
         ++s.trials;
     }
     s.stable = lo;
     s.unstable = hi;
     return s;
 }
+
+namespace {
+
+//! "estimate X s (local L s, global G s, power iteration P s)"
+std::string estimates_text(const OnsetScan& s)
+{
+    std::ostringstream m;
+    m.precision(5);
+    m << "estimate " << s.estimate << " s (local " << s.local << " s = " << s.local / s.global << " x global " << s.global
+      << " s; power iteration " << s.power << " s = " << s.power / s.estimate << " x estimate)";
+    return m.str();
+}
+
+void record_scan(const StabilityCase& c, const OnsetScan& s, CaseResult& r)
+{
+    r.outcome = "stable";
+    r.onset_stable = s.stable;
+    r.onset_unstable = s.unstable;
+    r.dt_critical = s.estimate;
+    r.dt_local = s.local;
+    r.dt_global = s.global;
+    r.dt_power = s.power;
+    r.steps = c.onset_steps;
+    std::ostringstream m;
+    m.precision(5);
+    m << "bounded at " << s.stable << " x estimate, blows up at " << s.unstable << " x (" << s.trials << " trials of "
+      << c.onset_steps << " steps; " << estimates_text(s) << ")";
+    r.message = m.str();
+}
+
+void run_margin_case(const StabilityCase& c, const SceneSpec& spec, CaseResult& r)
+{
+    const TrialStart start(spec);
+    record_scan(c, scan_onset(start, c.onset_steps), r);
+    std::ostringstream m;
+    m << r.message;
+    for (std::size_t k = 0; k < c.margin_factors.size(); ++k) {
+        // the first (below the estimate) must stay bounded; the others run until the guard stops them
+        const FactorRun f = k == 0 ? run_at(start, c.margin_factors[k], c.margin_first_steps)
+                                   : run_at(start, c.margin_factors[k], c.margin_steps, false);
+        m << "; " << f.factor << " x: " << (f.outcome == "guard" ? f.message : f.outcome + " for " + std::to_string(f.steps) + " steps");
+        r.margin.push_back(f);
+    }
+    r.message = m.str();
+}
+
+} // namespace
 
 CaseResult run_stability_case(const StabilityCase& c, const std::string& dir, const std::string& case_dir)
 {
@@ -336,21 +451,12 @@ CaseResult run_stability_case(const StabilityCase& c, const std::string& dir, co
         case CaseMode::offset:
             run_offset_case(c, dir, r);
             break;
-        case CaseMode::onset: {
-            const SceneSpec spec = read_scene(scene_path(dir, c.scene), c.overrides, std::nullopt);
-            const OnsetScan s = scan_onset(spec, c.onset_steps);
-            r.outcome = "stable";
-            r.onset_stable = s.stable;
-            r.onset_unstable = s.unstable;
-            r.dt_critical = s.estimate;
-            r.steps = c.onset_steps;
-            std::ostringstream m;
-            m.precision(5);
-            m << "bounded at " << s.stable << " x estimate, blows up at " << s.unstable << " x (" << s.trials
-              << " trials of " << c.onset_steps << " steps; estimate " << s.estimate << " s)";
-            r.message = m.str();
+        case CaseMode::onset:
+            record_scan(c, scan_onset(read_scene(scene_path(dir, c.scene), c.overrides, std::nullopt), c.onset_steps), r);
             break;
-        }
+        case CaseMode::margin:
+            run_margin_case(c, read_scene(scene_path(dir, c.scene), c.overrides, std::nullopt), r);
+            break;
         }
     } catch (const std::exception& e) {
         r.outcome = "failed";

@@ -21,7 +21,11 @@ namespace {
 
 json to_json(const CaseResult& r)
 {
-    return {{"name", r.name}, {"outcome", r.outcome}, {"message", r.message}, {"exit_status", r.exit_status},
+    json margin = json::array();
+    for (const FactorRun& f : r.margin)
+        margin.push_back({{"factor", f.factor}, {"outcome", f.outcome}, {"message", f.message}, {"steps", f.steps}});
+    return {{"dt_local_s", r.dt_local}, {"dt_global_s", r.dt_global}, {"dt_power_s", r.dt_power}, {"margin", margin},
+            {"name", r.name}, {"outcome", r.outcome}, {"message", r.message}, {"exit_status", r.exit_status},
             {"run_directory_left", r.run_directory_left}, {"steps", r.steps}, {"model_time_s", r.model_time},
             {"dt_s", r.dt}, {"dt_critical_s", r.dt_critical}, {"particles", r.particles}, {"energy", r.energy},
             {"e0_J", r.e0}, {"e_end_J", r.e_end}, {"e_max_J", r.e_max}, {"e_scale_J", r.e_scale},
@@ -64,6 +68,12 @@ CaseResult from_json(const json& j)
     r.onset_stable = number(j, "onset_stable");
     r.onset_unstable = number(j, "onset_unstable");
     r.offset_error = number(j, "offset_error_m");
+    r.dt_local = number(j, "dt_local_s");
+    r.dt_global = number(j, "dt_global_s");
+    r.dt_power = number(j, "dt_power_s");
+    if (j.contains("margin"))
+        for (const json& f : j["margin"])
+            r.margin.push_back({number(f, "factor"), f.value("outcome", ""), f.value("message", ""), f.value("steps", 0L)});
     return r;
 }
 
@@ -125,7 +135,8 @@ std::string markdown(const std::vector<StabilityCase>& cs, const std::vector<Cas
     for (std::size_t k = 0; k < rs.size(); ++k) {
         const auto& c = cs[k];
         const auto& r = rs[k];
-        const std::string outcome = c.mode == CaseMode::onset && r.outcome == "stable" ? "scanned" : outcome_word(r.outcome);
+        const bool scan = c.mode == CaseMode::onset || c.mode == CaseMode::margin;
+        const std::string outcome = scan && r.outcome == "stable" ? "scanned" : outcome_word(r.outcome);
         m << "| `" << c.name << "` | " << cell(c.setting) << " | " << cell(c.expected) << " | " << outcome
           << " | " << cell(measured(c, r)) << " | " << (r.pass ? "**pass**" : "**FAIL**") << ": " << cell(r.verdict) << " | "
           << fmt("%.2f s", r.wall_s) << " |\n";

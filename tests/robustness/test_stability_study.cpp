@@ -134,4 +134,27 @@ TEST(StabilityStudy, TheCheckFailsWhenTheOutcomeIsNotTheExpectedOne)
         judge(c, r);
         EXPECT_FALSE(r.pass);
     }
+    {  // a margin case: 0.9 x bounded, each factor above the onset stopped by the guard, each one below it stable
+        const StabilityCase& c = case_named(cs, "local_chain");
+        CaseResult r;
+        r.outcome = "stable";
+        r.onset_stable = 1.001;
+        r.onset_unstable = 1.0013;
+        r.dt_critical = r.dt_global = r.dt_power = 1.0;
+        const std::string guard = "stability guard at step 10 (t = 1 s): runaway kinetic energy: particle id 8 at (1, 0) m";
+        for (double f : c.margin_factors) r.margin.push_back({f, f < 1 ? "stable" : "guard", f < 1 ? "" : guard, 10});
+        judge(c, r);
+        EXPECT_TRUE(r.pass) << r.verdict;
+        r.margin[1].outcome = "stable";  // 1.1 x ran through although above the onset
+        judge(c, r);
+        EXPECT_FALSE(r.pass);
+        r.margin[1].outcome = "guard";
+        r.margin[0].outcome = "guard";  // 0.9 x stopped
+        judge(c, r);
+        EXPECT_FALSE(r.pass);
+        r.margin[0].outcome = "stable";
+        r.onset_stable = 0.95;  // unstable below the estimate
+        judge(c, r);
+        EXPECT_FALSE(r.pass);
+    }
 }
