@@ -78,8 +78,8 @@ void expect_same(const SceneSpec& a, const SceneSpec& b) {
         const auto &k = a.kinematic[i], &l = b.kinematic[i];
         EXPECT_EQ(std::tie(k.body, k.x0, k.y0, k.x1, k.y1), std::tie(l.body, l.x0, l.y0, l.x1, l.y1));
     }
-    EXPECT_EQ(std::tie(a.time.dt_auto, a.time.dt, a.time.safety, a.time.min_coordination),
-              std::tie(b.time.dt_auto, b.time.dt, b.time.safety, b.time.min_coordination));
+    EXPECT_EQ(std::tie(a.time.dt_auto, a.time.dt, a.time.safety, a.time.min_coordination, a.time.estimate),
+              std::tie(b.time.dt_auto, b.time.dt, b.time.safety, b.time.min_coordination, b.time.estimate));
     const auto &s = a.stages, &t = b.stages;
     EXPECT_EQ(std::tie(s.settle_time, s.settle_max_speed, s.bond_at, s.bond_tolerance, s.run_time),
               std::tie(t.settle_time, t.settle_max_speed, t.bond_at, t.bond_tolerance, t.run_time));
@@ -133,6 +133,8 @@ TEST(SceneReader, DefaultsFilled) {
     EXPECT_TRUE(s.time.dt_auto);
     EXPECT_EQ(s.time.safety, 0.35);
     EXPECT_EQ(s.time.min_coordination, 6);
+    EXPECT_EQ(s.time.estimate, "global");  // the documented ensembles' estimate
+    EXPECT_EQ(parse_scene(kMinimal, "minimal.toml", {"time.estimate=local"}).time.estimate, "local");
     EXPECT_EQ(s.stages.settle_time, 0.0);
     EXPECT_EQ(s.stages.bond_at, "start");
     EXPECT_EQ(s.neighbour.skin, 0.0);
@@ -296,6 +298,7 @@ const BadScene kBadScenes[] = {
     {"missing_name.toml", "scene.name", "(missing)"},
     {"nan_damping.toml", "scene.damping", "nan"},
     {"safety_above_one.toml", "time.safety", "1.5"},
+    {"unknown_estimate.toml", "time.estimate", "\"fast\""},
     {"pair_rule_same_material.toml", "pair_rule[0].b", "\"sand\""},
     {"float_for_integer.toml", "particles.hex.rows", "2.5"},
     {"unknown_cohesion.toml", "scene.cohesion", "\"glue\""},
