@@ -1063,7 +1063,9 @@ std::string to_toml(const SceneSpec& s) {
     w.put("dt", s.time.dt_auto ? str("auto") : num(s.time.dt));
     w.put("safety", num(s.time.safety));
     w.put("min_coordination", whole(s.time.min_coordination));
-    w.put("estimate", str(s.time.estimate));
+    // written only when not the default: resolved configs (and so the checkpoints of runs made before
+    // the key existed, which resume only under the same text) stay as they were for "global"
+    if (s.time.estimate != kEstimateNames[0]) w.put("estimate", str(s.time.estimate));
     if (!s.fault_fold.enabled && !s.lab.enabled) {
     w.section("[stages]");
     w.put("settle_time", num(s.stages.settle_time));

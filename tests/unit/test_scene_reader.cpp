@@ -210,6 +210,11 @@ TEST(SceneReader, RoundTripGivesEqualSpec) {
     EXPECT_EQ(to_toml(b), a.resolved_toml);
     const SceneSpec h = parse_scene(kMinimal, "minimal.toml");
     expect_same(h, parse_scene(to_toml(h), "resolved.toml"));
+    // the default estimate is not written (resolved configs of earlier runs stay byte-identical); "local" is
+    EXPECT_EQ(to_toml(h).find("estimate"), std::string::npos);
+    const SceneSpec l = parse_scene(kMinimal, "minimal.toml", {"time.estimate=local"});
+    EXPECT_NE(to_toml(l).find("estimate = \"local\""), std::string::npos);
+    expect_same(l, parse_scene(to_toml(l), "resolved.toml"));
 }
 
 TEST(SceneReader, FileSourceResolvedAgainstSceneFolder) {
