@@ -46,6 +46,11 @@ void BM_FaultFold(benchmark::State& st, const std::string& resolution)
     st.counters["bonds_per_particle"] = intact_listed_bonds(e) / particles;
     st.counters["rebuilds_per_1000_steps"] = 1000.0 * (e.rebuild_count() - rebuilds0) / static_cast<double>(t.steps);
     st.counters["dt_ms"] = e.params().dt * 1e3;
+    // the two critical-step estimates of this state (kernels/time_step.hpp), after the timed steps
+    const double global = e.critical_step(scene.spec.time.min_coordination, StepEstimate::global).dt;
+    const double local = e.critical_step(scene.spec.time.min_coordination, StepEstimate::local).dt;
+    st.counters["critical_global_ms"] = global * 1e3;
+    st.counters["critical_local_ms"] = local * 1e3;
 }
 
 } // namespace

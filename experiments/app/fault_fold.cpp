@@ -204,13 +204,14 @@ public:
             start_fault();
         }
         fault();
+        // before the "done:" line: the last line of a finished run's log is "done: ..." (resume, ensembles)
+        note(stages_.summary() + (resume ? " (since the resume)" : ""));
         note("done: slip " + num(slip()) + " m, " + std::to_string(count_free()) + " elements, " +
              std::to_string(count_broken(e_.bonds())) + " of " + std::to_string(e_.bonds().count) +
              " bonds broken, " + std::to_string(e_.step_count()) + " steps, wall time " +
              Progress::clock(progress_.elapsed()) + ", " + std::to_string(e_.rebuild_count()) +
              " neighbour-list rebuilds (one every " +
              std::to_string(e_.step_count() / std::max(1L, static_cast<long>(e_.rebuild_count()))) + " steps)");
-        note(stages_.summary() + (resume ? " (since the resume)" : ""));
     }
 
 private:
