@@ -1,5 +1,7 @@
 #include "core/deposition.hpp"
 
+#include "core/cell_key.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -34,7 +36,7 @@ public:
 private:
     long cx(double x) const { return static_cast<long>(std::floor((x - x0_) / cell_)); }
     long cy(double y) const { return static_cast<long>(std::floor(y / cell_)); }
-    static long long key(long a, long b) { return (static_cast<long long>(a) << 32) ^ (b & 0xffffffffLL); }
+    static long long key(long a, long b) { return cell_key(a, b); }
     double cell_, x0_;
     std::unordered_map<long long, std::vector<int>> cells_;
 };

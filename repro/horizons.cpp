@@ -1,6 +1,8 @@
 //! \file horizons.cpp  Horizon extraction: binning, running median, fault window, offset and split.
 #include "repro/horizons.hpp"
 
+#include "core/cell_key.hpp"
+
 #include "repro/disjoint_sets.hpp"
 
 #include <algorithm>
@@ -249,7 +251,7 @@ std::vector<int> contact_labels(const std::vector<double>& x, const std::vector<
     for (const int i : members) rmax = std::max(rmax, r[i]);
     const double cell = std::max(1e-9, 2.0 * rmax * (1.0 + tolerance));
     std::unordered_map<long long, std::vector<int>> cells;
-    auto key = [](long long cx, long long cy) { return (cx << 32) ^ (cy & 0xffffffffLL); };
+    auto key = [](long long cx, long long cy) { return cell_key(cx, cy); };
     std::vector<long long> cx(m), cy(m);
     for (int a = 0; a < m; ++a) {
         cx[a] = static_cast<long long>(std::floor(x[members[a]] / cell));

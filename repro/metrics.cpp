@@ -1,6 +1,8 @@
 //! \file metrics.cpp  Dips, fold zones, widths, breaching, growth thickness and particle strain.
 #include "repro/metrics.hpp"
 
+#include "core/cell_key.hpp"
+
 #include "repro/fault_band.hpp"
 
 #include <Eigen/Dense>
@@ -476,7 +478,7 @@ StrainField particle_strain(const Frame& from, const Frame& to, const StrainOpti
     s.radius = o.radius > 0 ? o.radius : 4.0 * rsum / n;
     const double cell = s.radius;
     std::unordered_map<long long, std::vector<int>> cells;
-    auto key = [](long long cx, long long cy) { return (cx << 32) ^ (cy & 0xffffffffLL); };
+    auto key = [](long long cx, long long cy) { return cell_key(cx, cy); };
     std::vector<long long> cx(n), cy(n);
     for (int a = 0; a < n; ++a) {
         cx[a] = static_cast<long long>(std::floor(s.x0[a] / cell));
