@@ -6,6 +6,7 @@
 #include "bench/fault_fold_state.hpp"
 #include "bench/kernel_profile.hpp"
 #include "bench/step_timer.hpp"
+#include "kernels/diagnostics.hpp"
 
 #include <benchmark/benchmark.h>
 
@@ -33,7 +34,7 @@ void BM_FaultFold(benchmark::State& st, const std::string& resolution)
     const TimedSteps t = time_steps(st, e, kStepsPerIteration);
     if (t.steps == 0) return;
     using benchmark::Counter;
-    const double elements = free_elements(e), particles = e.state().n;
+    const double elements = count_free(e.state()), particles = e.state().n;
     const double per_step = 1e9 / static_cast<double>(t.steps);
     st.counters["elements"] = elements;
     st.counters["particles"] = particles;  // elements + the kinematic basement discs
@@ -70,7 +71,7 @@ void profile_fault_fold(const std::string& filter, long steps)
         if (!case_selected(name, filter)) continue;
         Scene scene = fault_fold_state(res, default_cache_dir());
         scene.engine->run(kWarmup);
-        profile_steps(*scene.engine, name, free_elements(*scene.engine), steps);
+        profile_steps(*scene.engine, name, count_free(scene.engine->state()), steps);
     }
 }
 

@@ -7,6 +7,7 @@
 #include "experiments/app/run_checkpoint.hpp"
 #include "experiments/app/run_command.hpp"
 #include "experiments/app/run_directory.hpp"
+#include "repro/ensemble.hpp"
 
 #include <cstdio>
 #include <filesystem>
@@ -22,13 +23,8 @@ namespace fs = std::filesystem;
 constexpr double kCachedSlip = 4.0;             // m
 constexpr double kCheckpointEverySlip = 2.0;    // m
 
-bool finished(const fs::path& run)
-{
-    std::error_code ec;
-    if (!fs::is_regular_file(run / "log.txt", ec)) return false;
-    const std::string log = read_text_file((run / "log.txt").string());
-    return log.find("\ndone: ") != std::string::npos || log.rfind("done: ", 0) == 0;
-}
+//! A finished run: its log's last line is "done: ..." (the test `stratadem ensemble` uses too).
+bool finished(const fs::path& run) { return log_ends_with_done((run / "log.txt").string()); }
 
 void make_run(const fs::path& run, const std::string& resolution)
 {
@@ -67,14 +63,6 @@ Scene fault_fold_state(const std::string& resolution, const std::string& cache_d
     RunDirectory dir(run.string(), RunDirectory::Reopen{});
     restore_run(scene, dir, ckpt.data);
     return scene;
-}
-
-int free_elements(const Engine& engine)
-{
-    const HostState h = to_host(engine.state());
-    int n = 0;
-    for (int i = 0; i < h.n; ++i) n += h.body(i) < 0 ? 1 : 0;
-    return n;
 }
 
 } // namespace stratadem::bench

@@ -18,7 +18,4 @@ std::string fault_fold_scene_file();
 //! one core). Throws std::runtime_error naming the directory when it cannot be made or read.
 Scene fault_fold_state(const std::string& resolution, const std::string& cache_dir);
 
-//! Free (non-kinematic) elements of a scene.
-int free_elements(const Engine& engine);
-
 } // namespace stratadem::bench
