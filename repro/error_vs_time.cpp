@@ -129,8 +129,10 @@ std::size_t default_reference_level(const std::vector<ErrorLevel>& levels)
     std::size_t best = 0;
     for (std::size_t i = 1; i < levels.size(); ++i) {
         const ErrorLevel &a = levels[i], &b = levels[best];
-        const auto key_a = std::make_tuple(resolution_rank(a.resolution), a.slip_rate, a.safety);
-        const auto key_b = std::make_tuple(resolution_rank(b.resolution), b.slip_rate, b.safety);
+        const auto key_a = std::make_tuple(resolution_rank(a.resolution), a.slip_rate, a.safety,
+                                           a.estimate == "local", -a.growth_settle_s);
+        const auto key_b = std::make_tuple(resolution_rank(b.resolution), b.slip_rate, b.safety,
+                                           b.estimate == "local", -b.growth_settle_s);
         if (key_a < key_b) best = i;
     }
     return best;
@@ -161,6 +163,8 @@ json compare_error_levels(const std::vector<ErrorLevel>& levels, std::size_t ref
                       {"resolution", l.resolution},
                       {"slip_rate_m_s", l.slip_rate},
                       {"safety", l.safety},
+                      {"estimate", l.estimate},
+                      {"growth_settle_s", l.growth_settle_s},
                       {"members", l.wall_s.size()},
                       {"wall_s", l.wall_s},
                       {"mean_wall_s", num(w)},
@@ -271,14 +275,15 @@ std::string error_vs_time_markdown(const json& c)
        << " × reference sd, " << fmt_j(c["criteria"]["tolerance"], "%g")
        << " × |reference mean|); score = median of |error| / allowance over the scored rows (RMS beside it); a "
           "level is within when its score ≤ 1.\n\n";
-    os << "| level | resolution | slip rate (m/s) | safety | members | mean wall time (s) | element-steps | speed-up | "
-          "score | RMS | rows within | within |\n"
-       << "|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---|\n";
+    os << "| level | resolution | slip rate (m/s) | safety | estimate | growth settle (s) | members | mean wall time (s) | "
+          "element-steps | speed-up | score | RMS | rows within | within |\n"
+       << "|---|---|---:|---:|---|---:|---:|---:|---:|---:|---:|---:|---:|---|\n";
     for (const auto& l : lv) {
         const bool ref = l.value("reference", false);
         os << "| `" << l["name"].get<std::string>() << "`" << (ref ? " (reference)" : "") << " | "
            << l["resolution"].get<std::string>() << " | " << fmt_j(l["slip_rate_m_s"], "%g") << " | "
-           << fmt_j(l["safety"], "%g") << " | " << l["members"].get<int>() << " | " << fmt_j(l["mean_wall_s"], "%.0f")
+           << fmt_j(l["safety"], "%g") << " | " << l.value("estimate", std::string("global")) << " | "
+           << fmt_j(l.value("growth_settle_s", json()), "%g") << " | " << l["members"].get<int>() << " | " << fmt_j(l["mean_wall_s"], "%.0f")
            << " | " << fmt_j(l["mean_element_steps"], "%.3g") << " | " << fmt_j(l["speedup_vs_reference"], "%.2f")
            << " | " << (ref ? "–" : fmt_j(l["score"], "%.2f")) << " | "
            << (ref ? "–" : l.value("missing", false) ? "∞ (missing)" : fmt_j(l["rms"], "%.2f")) << " | "

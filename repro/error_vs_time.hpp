@@ -21,6 +21,8 @@ struct ErrorLevel {
     std::string resolution;    //!< coarse | medium | paper
     double slip_rate = 0;      //!< m/s
     double safety = 0;         //!< time-step safety factor (dt = safety x critical step)
+    std::string estimate = "global";  //!< time.estimate: critical-step estimate, "global" | "local"
+    double growth_settle_s = 20;      //!< fault_fold.deposit_settle_time: bound of each growth settle, s
     nlohmann::json ensemble;   //!< its ensemble.json (repro/ensemble.hpp), null when it has none
     std::vector<double> wall_s;       //!< wall time of each finished member's run, s (log.txt's done line)
     std::vector<double> element_steps;//!< elements x steps of each finished member (a machine-free cost)
@@ -62,7 +64,8 @@ nlohmann::json compare_error_levels(const std::vector<ErrorLevel>& levels, std::
                                     const std::vector<ErrorMetric>& metrics, const ErrorStudyCriteria& criteria);
 
 //! The reference a study uses when none is named: the finest resolution (paper < medium < coarse), then
-//! the slowest slip rate, then the smallest safety factor; the first of equals.
+//! the slowest slip rate, then the smallest safety factor, then the global estimate (the smaller
+//! step), then the longest growth settle; the first of equals.
 std::size_t default_reference_level(const std::vector<ErrorLevel>& levels);
 
 //! Markdown: the levels (wall time, cost, score, verdict), the recommendation, and the error table.

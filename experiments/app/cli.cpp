@@ -123,7 +123,7 @@ int cli_main(int argc, char** argv)
     auto* error_time_cmd = study_cmd->add_subcommand(
         "error-vs-time", "Error of each resolution x slip rate x safety level against the finest, slowest, per wall time (docs/error-vs-time.md)");
     error_time_cmd->add_option("scene", error_time.scene_file, "Scene file (TOML, with [fault_fold])")->required();
-    error_time_cmd->add_option("--levels", error_time.levels, "Levels RES:RATE[:SAFETY]: coarse|medium|paper, slip rate m/s, time-step safety (default the scene's)")
+    error_time_cmd->add_option("--levels", error_time.levels, "Levels RES:RATE[:SAFETY[:ESTIMATE[:SETTLE]]]: coarse|medium|paper, slip rate m/s, time-step safety, time.estimate global|local, growth settle s (each default the scene's)")
         ->required()
         ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
     error_time_cmd->add_option("--reference", error_time.reference, "Reference level (default: finest, slowest, smallest safety)");

@@ -42,11 +42,24 @@ std::string g(double v)
 
 //! A level as given on the command line, checked against the scene.
 struct LevelSpec {
-    std::string name, slug;  //!< "coarse:0.25:0.35", "coarse_0.25_0.35"
+    std::string name, slug;  //!< "coarse:0.25:0.35", "coarse_0.25_0.35"; ":local:5", "_local_5" when set
     std::string resolution;
     double slip_rate = 0, safety = 0;
+    std::string estimate;          //!< time.estimate: "global" | "local"
+    double growth_settle_s = 0;    //!< fault_fold.deposit_settle_time, s of model time
     std::vector<std::string> sets;  //!< the --set arguments that make the level
 };
+
+//! What a level leaves out: the scene's own values (after --set).
+struct LevelDefaults {
+    double safety = 0;
+    std::string estimate;
+    double growth_settle_s = 0;
+};
+
+//! The keys a level sets; --set may not give them too.
+constexpr const char* kLevelKeys[] = {"fault_fold.resolution", "fault_fold.slip_rate", "time.safety", "time.estimate",
+                                      "fault_fold.deposit_settle_time"};
 
 double parse_positive(const std::string& text, const std::string& whole, const char* what)
 {
@@ -57,27 +70,52 @@ double parse_positive(const std::string& text, const std::string& whole, const c
     return v;
 }
 
-//! Parses RES:RATE[:SAFETY]; a missing safety is the scene's time.safety.
-LevelSpec parse_level(const std::string& text, double scene_safety)
+double parse_non_negative(const std::string& text, const std::string& whole, const char* what)
+{
+    char* end = nullptr;
+    const double v = std::strtod(text.c_str(), &end);
+    if (text.empty() || *end || !std::isfinite(v) || !(v >= 0))
+        throw std::invalid_argument("level '" + whole + "': " + what + " '" + text + "' must be a number >= 0");
+    return v;
+}
+
+//! Parses RES:RATE[:SAFETY[:ESTIMATE[:SETTLE]]]; what is left out is the scene's. The name and slug
+//! name the estimate and the growth settle only when one of them differs from the scene's, so a
+//! level written with the scene's own values is the same level (and folder) as one without them.
+LevelSpec parse_level(const std::string& text, const LevelDefaults& scene)
 {
     std::vector<std::string> parts;
     std::stringstream ss(text);
     for (std::string p; std::getline(ss, p, ':');) parts.push_back(p);
-    if (parts.size() < 2 || parts.size() > 3)
-        throw std::invalid_argument("level '" + text + "': expected RES:RATE[:SAFETY], e.g. coarse:0.25:0.35 " +
-                                    "(resolution coarse|medium|paper, slip rate in m/s, time-step safety factor)");
+    if (parts.size() < 2 || parts.size() > 5)
+        throw std::invalid_argument("level '" + text + "': expected RES:RATE[:SAFETY[:ESTIMATE[:SETTLE]]], e.g. " +
+                                    "coarse:0.25:0.35 or medium:1:0.35:local:5 (resolution coarse|medium|paper, slip " +
+                                    "rate in m/s, time-step safety factor, time.estimate global|local, growth " +
+                                    "settle fault_fold.deposit_settle_time in s)");
     LevelSpec l;
     l.resolution = parts[0];
     if (l.resolution != "coarse" && l.resolution != "medium" && l.resolution != "paper")
         throw std::invalid_argument("level '" + text + "': resolution '" + l.resolution +
                                     "' must be coarse, medium or paper");
     l.slip_rate = parse_positive(parts[1], text, "slip rate (m/s)");
-    l.safety = parts.size() == 3 ? parse_positive(parts[2], text, "time-step safety") : scene_safety;
+    l.safety = parts.size() >= 3 ? parse_positive(parts[2], text, "time-step safety") : scene.safety;
     if (l.safety > 1) throw std::invalid_argument("level '" + text + "': time-step safety must be in (0, 1]");
+    l.estimate = parts.size() >= 4 ? parts[3] : scene.estimate;
+    if (l.estimate != "global" && l.estimate != "local")
+        throw std::invalid_argument("level '" + text + "': time-step estimate '" + l.estimate +
+                                    "' must be global or local");
+    l.growth_settle_s = parts.size() >= 5 ? parse_non_negative(parts[4], text, "growth settle (s)")
+                                          : scene.growth_settle_s;
     l.name = l.resolution + ":" + g(l.slip_rate) + ":" + g(l.safety);
     l.slug = l.resolution + "_" + g(l.slip_rate) + "_" + g(l.safety);
     l.sets = {"fault_fold.resolution=" + l.resolution, "fault_fold.slip_rate=" + g(l.slip_rate),
               "time.safety=" + g(l.safety)};
+    if (l.estimate != scene.estimate || l.growth_settle_s != scene.growth_settle_s) {
+        l.name += ":" + l.estimate + ":" + g(l.growth_settle_s);
+        l.slug += "_" + l.estimate + "_" + g(l.growth_settle_s);
+        l.sets.push_back("time.estimate=" + l.estimate);
+        l.sets.push_back("fault_fold.deposit_settle_time=" + g(l.growth_settle_s));
+    }
     return l;
 }
 
@@ -109,11 +147,13 @@ int study_error_time_command(const StudyErrorTimeOptions& o)
     if (o.scene_file.empty() || !fs::is_regular_file(o.scene_file, ec))
         return fail(2, "scene file '" + o.scene_file + "' not found");
     for (const std::string& s : o.overrides)
-        for (const char* k : {"fault_fold.resolution", "fault_fold.slip_rate", "time.safety"})
+        for (const char* k : kLevelKeys)
             if (s.rfind(std::string(k) + "=", 0) == 0)
-                return fail(2, "--set " + s + ": " + k + " is set by each level (--levels RES:RATE:SAFETY)");
+                return fail(2, "--set " + s + ": " + k +
+                                   " is set by each level (--levels RES:RATE[:SAFETY[:ESTIMATE[:SETTLE]]])");
     std::string scene_name;
-    double slip_end = 0, scene_safety = 0;
+    double slip_end = 0;
+    LevelDefaults scene_defaults;
     std::vector<LevelSpec> specs;
     std::vector<ErrorMetric> metrics;
     try {
@@ -122,10 +162,12 @@ int study_error_time_command(const StudyErrorTimeOptions& o)
             return fail(2, "'" + o.scene_file + "' is not a fault-fold scene (no [fault_fold] table)");
         scene_name = spec.name;
         slip_end = spec.fault_fold.slip;
-        scene_safety = spec.time.safety;
+        scene_defaults.safety = spec.time.safety;
+        scene_defaults.estimate = spec.time.estimate;
+        scene_defaults.growth_settle_s = spec.fault_fold.deposit_settle_time;
         std::set<std::string> names;
         for (const std::string& t : o.levels) {
-            LevelSpec l = parse_level(t, spec.time.safety);
+            LevelSpec l = parse_level(t, scene_defaults);
             if (!names.insert(l.name).second) return fail(2, "level '" + t + "' is given twice (as " + l.name + ")");
             std::vector<std::string> sets = o.overrides;
             sets.insert(sets.end(), l.sets.begin(), l.sets.end());
@@ -140,7 +182,7 @@ int study_error_time_command(const StudyErrorTimeOptions& o)
     int ref = -1;
     if (!o.reference.empty()) {
         try {
-            const std::string name = parse_level(o.reference, scene_safety).name;
+            const std::string name = parse_level(o.reference, scene_defaults).name;
             for (std::size_t i = 0; i < specs.size(); ++i)
                 if (specs[i].name == name) ref = static_cast<int>(i);
         } catch (const std::exception& e) {
@@ -203,6 +245,8 @@ int study_error_time_command(const StudyErrorTimeOptions& o)
         e.resolution = l.resolution;
         e.slip_rate = l.slip_rate;
         e.safety = l.safety;
+        e.estimate = l.estimate;
+        e.growth_settle_s = l.growth_settle_s;
         const fs::path ld = dir / "levels" / l.slug;
         e.ensemble = json::parse(read_text_file(ld / "ensemble.json"), nullptr, false);
         if (e.ensemble.is_discarded() || !e.ensemble.is_object()) {

@@ -1,5 +1,5 @@
 #pragma once
-//! \file study_error_time.hpp  `stratadem study error-vs-time SCENE.toml --levels RES:RATE[:SAFETY]...`:
+//! \file study_error_time.hpp  `stratadem study error-vs-time SCENE.toml --levels RES:RATE[:SAFETY[:ESTIMATE[:SETTLE]]]...`:
 //! runs a fault-fold scene at every level (resolution x slip rate x time-step safety) as a seeded
 //! ensemble (`stratadem ensemble` as a child process: resumable, members already finished are reused),
 //! reads each member's wall time, and compares every level's ensemble means against the reference level
@@ -18,7 +18,7 @@ namespace stratadem {
 
 struct StudyErrorTimeOptions {
     std::string scene_file;
-    std::vector<std::string> levels;     //!< "RES:RATE[:SAFETY]": coarse|medium|paper, m/s, (0, 1] (default: the scene's)
+    std::vector<std::string> levels;     //!< "RES:RATE[:SAFETY[:ESTIMATE[:SETTLE]]]": coarse|medium|paper, m/s, (0, 1], global|local, s >= 0 (default: the scene's)
     std::string reference;               //!< a level as in `levels`; "" = finest, slowest, smallest safety
     int seeds = 3;                       //!< members per level (seeds S .. S+N-1)
     std::uint64_t first_seed = 1;        //!< S

@@ -91,6 +91,35 @@ TEST(StudyErrorTime, RunsLevelsComparesAndResumes)
     EXPECT_EQ(nlohmann::json::parse(read_text_file(out + "/error-vs-time.json"))["reference"], "coarse:0.5:0.35");
 }
 
+// A level may also set the critical-step estimate and the growth settle; one written with the scene's own
+// values is the plain level (its name and folder), one with other values names them and runs with them.
+TEST(StudyErrorTime, LevelsSetTheEstimateAndTheGrowthSettle)
+{
+    TempDir tmp("stratadem-evt");
+    const std::string out = tmp / "study";
+    std::vector<std::string> args{"study", "error-vs-time",
+                                  testing::source_path("experiments/fault_fold/flexural_slip_weak_growth.toml"),
+                                  "--levels", "coarse:0.5:0.35:global:20", "coarse:0.5:0.35:local:2", "--seeds", "1",
+                                  "--metric", "final_slip_m"};
+    for (const auto& o : kOverrides) args.insert(args.end(), {"--set", o});
+    args.insert(args.end(), {"--out", out});
+    auto [s, text] = run(args, tmp);
+    ASSERT_EQ(s, 0) << text;
+    const auto c = nlohmann::json::parse(read_text_file(out + "/error-vs-time.json"));
+    ASSERT_EQ(c["levels"].size(), 2u);
+    EXPECT_EQ(c["levels"][0]["name"], "coarse:0.5:0.35");
+    EXPECT_EQ(c["levels"][1]["name"], "coarse:0.5:0.35:local:2");
+    EXPECT_EQ(c["levels"][1]["estimate"], "local");
+    EXPECT_EQ(c["levels"][1]["growth_settle_s"], 2.0);
+    EXPECT_EQ(c["reference"], "coarse:0.5:0.35");  // the global estimate and the longer settle
+    const std::string plain = read_text_file(out + "/levels/coarse_0.5_0.35/members/seed-1/config.resolved.toml");
+    const std::string fast = read_text_file(out + "/levels/coarse_0.5_0.35_local_2/members/seed-1/config.resolved.toml");
+    EXPECT_FALSE(contains(plain, "estimate = \"local\"")) << plain;
+    EXPECT_TRUE(contains(fast, "estimate = \"local\"\n")) << fast;
+    EXPECT_TRUE(contains(fast, "deposit_settle_time = 2.0\n")) << fast;
+    EXPECT_TRUE(contains(plain, "deposit_settle_time = 20.0\n")) << plain;
+}
+
 TEST(StudyErrorTime, BadInputExitsTwo)
 {
     TempDir tmp("stratadem-evt");
@@ -100,7 +129,14 @@ TEST(StudyErrorTime, BadInputExitsTwo)
         {{"study", "error-vs-time", scene, "--levels", "coarse:abc", "coarse:0.25", "--out", out}, "slip rate (m/s) 'abc'"},
         {{"study", "error-vs-time", scene, "--levels", "huge:0.5", "coarse:0.25", "--out", out}, "coarse, medium or paper"},
         {{"study", "error-vs-time", scene, "--levels", "coarse:0.5:1.5", "coarse:0.25", "--out", out}, "(0, 1]"},
-        {{"study", "error-vs-time", scene, "--levels", "coarse", "coarse:0.25", "--out", out}, "RES:RATE[:SAFETY]"},
+        {{"study", "error-vs-time", scene, "--levels", "coarse", "coarse:0.25", "--out", out}, "RES:RATE[:SAFETY[:ESTIMATE[:SETTLE]]]"},
+        {{"study", "error-vs-time", scene, "--levels", "coarse:0.5:0.35:fast", "coarse:0.25", "--out", out},
+         "estimate 'fast' must be global or local"},
+        {{"study", "error-vs-time", scene, "--levels", "coarse:0.5:0.35:local:-1", "coarse:0.25", "--out", out},
+         "growth settle (s) '-1' must be a number >= 0"},
+        {{"study", "error-vs-time", scene, "--levels", "coarse:0.5", "coarse:0.25", "--set", "time.estimate=local",
+          "--out", out},
+         "time.estimate is set by each level"},
         {{"study", "error-vs-time", scene, "--levels", "coarse:0.25", "--out", out}, "at least 2 levels"},
         {{"study", "error-vs-time", scene, "--levels", "coarse:0.25", "coarse:0.25:0.35", "--out", out}, "given twice"},
         {{"study", "error-vs-time", scene, "--levels", "coarse:0.5", "coarse:0.25", "--reference", "medium:0.25", "--out",
