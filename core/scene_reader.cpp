@@ -668,10 +668,11 @@ void read_run(const Tab& root, SceneSpec& s) {
     if (dom && !dom->is_string()) u.box("domain", s.guard.domain_x0, s.guard.domain_y0, s.guard.domain_x1, s.guard.domain_y1);
 
     const Tab o = root.table("output");
-    o.allow({"snapshot_every", "progress_every", "checkpoint_every_slip", "checkpoint_every_time",
+    o.allow({"snapshot_every", "progress_every", "thermo_every", "checkpoint_every_slip", "checkpoint_every_time",
              "checkpoint_every_wall"});
     s.output.snapshot_every = o.number("snapshot_every", 0.0, Bound::non_negative, "s");   // s of model time
     s.output.progress_every = o.number("progress_every", s.output.progress_every, Bound::non_negative, "s");  // wall s
+    s.output.thermo_every = long(o.integer("thermo_every", s.output.thermo_every, 0));  // steps, 0 = none
     // restart checkpoints: by slip in a fault-fold scene, by model time in any other
     const bool ff = s.fault_fold.enabled;
     if (o.has(ff ? "checkpoint_every_time" : "checkpoint_every_slip"))
@@ -1085,6 +1086,8 @@ std::string to_toml(const SceneSpec& s) {
     w.section("[output]");
     w.put("snapshot_every", num(s.output.snapshot_every));
     w.put("progress_every", num(s.output.progress_every));
+    // written only when not the default, so the resolved configs of runs made before the key are unchanged
+    if (s.output.thermo_every != OutputSpec{}.thermo_every) w.put("thermo_every", whole(s.output.thermo_every));
     if (s.fault_fold.enabled)
         w.put("checkpoint_every_slip", num(s.output.checkpoint_every_slip));
     else

@@ -133,6 +133,7 @@ struct GuardSpec {
 struct OutputSpec {
     double snapshot_every = 0;  //!< s of model time between snapshots; 0 = first and last only
     double progress_every = 2;  //!< s of wall time between progress lines; 0 = quiet
+    long thermo_every = 1000;   //!< steps between rows of thermo.csv; 0 = no thermo.csv
     //! Restart checkpoints (checkpoints/ckpt_NNNNNN.h5, the last two kept) every this many m of slip
     //! (fault_fold scenes only), s of model time (other scenes only) or s of wall time; 0 = not by that.
     double checkpoint_every_slip = 250;   //!< m of slip

@@ -22,5 +22,7 @@ struct EnergyBudget {
 //! (pair_rule_table() of the scene). Uses the pair forces of the last force evaluation, which
 //! step() leaves at the current positions.
 EnergyBudget energy_budget(const Engine& e, const std::vector<PairRule>& rules, int nmat);
+//! The same with the engine's own pair rules.
+inline EnergyBudget energy_budget(const Engine& e) { return energy_budget(e, e.pair_rules(), e.material_count()); }
 
 } // namespace stratadem

@@ -78,6 +78,9 @@ public:
     const std::vector<WallSegment>& walls() const { return walls_host_; }
     const View1<WallSegment>& wall_view() const { return walls_; }
     const EngineParams& params() const { return params_; }
+    //! The nmat x nmat pair-rule table the engine was built with.
+    const std::vector<PairRule>& pair_rules() const { return rules_host_; }
+    int material_count() const { return nmat_; }
     bool frictional() const { return friction_; }
     bool bonded() const { return bonds_.count > 0; }
     long step_count() const { return steps_; }

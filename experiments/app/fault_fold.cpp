@@ -6,6 +6,7 @@
 #include "core/provenance.hpp"
 #include "core/render.hpp"
 #include "experiments/app/progress.hpp"
+#include "experiments/app/thermo_log.hpp"
 #include "experiments/app/run_checkpoint.hpp"
 #include "experiments/app/run_directory.hpp"
 #include "experiments/app/stage_clock.hpp"
@@ -157,11 +158,12 @@ namespace {
 //! Runs the fault-fold stages; one instance per run.
 class FaultFoldRunner {
 public:
-    FaultFoldRunner(Scene& scene, RunDirectory& dir, const Provenance& prov, bool quiet)
+    FaultFoldRunner(Scene& scene, RunDirectory& dir, const Provenance& prov, bool quiet, bool resumed)
         : scene_(scene), e_(*scene.engine), f_(scene.spec.fault_fold), g_(fault_fold_geometry(scene.spec)), dir_(dir),
           prov_(prov), progress_(quiet ? 0.0 : scene.spec.output.progress_every), quiet_(quiet),
           rng_(scene.spec.seed ^ 0x9e3779b97f4a7c15ULL),
-          clock_(scene.spec.output.checkpoint_every_slip, scene.spec.output.checkpoint_every_wall)
+          clock_(scene.spec.output.checkpoint_every_slip, scene.spec.output.checkpoint_every_wall),
+          thermo_(dir.path(), scene.spec.output.thermo_every, true, resumed ? scene.engine->step_count() : -1)
     {
     }
 
@@ -310,6 +312,7 @@ private:
         while (done < nsteps) {
             e_.run(std::min(100L, nsteps - done));
             done += 100;
+            thermo_.maybe_write(e_, name.c_str(), slip());
             progress_.update(name, e_.time() - t0, duration, "s", e_.step_count());
             if (fastest_particle(e_.state()).speed < max_speed) break;
             if (resumable) maybe_checkpoint();
@@ -441,6 +444,7 @@ private:
             {
                 const auto t = timed("fault steps");
                 e_.run(n);
+                thermo_.maybe_write(e_, "fault", slip());
                 progress_.update("fault", slip(), f_.slip, "m slip", e_.step_count());
             }
             const double s = slip() + 0.5 * ds;
@@ -479,13 +483,14 @@ private:
     double next_snap_ = 0, next_frame_ = 0, next_growth_ = 0;  //!< m of slip
     CheckpointClock clock_;
     StageClock stages_;  //!< wall time by stage, for the last log line
+    ThermoLog thermo_;
 };
 
 } // namespace
 
 void run_fault_fold(Scene& scene, RunDirectory& dir, const Provenance& prov, bool quiet, const Checkpoint* resume)
 {
-    FaultFoldRunner(scene, dir, prov, quiet).run(resume);
+    FaultFoldRunner(scene, dir, prov, quiet, resume != nullptr).run(resume);
 }
 
 } // namespace stratadem

@@ -5,6 +5,7 @@
 #include "core/scene_reader.hpp"
 #include "experiments/app/fault_fold.hpp"
 #include "experiments/app/progress.hpp"
+#include "experiments/app/thermo_log.hpp"
 #include "experiments/app/run_checkpoint.hpp"
 #include "experiments/app/run_directory.hpp"
 #include "experiments/app/scene_builder.hpp"
@@ -22,10 +23,11 @@ namespace {
 //! Drives the stages of a generic scene and writes its snapshots.
 class SceneRunner {
 public:
-    SceneRunner(Scene& scene, RunDirectory& dir, Provenance prov, bool quiet)
+    SceneRunner(Scene& scene, RunDirectory& dir, Provenance prov, bool quiet, bool resumed)
         : scene_(scene), dir_(dir), prov_(std::move(prov)),
           progress_(quiet ? 0.0 : scene.spec.output.progress_every),
-          clock_(scene.spec.output.checkpoint_every_time, scene.spec.output.checkpoint_every_wall)
+          clock_(scene.spec.output.checkpoint_every_time, scene.spec.output.checkpoint_every_wall),
+          thermo_(dir.path(), scene.spec.output.thermo_every, false, resumed ? scene.engine->step_count() : -1)
     {
     }
 
@@ -148,6 +150,7 @@ private:
             const long n = std::min(chunk, nsteps - done);
             e.run(n);
             done += n;
+            thermo_.maybe_write(e, name.c_str());
             progress_.update(name, e.time() - t0, duration, "s", e.step_count());
             if (every > 0 && e.time() >= next_snapshot_ - 1e-12) {
                 snapshot(name);
@@ -174,6 +177,7 @@ private:
     long stage_done_ = 0;    //!< steps of the current stage done
     double stage_t0_ = 0;    //!< model time the stage began, s
     CheckpointClock clock_;
+    ThermoLog thermo_;
 };
 
 } // namespace
@@ -190,7 +194,7 @@ int execute(Scene& scene, std::unique_ptr<RunDirectory>& dir, const Provenance& 
         if (scene.spec.fault_fold.enabled)
             run_fault_fold(scene, *dir, prov, quiet, resume);
         else
-            SceneRunner(scene, *dir, prov, quiet).run(resume);
+            SceneRunner(scene, *dir, prov, quiet, resume != nullptr).run(resume);
     } catch (const GuardError& err) {
         dir->log(std::string("stopped: ") + err.what());
         std::fprintf(stderr, "stratadem run: stopped: %s\n(snapshots written so far are kept in %s)\n", err.what(),

@@ -8,6 +8,8 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include <csignal>
 #include <ctime>
 #include <fcntl.h>
@@ -105,6 +107,10 @@ TEST(RestartKill, KilledFaultFoldRunResumesBitIdentical)
     EXPECT_EQ(testing::h5_names(killed, "checkpoints").size(), 2u);
     EXPECT_TRUE(testing::read_text_file(whole + "/snapshots.xdmf") == testing::read_text_file(killed + "/snapshots.xdmf"))
         << "snapshots.xdmf differs";
+    // the time series too: the rows after the checkpoint were written again, the same, none twice
+    const std::string thermo = testing::read_text_file(whole + "/thermo.csv");
+    EXPECT_GT(std::count(thermo.begin(), thermo.end(), '\n'), 10) << thermo;
+    EXPECT_TRUE(thermo == testing::read_text_file(killed + "/thermo.csv")) << "thermo.csv differs";
 }
 
 } // namespace
