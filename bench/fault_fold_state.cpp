@@ -3,10 +3,10 @@
 
 #include "core/scene_reader.hpp"
 #include "core/text_file.hpp"
-#include "experiments/app/fault_fold.hpp"
-#include "experiments/app/run_checkpoint.hpp"
-#include "experiments/app/run_command.hpp"
-#include "experiments/app/run_directory.hpp"
+#include "experiments/scenes/fault_fold.hpp"
+#include "experiments/scenes/run_checkpoint.hpp"
+#include "experiments/scenes/scene_run.hpp"
+#include "experiments/runtime/run_directory.hpp"
 #include "repro/ensemble.hpp"
 
 #include <cstdio>
@@ -33,13 +33,13 @@ void make_run(const fs::path& run, const std::string& resolution)
     fs::create_directories(run.parent_path(), ec);
     std::fprintf(stderr, "FaultFold/%s: making the cached fault-stage state in %s (once)\n", resolution.c_str(),
                  run.string().c_str());
-    RunOptions o;
+    SceneRunRequest o;
     o.scene_file = fault_fold_scene_file();
     o.overrides = {"fault_fold.resolution=" + resolution, "fault_fold.slip=" + std::to_string(kCachedSlip),
                    "output.checkpoint_every_slip=" + std::to_string(kCheckpointEverySlip)};
     o.out = run.string();
     o.command_line = "stratadem_bench (FaultFold/" + resolution + " cache)";
-    if (run_scene_command(o) != 0 || !finished(run))
+    if (run_scene(o) != 0 || !finished(run))
         throw std::runtime_error("FaultFold/" + resolution + ": the run that makes the cached state in " + run.string() +
                                  " did not finish (see its log.txt)");
 }

@@ -4,7 +4,7 @@
 //! benchmarks: made once by running the scene to a few metres of slip into a cached run directory
 //! (deposition, pregrowth settle, bonding, the first steps of faulting, a restart checkpoint), then
 //! restored from that checkpoint, exactly as `stratadem run --resume` does.
-#include "experiments/app/scene_builder.hpp"
+#include "experiments/scenes/scene_builder.hpp"
 
 #include <string>
 

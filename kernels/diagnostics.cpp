@@ -125,4 +125,16 @@ std::int64_t id_limit(const State& s)
     return m + 1;
 }
 
+double group_height_sum(const State& s, const View1<int>& group_of_id, int group)
+{
+    const auto x = s.x;
+    const auto id = s.id;
+    const auto g = group_of_id;
+    const std::int64_t nid = static_cast<std::int64_t>(g.extent(0));
+    return deterministic_sum("dem::diag::group_height", s.n, KOKKOS_LAMBDA(int i) {
+        const std::int64_t k = id(i);
+        return k >= 0 && k < nid && g(k) == group ? x(i, 1) : 0.0;
+    });
+}
+
 } // namespace stratadem

@@ -115,4 +115,8 @@ int count_faster(const State& s, double speed);
 //! One more than the largest particle id.
 std::int64_t id_limit(const State& s);
 
+//! Sum of the heights y (m) of the particles whose permanent id maps to `group` in `group_of_id`
+//! (indexed by id; an id past its end belongs to no group). Fixed-order sum.
+double group_height_sum(const State& s, const View1<int>& group_of_id, int group);
+
 } // namespace stratadem

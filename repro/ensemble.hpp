@@ -2,7 +2,7 @@
 //! \file ensemble.hpp  Ensembles of fault-fold runs that differ only in their random seed: the state of
 //! a member's run directory (for resuming), and the aggregation of the members' metrics.json
 //! (docs/metrics.md) into ensemble.json / ensemble.md (format below, at aggregate_ensemble). The
-//! processes that run the members are experiments/app/ensemble_command.*.
+//! processes that run the members are experiments/commands/ensemble.*.
 //!
 //! Aggregation is deterministic: members are taken in seed order, every statistic is
 //! repro/statistics.hpp's describe_sample, and nothing that depends on the machine, the time, the

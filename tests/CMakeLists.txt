@@ -25,3 +25,6 @@ foreach(_t ${_script_tests})
   get_filename_component(_name ${_t} NAME_WE)
   add_test(NAME scripts.${_name} COMMAND /usr/bin/python3 ${_t})
 endforeach()
+# The layering rules of docs/architecture.md over the source tree, and the check's own test on planted violations.
+add_test(NAME layering COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/scripts/check_layers.py ${CMAKE_SOURCE_DIR})
+add_test(NAME layering.self_test COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/scripts/check_layers.py --self-test)

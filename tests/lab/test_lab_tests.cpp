@@ -2,8 +2,8 @@
 // is 2 kn / sqrt(3) within 2%; the biaxial servo holds the confining stress within 2% during
 // loading; samples are cut at every resolution with the same size in element diameters.
 #include "core/scene_reader.hpp"
-#include "experiments/app/lab_sample.hpp"
-#include "experiments/app/lab_tests.hpp"
+#include "experiments/rocklab/sample.hpp"
+#include "experiments/rocklab/tests.hpp"
 
 #include <gtest/gtest.h>
 

@@ -6,7 +6,7 @@
 #include "core/checkpoint_io.hpp"
 #include "core/provenance.hpp"
 #include "core/scene_reader.hpp"
-#include "experiments/app/scene_builder.hpp"
+#include "experiments/scenes/scene_builder.hpp"
 #include "kernels/bonds.hpp"
 #include "../support/scene_helpers.hpp"
 

@@ -1,7 +1,7 @@
 // `stratadem study stability` on a quick subset of its cases (the full matrix is in
 // docs/stability.md), and the check of an expected outcome, which must be able to fail.
 #include "../support/scene_helpers.hpp"
-#include "experiments/app/stability_cases.hpp"
+#include "experiments/studies/stability_cases.hpp"
 
 #include <nlohmann/json.hpp>
 

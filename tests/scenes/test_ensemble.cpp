@@ -2,7 +2,7 @@
 // second per member): -j 1, -j 2 and two simulated MPI ranks give bit-identical ensemble.json; a rerun
 // reruns nothing; deleted, half-done and unanalysed members are redone; a failing member is reported
 // with its exit status and log and the others are kept; bad input exits 2.
-#include "experiments/app/ensemble_command.hpp"
+#include "experiments/commands/ensemble.hpp"
 #include "../support/scene_helpers.hpp"
 
 #include <gtest/gtest.h>

@@ -5,9 +5,9 @@
 #include "core/provenance.hpp"
 #include "core/scene_reader.hpp"
 #include "core/snapshot_io.hpp"
-#include "experiments/app/fault_fold.hpp"
-#include "experiments/app/run_directory.hpp"
-#include "experiments/app/scene_builder.hpp"
+#include "experiments/scenes/fault_fold.hpp"
+#include "experiments/runtime/run_directory.hpp"
+#include "experiments/scenes/scene_builder.hpp"
 #include "../support/scene_helpers.hpp"
 
 #include <gtest/gtest.h>

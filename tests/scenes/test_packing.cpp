@@ -4,7 +4,7 @@
 #include "core/packing.hpp"
 #include "core/random.hpp"
 #include "core/scene_reader.hpp"
-#include "experiments/app/fault_fold.hpp"
+#include "experiments/scenes/fault_fold.hpp"
 #include "../support/scene_helpers.hpp"
 
 #include <gtest/gtest.h>

@@ -5,7 +5,7 @@
 #include "core/packing.hpp"
 #include "core/snapshot_io.hpp"
 #include "core/text_file.hpp"
-#include "experiments/app/scene_builder.hpp"
+#include "experiments/scenes/scene_builder.hpp"
 #include "kernels/state.hpp"
 #include "tests/support/temp_dir.hpp"
 

@@ -4,7 +4,7 @@
 #include "core/scene_reader.hpp"
 #include "core/snapshot_io.hpp"
 #include "core/strain_map.hpp"
-#include "experiments/app/analyse_command.hpp"
+#include "experiments/commands/analyse.hpp"
 #include "repro/bonded_blocks.hpp"
 #include "repro/horizons.hpp"
 #include "repro/metrics.hpp"

@@ -1,5 +1,5 @@
 // The ETA of a batch of equal jobs run a few at a time (the ensemble's progress lines).
-#include "experiments/app/progress.hpp"
+#include "experiments/runtime/progress.hpp"
 
 #include <gtest/gtest.h>
 

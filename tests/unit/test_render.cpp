@@ -1,7 +1,7 @@
 // Figures: PNG/SVG output of a Frame, its colours and true scale, and the `render` command over a run directory.
 #include "core/render.hpp"
 #include "core/snapshot_io.hpp"
-#include "experiments/app/render_command.hpp"
+#include "experiments/commands/render.hpp"
 #include "tests/support/temp_dir.hpp"
 
 #include <gtest/gtest.h>

@@ -1,5 +1,5 @@
 // StageClock: seconds and steps per stage, each stage counting only its own share of nested scopes.
-#include "experiments/app/stage_clock.hpp"
+#include "experiments/runtime/stage_clock.hpp"
 
 #include <gtest/gtest.h>
 

@@ -1,0 +1,27 @@
+#pragma once
+//! \file analyse.hpp  `stratadem analyse RUN_DIR [--threshold DEG]`: structural metrics of every
+//! frame and snapshot of a fault-fold run directory (docs/metrics.md), written to RUN_DIR/metrics.json,
+//! with strain maps RUN_DIR/figures/strain_NNNN.png between consecutive snapshots.
+#include <string>
+
+namespace stratadem {
+
+struct AnalyseOptions {
+    std::string run_dir;
+    double threshold_deg = 3.0;  //!< θ_t of the monocline and fold-zone widths
+    int breach_persist = 2;      //!< a breach must persist in this many following entries (frames, 25 m apart)
+    double breach_min_offset_m = -1;  //!< m: least step of a breach; < 0: half the layer thickness
+    double breach_torn_depth_m = 200;  //!< m of cover below the top pregrowth horizon a breach must have torn
+};
+
+//! Reads RUN_DIR/config.resolved.toml (the [fault_fold] geometry), then every frames/frame_NNNN.h5 and
+//! snapshots/snap_NNNN.h5 in order of slip (a frame at the slip of a snapshot is skipped: the snapshot
+//! stands for it), computes the metrics of each, and writes RUN_DIR/metrics.json atomically (format
+//! "stratadem-metrics-1": "entries" per slip and a "summary") and RUN_DIR/figures/strain_NNNN.png for each
+//! pair of snapshots N-1, N. Prints each file written on stdout. Exit status: 0 done; 2 bad input (missing
+//! run directory, no frames or snapshots, a missing or unusable config.resolved.toml, an unreadable frame,
+//! a threshold not in (0, 90), --breach-persist not in 0..1000, --breach-torn-depth not in [0, 1e5));
+//! 1 an output could not be written. Errors go to stderr.
+int analyse_run_directory(const AnalyseOptions& options);
+
+} // namespace stratadem

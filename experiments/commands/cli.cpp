@@ -1,0 +1,175 @@
+#include "experiments/commands/cli.hpp"
+
+#include "experiments/commands/analyse.hpp"
+#include "experiments/commands/ensemble.hpp"
+#include "experiments/commands/lab.hpp"
+#include "experiments/commands/render.hpp"
+#include "experiments/commands/run.hpp"
+#include "experiments/commands/study_error_time.hpp"
+#include "experiments/commands/study_stability.hpp"
+
+#include <CLI/CLI.hpp>
+#include <cstdio>
+#include <Kokkos_Core.hpp>
+
+namespace stratadem {
+
+int cli_main(int argc, char** argv)
+{
+    std::string command_line;
+    for (int i = 0; i < argc; ++i) command_line += (i ? " " : "") + std::string(argv[i]);
+    // Kokkos takes its own --kokkos-* options (e.g. --kokkos-num-threads) out of argv
+    Kokkos::ScopeGuard kokkos(argc, argv);
+
+    CLI::App app{"stratadem: 2D lattice-solid DEM for structural geology (Hardy 2019 fault-propagation folds)"};
+    app.require_subcommand(1);
+
+    RunOptions run;
+    run.command_line = command_line;
+    std::uint64_t seed = 0;
+    auto* run_cmd = app.add_subcommand("run", "Run a scene given in TOML (see docs/scenes.md)");
+    run_cmd->add_option("scene", run.scene_file, "Scene file (TOML); required unless --resume");
+    run_cmd->add_option("--set", run.overrides, "Override a key: --set time.safety=0.2 (repeatable)")
+        ->expected(1)
+        ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
+    auto* seed_opt = run_cmd->add_option("--seed", seed, "Random seed (replaces scene.seed)");
+    run_cmd->add_option("--out", run.out, "Run directory to create (default runs/<name>-seed<seed>); must not exist");
+    run_cmd->add_flag("--quiet", run.quiet, "No progress lines");
+    run_cmd->add_option("--resume", run.resume,
+                        "Continue the run in this run directory from its newest good checkpoint (no scene file)");
+
+    RenderCommandOptions render;
+    auto* render_cmd = app.add_subcommand("render", "Re-render the figures of a run directory from its snapshots");
+    render_cmd->add_option("run_dir", render.run_dir, "Run directory (holds snapshots/)")->required();
+    render_cmd->add_flag("--svg", render.svg, "Also write SVG figures");
+    render_cmd->add_flag("--broken-bonds", render.broken_bonds, "Overlay broken bonds");
+    bool hide_basement = false;
+    render_cmd->add_flag("--hide-basement", hide_basement, "Do not draw the basement (kinematic) discs");
+    render_cmd->add_option("--width", render.width_px, "Figure width in pixels (default 1600)");
+
+    AnalyseOptions analyse;
+    auto* analyse_cmd = app.add_subcommand("analyse", "Structural metrics of a fault-fold run (metrics.json, strain maps)");
+    analyse_cmd->add_option("run_dir", analyse.run_dir, "Run directory (holds frames/ and snapshots/)")->required();
+    analyse_cmd->add_option("--threshold", analyse.threshold_deg, "Monocline dip threshold, degrees (default 3)");
+    analyse_cmd->add_option("--breach-persist", analyse.breach_persist,
+                            "A breach must persist in this many following entries (default 2: 50 m of slip)");
+    analyse_cmd->add_option("--breach-min-offset", analyse.breach_min_offset_m,
+                            "Least step of the top pregrowth horizon for a breach, m (default: half a layer)");
+    analyse_cmd->add_option("--breach-torn-depth", analyse.breach_torn_depth_m,
+                            "A breach tears every pregrowth layer whose top is less than this below the top "
+                            "pregrowth horizon, m (default 200)");
+
+    EnsembleOptions ensemble;
+    auto* ensemble_cmd = app.add_subcommand("ensemble", "Run N seeds of a fault-fold scene, analyse them, and write ensemble statistics");
+    ensemble_cmd->add_option("scene", ensemble.scene_file, "Scene file (TOML, with [fault_fold])")->required();
+    ensemble_cmd->add_option("--seeds", ensemble.seeds, "Number of members N (seeds S .. S+N-1)")->required();
+    ensemble_cmd->add_option("--first-seed", ensemble.first_seed, "First seed S (default 1)");
+    ensemble_cmd->add_option("-j,--jobs", ensemble.jobs, "Members run at a time (default 1; per rank under mpirun)");
+    ensemble_cmd->add_option("--set", ensemble.overrides, "Override a key for every member (repeatable)")
+        ->expected(1)
+        ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
+    ensemble_cmd->add_option("--out", ensemble.out, "Ensemble directory (default runs/<name>-ensemble); reused to resume");
+    ensemble_cmd->add_option("--wait-timeout", ensemble.wait_timeout_s,
+                             "Under mpirun: seconds rank 0 waits for the other ranks (default 172800)");
+    ensemble_cmd->add_flag("--quiet", ensemble.quiet, "No progress lines");
+
+    LabOptions lab;
+    lab.command_line = command_line;
+    std::uint64_t lab_seed = 0;
+    auto* lab_cmd = app.add_subcommand("lab", "Virtual rock laboratory: tests of a material and calibration (docs/calibration.md)");
+    lab_cmd->require_subcommand(1);
+    std::vector<CLI::Option*> lab_seed_opts;
+    auto lab_test = [&](const char* name, const char* help) {
+        auto* c = lab_cmd->add_subcommand(name, help);
+        c->add_option("scene", lab.scene_file, "Scene file with a [lab] table (TOML)")->required();
+        c->add_option("--set", lab.overrides, "Override a key: --set lab.resolution=coarse (repeatable)")
+            ->expected(1)
+            ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
+        lab_seed_opts.push_back(c->add_option("--seed", lab_seed, "First packing seed (replaces scene.seed)"));
+        c->add_option("--seeds", lab.seeds, "Number of packing seeds (default 1; calibrate: 3)");
+        c->add_option("--out", lab.out, "Output directory (default runs/lab-<name>-<test>); must not exist");
+        c->add_flag("--quiet", lab.quiet, "No progress lines");
+        c->callback([&lab, name] { lab.test = name; });
+        return c;
+    };
+    lab_test("ucs", "Unconfined compression: stress-strain curve, Young's modulus, UCS, broken bonds");
+    lab_test("biaxial", "Biaxial tests at lab.confining stresses (servo walls) and their Mohr-Coulomb fit");
+    lab_test("repose", "Angle of repose of a collapsed column of the unbonded material");
+    auto* cal_cmd = lab_test("calibrate", "Search micro-parameters to hit bulk targets (mean over seeds; NLopt)");
+    cal_cmd->add_option("--material", lab.material, "Material to calibrate (default lab.material)");
+    cal_cmd->add_option("--target", lab.targets, "Bulk target key=value: E (Pa), ucs (Pa), phi (degrees), c (Pa); repeatable")
+        ->required()
+        ->expected(1)
+        ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
+    cal_cmd->add_option("--vary", lab.vary, "Micro-parameter to search (kn, ks, eps_b, mu, c0; repeatable; default one per target)")
+        ->expected(1)
+        ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
+    cal_cmd->add_option("--tolerance", lab.tolerance, "Relative error every target must reach (default 0.03)");
+    cal_cmd->add_option("--max-evals", lab.max_evals, "Evaluations at most (default 20)");
+
+    StudyStabilityOptions stability;
+    auto* study_cmd = app.add_subcommand("study", "Studies of the engine itself (docs/stability.md)");
+    study_cmd->require_subcommand(1);
+    auto* stability_cmd = study_cmd->add_subcommand("stability", "Stiff and extreme cases, each checked against its expected outcome");
+    stability_cmd->add_option("--out", stability.out, "Output folder: stability.md, .json, .csv, cases/ (default runs/stability-study)");
+    stability_cmd->add_option("--doc", stability.doc, "Also write the table into this Markdown file, between its marker lines");
+    stability_cmd->add_option("--scenes", stability.scenes, "Folder of the case scenes (default experiments/stability)");
+    stability_cmd->add_option("--only", stability.only, "Run only these cases (repeatable)")->expected(1)->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
+    stability_cmd->add_flag("--list", stability.list, "List the cases and their expected outcomes");
+    stability_cmd->add_option("--time-scale", stability.time_scale, "Multiply every case's wall-time limit (default 1)");
+    stability_cmd->add_option("--run-case", stability.run_case, "(internal) run one case in this process")->group("");
+    stability_cmd->add_option("--case-dir", stability.case_dir, "(internal) folder of that case")->group("");
+    StudyErrorTimeOptions error_time;
+    auto* error_time_cmd = study_cmd->add_subcommand(
+        "error-vs-time", "Error of each resolution x slip rate x safety level against the finest, slowest, per wall time (docs/error-vs-time.md)");
+    error_time_cmd->add_option("scene", error_time.scene_file, "Scene file (TOML, with [fault_fold])")->required();
+    error_time_cmd->add_option("--levels", error_time.levels, "Levels RES:RATE[:SAFETY[:ESTIMATE[:SETTLE]]]: coarse|medium|paper, slip rate m/s, time-step safety, time.estimate global|local, growth settle s (each default the scene's)")
+        ->required()
+        ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
+    error_time_cmd->add_option("--reference", error_time.reference, "Reference level (default: finest, slowest, smallest safety)");
+    error_time_cmd->add_option("--seeds", error_time.seeds, "Members per level (default 3)");
+    error_time_cmd->add_option("--first-seed", error_time.first_seed, "First seed (default 1)");
+    error_time_cmd->add_option("-j,--jobs", error_time.jobs, "Members run at a time (default 1)");
+    error_time_cmd->add_option("--set", error_time.overrides, "Override a key for every member, e.g. fault_fold.slip=500 (m; repeatable)")
+        ->expected(1)
+        ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
+    error_time_cmd->add_option("--metric", error_time.metrics, "Compare only these: KEY (summary) or KEY@SLIP (m; repeatable)")
+        ->expected(1)
+        ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
+    error_time_cmd->add_option("--tolerance", error_time.tolerance, "Also allow this fraction of |reference mean| (default 0: noise floor only)");
+    error_time_cmd->add_option("--noise-factor", error_time.noise_factor, "Allowance in reference sds (default 1)");
+    error_time_cmd->add_option("--out", error_time.out, "Study folder (default runs/<name>-error-vs-time); reused to resume");
+    error_time_cmd->add_option("--doc", error_time.doc, "Also write the tables into this Markdown file, between its marker lines");
+    error_time_cmd->add_flag("--report-only", error_time.report_only, "Run nothing: compare the ensembles already in --out");
+    error_time_cmd->add_flag("--quiet", error_time.quiet, "No progress lines");
+
+    try {
+        app.parse(argc, argv);
+    } catch (const CLI::ParseError& e) {
+        return app.exit(e) == 0 ? 0 : 2;
+    }
+    if (*seed_opt) run.seed = seed;
+    if (*run_cmd) {
+        if (run.scene_file.empty() && run.resume.empty()) {
+            std::fprintf(stderr, "stratadem run: error: scene is required (a scene file, or --resume RUN_DIR)\n");
+            return 2;
+        }
+        return run_command(run);
+    }
+    if (*render_cmd) {
+        render.basement = !hide_basement;
+        return render_run_directory(render);
+    }
+    if (*analyse_cmd) return analyse_run_directory(analyse);
+    if (*ensemble_cmd) return ensemble_command(ensemble);
+    if (*stability_cmd) return study_stability_command(stability);
+    if (*error_time_cmd) return study_error_time_command(error_time);
+    if (*lab_cmd) {
+        for (auto* opt : lab_seed_opts)
+            if (*opt) lab.seed = lab_seed;
+        return lab_command(lab);
+    }
+    return 2;
+}
+
+} // namespace stratadem
