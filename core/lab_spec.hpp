@@ -2,6 +2,8 @@
 //! \file lab_spec.hpp  The virtual rock laboratory's settings (a scene's [lab] table, SI units):
 //! the sample cut from the experiments' packing generator at a resolution, its loading, and the
 //! angle-of-repose pile. See docs/calibration.md.
+#include "core/resolution.hpp"
+
 #include <string>
 #include <vector>
 
@@ -10,7 +12,7 @@ namespace stratadem {
 struct LabSpec {
     bool enabled = false;              //!< true when the scene has a [lab] table
     std::string material;              //!< name of the [[material]] under test (required)
-    std::string resolution = "paper";  //!< "paper" | "medium" | "coarse": radii x1, x2, x4
+    Resolution resolution = Resolution::paper;  //!< radii x1, x2, x4 (core/resolution.hpp)
     double radius_min = 6.25;          //!< m at paper resolution (as [fault_fold])
     double radius_max = 15.625;        //!< m at paper resolution
     int radius_classes = 4;            //!< equally spaced radius sizes, drawn with weights 1/r
@@ -35,8 +37,8 @@ struct LabSpec {
     double repose_aspect = 1.0;        //!< repose: column height / width
     double repose_time = 400.0;        //!< repose: s of model time the pile is given to come to rest (upper bound)
     double repose_max_speed = 0.01;    //!< repose: m/s, the pile is at rest once every element is slower
-    //! Length scale factor of the resolution: 1, 2 or 4.
-    double scale() const { return resolution == "paper" ? 1.0 : (resolution == "medium" ? 2.0 : 4.0); }
+    //! Length scale factor of the resolution: 1, 2 or 4 (core/resolution.hpp).
+    double scale() const { return length_scale(resolution); }
 };
 
 } // namespace stratadem

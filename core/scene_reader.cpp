@@ -23,7 +23,6 @@ const std::vector<std::string> kBondNames{"none", "all", "within_layer"};  // Bo
 const std::vector<std::string> kSourceNames{"pack", "hex", "file"};        // ParticleSource order
 const std::vector<std::string> kBondAtNames{"start", "after_settle"};
 const std::vector<std::string> kEstimateNames{"global", "local"};  // StepEstimate order
-const std::vector<std::string> kResolutionNames{"paper", "medium", "coarse"};  // FaultFoldSpec::scale 1, 2, 4
 const std::vector<std::string> kSideNames{"right", "left"};                    // hanging-wall side
 const std::vector<std::string> kGrowthNames{"none", "weak", "lithified"};
 constexpr std::int64_t kIntMax = std::numeric_limits<int>::max();
@@ -698,7 +697,7 @@ void read_fault_fold(const Tab& root, SceneSpec& s) {
              "snapshot_every", "frame_every"});
     const FaultFoldSpec d;
     f.enabled = true;
-    f.resolution = kResolutionNames[t.choice("resolution", 2, kResolutionNames)];  // radii x1, x2, x4
+    f.resolution = Resolution(t.choice("resolution", 2, resolution_names()));  // radii x1, x2, x4
     f.width = t.number("width", d.width, Bound::positive, "m");                      // section width, m
     f.height = t.number("height", d.height, Bound::positive, "m");                   // cover thickness, m
     f.dip = t.number("dip", d.dip, Bound::positive, "degrees");                      // fault dip, degrees
@@ -756,7 +755,7 @@ void read_lab(const Tab& root, SceneSpec& s) {
     l.enabled = true;
     l.material = t.text("material", {});                                             // material under test
     require_name(t, "material", l.material, names_of(s.materials), "[[material]]");
-    l.resolution = kResolutionNames[t.choice("resolution", 0, kResolutionNames)];   // radii x1, x2, x4
+    l.resolution = Resolution(t.choice("resolution", 0, resolution_names()));   // radii x1, x2, x4
     l.radius_min = t.number("radius_min", d.radius_min, Bound::positive, "m at paper resolution");
     l.radius_max = t.number("radius_max", d.radius_max, Bound::positive, "m at paper resolution");
     if (l.radius_min > l.radius_max) t.fail("radius_min", "at most radius_max = " + num(l.radius_max));
@@ -960,7 +959,7 @@ std::string to_toml(const SceneSpec& s) {
     if (s.fault_fold.enabled) {
         const FaultFoldSpec& f = s.fault_fold;
         w.section("[fault_fold]");
-        w.put("resolution", str(f.resolution));
+        w.put("resolution", str(to_string(f.resolution)));
         w.put("width", num(f.width));
         w.put("height", num(f.height));
         w.put("dip", num(f.dip));
@@ -994,7 +993,7 @@ std::string to_toml(const SceneSpec& s) {
         for (double c : l.confining) sig.push_back(num(c));
         w.section("[lab]");
         w.put("material", str(l.material));
-        w.put("resolution", str(l.resolution));
+        w.put("resolution", str(to_string(l.resolution)));
         w.put("radius_min", num(l.radius_min));
         w.put("radius_max", num(l.radius_max));
         w.put("radius_classes", whole(l.radius_classes));

@@ -147,7 +147,7 @@ struct OutputSpec {
 //! 4 (coarse), so every layer stays about 3 elements thick.
 struct FaultFoldSpec {
     bool enabled = false;            //!< true when the scene has a [fault_fold] table
-    std::string resolution = "coarse";  //!< "paper" | "medium" | "coarse"
+    Resolution resolution = Resolution::coarse;
     double width = 6250.0;           //!< section width, m
     double height = 2770.0;          //!< cover thickness above the basement, m
     double dip = 70.0;               //!< basement fault dip, degrees
@@ -178,8 +178,8 @@ struct FaultFoldSpec {
     double deposit_settle_speed = 0.01;  //!< m/s: ... ends once every particle is slower
     double snapshot_every = 250.0;   //!< m of slip between full snapshots
     double frame_every = 25.0;       //!< m of slip between light frames
-    //! Length scale factor of the resolution: 1, 2 or 4.
-    double scale() const { return resolution == "paper" ? 1.0 : (resolution == "medium" ? 2.0 : 4.0); }
+    //! Length scale factor of the resolution: 1, 2 or 4 (core/resolution.hpp).
+    double scale() const { return length_scale(resolution); }
 };
 
 struct SceneSpec {

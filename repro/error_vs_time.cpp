@@ -1,6 +1,8 @@
 //! \file error_vs_time.cpp  Levels of an error-vs-time study against their reference (see error_vs_time.hpp).
 #include "repro/error_vs_time.hpp"
 
+#include "core/resolution.hpp"
+
 #include "repro/ensemble.hpp"
 #include "repro/statistics.hpp"
 
@@ -76,7 +78,15 @@ std::string fmt(double v, const char* f = "%.3g")
 
 std::string fmt_j(const json& v, const char* f = "%.3g") { return v.is_number() ? fmt(v.get<double>(), f) : "–"; }
 
-int resolution_rank(const std::string& r) { return r == "paper" ? 0 : r == "medium" ? 1 : r == "coarse" ? 2 : 3; }
+//! paper < medium < coarse (the order of core/resolution.hpp); an unknown name last.
+int resolution_rank(const std::string& r)
+{
+    try {
+        return static_cast<int>(parse_resolution(r));
+    } catch (const std::invalid_argument&) {
+        return 3;
+    }
+}
 
 } // namespace
 

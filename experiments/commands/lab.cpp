@@ -49,7 +49,7 @@ public:
                 {"test", o_.test},
                 {"scene", spec_.name},
                 {"material", material_json(spec_.materials[material_index(spec_, spec_.lab.material, "lab.material")])},
-                {"resolution", spec_.lab.resolution},
+                {"resolution", to_string(spec_.lab.resolution)},
                 {"first_seed", spec_.seed},
                 {"seeds", seeds}};
     }

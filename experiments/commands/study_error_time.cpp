@@ -3,6 +3,7 @@
 #include "experiments/commands/study_error_time.hpp"
 
 #include "core/atomic_file.hpp"
+#include "core/resolution.hpp"
 #include "core/scene_reader.hpp"
 #include "experiments/runtime/child_process.hpp"
 #include "experiments/runtime/progress.hpp"
@@ -93,10 +94,11 @@ LevelSpec parse_level(const std::string& text, const LevelDefaults& scene)
                                     "rate in m/s, time-step safety factor, time.estimate global|local, growth " +
                                     "settle fault_fold.deposit_settle_time in s)");
     LevelSpec l;
-    l.resolution = parts[0];
-    if (l.resolution != "coarse" && l.resolution != "medium" && l.resolution != "paper")
-        throw std::invalid_argument("level '" + text + "': resolution '" + l.resolution +
-                                    "' must be coarse, medium or paper");
+    try {
+        l.resolution = to_string(parse_resolution(parts[0]));
+    } catch (const std::invalid_argument& e) {
+        throw std::invalid_argument("level '" + text + "': " + e.what());
+    }
     l.slip_rate = parse_positive(parts[1], text, "slip rate (m/s)");
     l.safety = parts.size() >= 3 ? parse_positive(parts[2], text, "time-step safety") : scene.safety;
     if (l.safety > 1) throw std::invalid_argument("level '" + text + "': time-step safety must be in (0, 1]");

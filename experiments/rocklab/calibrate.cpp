@@ -331,7 +331,7 @@ int run_calibration(const SceneSpec& spec, const CalibrationRequest& o, RunDirec
     const MaterialSpec m = cal.material_at(best.params);
     std::ostringstream head;
     head << "# Calibrated by `stratadem lab calibrate` on scene '" << spec.name << "' at resolution "
-         << spec.lab.resolution << ", seeds " << spec.seed << ".." << spec.seed + cal.seeds() - 1 << ":\n"
+         << to_string(spec.lab.resolution) << ", seeds " << spec.seed << ".." << spec.seed + cal.seeds() - 1 << ":\n"
          << "#   " << o.command_line << "\n";
     for (std::size_t t = 0; t < cal.targets().size(); ++t)
         head << "#   " << cal.targets()[t].key << " = " << g(best.mean[t]) << " +- " << g(best.sd[t]) << " "
@@ -341,7 +341,7 @@ int run_calibration(const SceneSpec& spec, const CalibrationRequest& o, RunDirec
     dir.write_file("calibrated.toml", material_toml(m, head.str()));
 
     results = {{"format", "stratadem-lab-1"}, {"test", "calibrate"}, {"scene", spec.name},
-               {"resolution", spec.lab.resolution}, {"first_seed", spec.seed}, {"seeds", cal.seeds()},
+               {"resolution", to_string(spec.lab.resolution)}, {"first_seed", spec.seed}, {"seeds", cal.seeds()},
                {"tolerance", o.tolerance}, {"reached", reached}, {"stop", stop}};
     for (const Target& t : cal.targets()) results["targets"][t.key] = t.value;
     results["vary"] = cal.params();

@@ -133,7 +133,7 @@ nlohmann::json repose_json(const SceneSpec& spec, const LabProgress& progress)
             {"test", "repose"},
             {"scene", spec.name},
             {"material", material_json(spec.materials[mat])},
-            {"resolution", spec.lab.resolution},
+            {"resolution", to_string(spec.lab.resolution)},
             {"seed", spec.seed},
             {"angle_of_repose_deg", r.angle_deg},
             {"fit_r2", r.fit_r2},

@@ -28,7 +28,7 @@ LabGeometry lab_geometry(const SceneSpec& spec)
 std::vector<PairRule> lab_pair_rules(const SceneSpec& spec)
 {
     std::vector<PairRule> rules = pair_rule_table(spec);
-    for (PairRule& r : rules) r.c0 *= spec.lab.scale();
+    for (PairRule& r : rules) r.c0 *= cohesion_scale(spec.lab.resolution);  // core/resolution.hpp
     return rules;
 }
 

@@ -129,8 +129,7 @@ Scene build_fault_fold(const SceneSpec& spec)
             PairRule r;
             if (a < nm && b < nm) {
                 r = base[static_cast<std::size_t>(a) * nm + b];
-                // cohesion is a force per contact: c0 ~ c * 2 r keeps the bulk cohesion c at every resolution
-                r.c0 *= f.scale();
+                r.c0 *= cohesion_scale(f.resolution);  // core/resolution.hpp
             } else {
                 const int other = a < nm ? a : b;
                 r.kn = spec.materials[other < nm ? other : 0].kn;
@@ -179,7 +178,7 @@ public:
         if (resume) {
             restore_schedule(*resume);
         } else {
-            note("fault-fold scene '" + scene_.spec.name + "', resolution " + f_.resolution + " (radii " +
+            note("fault-fold scene '" + scene_.spec.name + "', resolution " + to_string(f_.resolution) + " (radii " +
                  num(g_.rmin) + "-" + num(g_.rmax) + " m, layers " + num(g_.layer_thickness) + " m), " +
                  std::to_string(e_.state().n) + " elements before settling, dt = " + num(scene_.dt) +
                  " s (critical step estimates " + both_estimates(scene_) + ")");
@@ -360,7 +359,7 @@ private:
         const std::filesystem::path fig = std::filesystem::path(dir_.path()) / name;
         std::filesystem::create_directories(fig.parent_path());
         RenderOptions opt;
-        opt.title = scene_.spec.name + " (" + f_.resolution + "): slip " + num(std::round(fr.slip)) + " m";
+        opt.title = scene_.spec.name + " (" + to_string(f_.resolution) + "): slip " + num(std::round(fr.slip)) + " m";
         render_frame(fr, fig.string(), opt);
         dir_.log("snapshot " + file + ", figure " + fig.string());
     }

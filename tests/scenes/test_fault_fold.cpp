@@ -64,7 +64,7 @@ std::map<std::int64_t, Kinematic> kinematic_by_id(const Engine& e)
 TEST(FaultFold, HangingWallMovesExactlyDownDip)
 {
     const SceneSpec spec = read_scene(testing::source_path(kScene), kOverrides);
-    ASSERT_EQ(spec.fault_fold.resolution, "coarse");
+    ASSERT_EQ(spec.fault_fold.resolution, Resolution::coarse);
     ASSERT_DOUBLE_EQ(spec.fault_fold.dip, 70.0);
     ASSERT_TRUE(spec.fault_fold.hanging_wall_right);
     Scene scene = build_fault_fold(spec);
@@ -190,7 +190,7 @@ TEST(FaultFold, RunDirectoryContents)
     const SceneSpec resolved = read_scene(out + "/config.resolved.toml");
     EXPECT_DOUBLE_EQ(resolved.fault_fold.width, 1500.0);
     EXPECT_DOUBLE_EQ(resolved.fault_fold.slip, 8.0);
-    EXPECT_EQ(resolved.fault_fold.resolution, "coarse");
+    EXPECT_EQ(resolved.fault_fold.resolution, Resolution::coarse);
     // no staging folder left beside it
     std::size_t entries = 0;
     for (const auto& e : fs::directory_iterator(tmp.path())) entries += e.path().filename() != "run.log";
