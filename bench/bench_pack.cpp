@@ -3,6 +3,7 @@
 
 #include "core/atomic_file.hpp"
 #include "core/random.hpp"
+#include "experiments/runtime/child_process.hpp"
 #include "kernels/diagnostics.hpp"
 #include "kernels/particles.hpp"
 
@@ -12,6 +13,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <exception>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -192,9 +194,11 @@ void settle(SettledPack& pack, std::vector<Disc> discs, const PackRecipe& rc)
 std::string default_cache_dir()
 {
     if (const char* env = std::getenv("STRATADEM_BENCH_CACHE"); env && *env) return env;
-    std::error_code ec;
-    const auto exe = std::filesystem::read_symlink("/proc/self/exe", ec);
-    if (!ec && exe.has_parent_path()) return exe.parent_path().string();
+    try {
+        const std::filesystem::path exe = current_executable();
+        if (exe.has_parent_path()) return exe.parent_path().string();
+    } catch (const std::exception&) {  // no /proc/self/exe: the working directory
+    }
     return ".";
 }
 

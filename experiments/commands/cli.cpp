@@ -1,3 +1,4 @@
+//! \file cli.cpp  The stratadem command line: subcommands, their options, dispatch (see cli.hpp).
 #include "experiments/commands/cli.hpp"
 
 #include "experiments/commands/analyse.hpp"
@@ -7,6 +8,7 @@
 #include "experiments/commands/run.hpp"
 #include "experiments/commands/study_error_time.hpp"
 #include "experiments/commands/study_stability.hpp"
+#include "experiments/runtime/child_process.hpp"
 
 #include <CLI/CLI.hpp>
 #include <cstdio>
@@ -16,6 +18,7 @@ namespace stratadem {
 
 int cli_main(int argc, char** argv)
 {
+    die_with_parent_if_asked();  // an ensemble's member: before Kokkos starts any thread
     std::string command_line;
     for (int i = 0; i < argc; ++i) command_line += (i ? " " : "") + std::string(argv[i]);
     // Kokkos takes its own --kokkos-* options (e.g. --kokkos-num-threads) out of argv

@@ -2,6 +2,7 @@
 //! environment, aggregation (see ensemble.hpp).
 #include "core/text_file.hpp"
 #include "experiments/commands/ensemble.hpp"
+#include "experiments/runtime/child_process.hpp"
 #include "experiments/runtime/python_script.hpp"
 
 #include "core/atomic_file.hpp"
@@ -16,7 +17,6 @@
 #include <cerrno>
 #include <chrono>
 #include <cmath>
-#include <csignal>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -34,11 +34,7 @@
 
 #include <fcntl.h>
 #include <sys/file.h>
-#include <sys/prctl.h>
-#include <sys/wait.h>
 #include <unistd.h>
-
-extern char** environ;
 
 namespace fs = std::filesystem;
 using nlohmann::json;
@@ -111,73 +107,6 @@ Rank detect_rank()
     return r;
 }
 
-std::string self_exe()
-{
-    std::vector<char> buf(4096);
-    const ssize_t n = ::readlink("/proc/self/exe", buf.data(), buf.size() - 1);
-    if (n <= 0) throw std::runtime_error(std::string("cannot read /proc/self/exe: ") + std::strerror(errno));
-    return std::string(buf.data(), static_cast<std::size_t>(n));
-}
-
-//! Starts argv[0] with these arguments (no shell), stdin from /dev/null, stdout and stderr to `log`
-//! (truncated unless `append`), `env` as its environment (nullptr: this process's). The child is killed
-//! (SIGKILL) if this process dies. Throws std::runtime_error when the log cannot be opened or fork fails.
-pid_t spawn(const std::vector<std::string>& args, const std::string& log, bool append,
-            const std::vector<std::string>* env = nullptr)
-{
-    std::vector<char*> argv;
-    for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
-    argv.push_back(nullptr);
-    std::vector<char*> envp;
-    if (env) {
-        for (const auto& e : *env) envp.push_back(const_cast<char*>(e.c_str()));
-        envp.push_back(nullptr);
-    }
-    const int out = ::open(log.c_str(), O_WRONLY | O_CREAT | O_CLOEXEC | (append ? O_APPEND : O_TRUNC), 0644);
-    if (out < 0) throw std::runtime_error("cannot open '" + log + "': " + std::strerror(errno));
-    const int in = ::open("/dev/null", O_RDONLY | O_CLOEXEC);
-    if (in < 0) {
-        ::close(out);
-        throw std::runtime_error(std::string("cannot open /dev/null: ") + std::strerror(errno));
-    }
-    const pid_t parent = ::getpid();
-    std::fflush(stdout);
-    std::fflush(stderr);
-    const pid_t pid = ::fork();
-    if (pid == 0) {  // child: only async-signal-safe calls until exec
-        ::prctl(PR_SET_PDEATHSIG, SIGKILL);
-        if (::getppid() != parent) ::_exit(127);
-        ::dup2(in, 0);
-        ::dup2(out, 1);
-        ::dup2(out, 2);
-        if (env)
-            ::execve(argv[0], argv.data(), envp.data());
-        else
-            ::execv(argv[0], argv.data());
-        const char msg[] = "stratadem ensemble: exec failed\n";
-        if (::write(2, msg, sizeof msg - 1) < 0) {}
-        ::_exit(127);
-    }
-    const int err = errno;
-    ::close(out);
-    ::close(in);
-    if (pid < 0) throw std::runtime_error(std::string("fork failed: ") + std::strerror(err));
-    return pid;
-}
-
-//! Exit status of a reaped child: the status, or -N when killed by signal N.
-int decode_status(int st)
-{
-    if (WIFEXITED(st)) return WEXITSTATUS(st);
-    if (WIFSIGNALED(st)) return -WTERMSIG(st);
-    return -1000;
-}
-
-std::string describe_status(int s)
-{
-    return s >= 0 ? "exit status " + std::to_string(s) : "killed by signal " + std::to_string(-s);
-}
-
 //! scripts/plot_ensemble.py: next to the binary's tree, else the source tree.
 std::string find_plot_script(const std::string& binary) { return find_script(binary, "plot_ensemble.py"); }
 
@@ -224,16 +153,15 @@ public:
             }
             bool changed = false;
             for (auto it = running_.begin(); it != running_.end();) {
-                int st = 0;
-                const pid_t r = ::waitpid((*it)->pid, &st, WNOHANG);
-                if (r == 0 || (r < 0 && errno == EINTR)) {
+                const std::optional<int> ended = poll_child((*it)->pid);
+                if (!ended) {
                     ++it;
                     continue;
                 }
                 Job& j = **it;
                 it = running_.erase(it);
                 changed = true;
-                const int status = r < 0 ? -1000 : decode_status(st);
+                const int status = *ended;
                 const double secs = std::chrono::duration<double>(Clock::now() - j.started).count();
                 if (j.step == Job::run || j.step == Job::resume) {
                     const bool resumed = j.step == Job::resume;
@@ -252,7 +180,7 @@ public:
                         j.step = Job::run;
                         queue_.push_front(&j);
                     } else {
-                        mark_failed(j, "run", status == 0 ? -1000 : status);
+                        mark_failed(j, "run", status == 0 ? kNoChildStatus : status);
                     }
                 } else {
                     if (status == 0 && member_state(j.dir) == MemberState::analysed) {
@@ -260,7 +188,7 @@ public:
                         j.step = Job::done;
                         finished_one(j);
                     } else {
-                        mark_failed(j, "analyse", status == 0 ? -1000 : status);
+                        mark_failed(j, "analyse", status == 0 ? kNoChildStatus : status);
                     }
                 }
             }
@@ -294,13 +222,13 @@ private:
             args.insert(args.end(), {"analyse", j.dir});
         }
         try {
-            j.pid = spawn(args, j.log, append);
+            j.pid = start_child(args, {j.log, append, {}, true});  // a member dies with the ensemble
         } catch (const std::exception& e) {
             std::fprintf(stderr, "stratadem ensemble: error: seed %llu: %s\n", static_cast<unsigned long long>(j.seed),
                          e.what());
             j.failed_step = j.step == Job::analyse ? "analyse" : "run";
             j.step = Job::failed;
-            j.exit_status = -1000;
+            j.exit_status = kNoChildStatus;
             return false;
         }
         j.started = Clock::now();
@@ -318,7 +246,7 @@ private:
         j.exit_status = status;
         std::fprintf(stderr, "stratadem ensemble: seed %llu: %s failed (%s); log %s%s\n",
                      static_cast<unsigned long long>(j.seed), step,
-                     status == -1000 ? "no finished output" : describe_status(status).c_str(), j.log.c_str(),
+                     status == kNoChildStatus ? "no finished output" : describe_status(status).c_str(), j.log.c_str(),
                      std::string(step) == "run" ? (", run log " + j.dir + "/log.txt").c_str() : "");
         finished_one(j);
     }
@@ -420,15 +348,9 @@ void run_plot(const EnsembleOptions& o, const std::string& binary, const fs::pat
     fs::create_directories(dir / "figures", ec);
     const std::string png = (dir / "figures" / "ensemble_boxplots.png").string();
     const std::string log = (dir / "logs" / "plot_ensemble.txt").string();
-    std::vector<std::string> env;
-    for (char** e = environ; e && *e; ++e)
-        if (std::strncmp(*e, "MPLBACKEND=", 11) != 0) env.emplace_back(*e);
-    env.emplace_back("MPLBACKEND=Agg");
     try {
-        const pid_t pid = spawn({o.python, script, (dir / "ensemble.json").string(), png}, log, false, &env);
-        int st = 0;
-        while (::waitpid(pid, &st, 0) < 0 && errno == EINTR) {}
-        const int status = decode_status(st);
+        const int status =
+            wait_child(start_child({o.python, script, (dir / "ensemble.json").string(), png}, {log, false, {"MPLBACKEND=Agg"}}));
         if (status != 0 || !fs::is_regular_file(png, ec))
             std::fprintf(stderr, "stratadem ensemble: warning: %s failed (%s): no box plots; see %s\n", script.c_str(),
                          describe_status(status).c_str(), log.c_str());
@@ -471,7 +393,7 @@ int ensemble_command(const EnsembleOptions& o)
     }
     std::string binary;
     try {
-        binary = o.binary.empty() ? self_exe() : o.binary;
+        binary = o.binary.empty() ? current_executable() : o.binary;
     } catch (const std::exception& e) {
         return fail(1, e.what());
     }

@@ -11,9 +11,9 @@
 //!   figures/ensemble_boxplots.png  box plots by scripts/plot_ensemble.py (only if /usr/bin/python3 exists)
 //!   ranks/rank-R.json          MPI mode only: rank R's completion marker
 //!
-//! Each member is a separate process of the same binary (/proc/self/exe), J at a time (fork/exec,
-//! waitpid; no shell), started in seed order; a member killed with the ensemble gets SIGKILL
-//! (PR_SET_PDEATHSIG). Resuming: a member whose directory holds a finished run (log.txt's last line
+//! Each member is a separate process of the same binary (/proc/self/exe), J at a time (posix_spawn and
+//! waitpid, experiments/runtime/child_process.hpp; no shell), started in seed order; a member killed with the
+//! ensemble gets SIGKILL (PR_SET_PDEATHSIG, which the member sets itself: SpawnOptions::die_with_parent). Resuming: a member whose directory holds a finished run (log.txt's last line
 //! starts with "done:") is not rerun (only analysed if metrics.json is missing); an unfinished one with a
 //! restart checkpoint is continued from it (`run --resume`), and any other member directory (no usable
 //! checkpoint; leftover seed-K.partial.* staging folders) is removed and the member rerun.

@@ -253,8 +253,7 @@ int study_stability_command(const StudyStabilityOptions& o)
         } else if (!in) {
             r.outcome = "crashed";
             r.message = "the case ended without a result (" +
-                        (ch.status >= 0 ? "exit status " + std::to_string(ch.status)
-                                        : "killed by signal " + std::to_string(-ch.status)) +
+                        describe_status(ch.status) +
                         "); see " + (dir / "child.log").string();
         } else {
             try {

@@ -1,16 +1,28 @@
+//! \file python_script.cpp  The plotting scripts: found and run (see python_script.hpp).
 #include "experiments/runtime/python_script.hpp"
 
-#include <cerrno>
+#include "experiments/runtime/child_process.hpp"
+
 #include <cstdio>
-#include <cstdlib>
-#include <cstring>
-#include <fcntl.h>
+#include <exception>
 #include <filesystem>
-#include <sys/wait.h>
 #include <unistd.h>
 
 namespace stratadem {
 namespace fs = std::filesystem;
+namespace {
+
+//! The running binary's path; "" when unreadable (then only the source tree is searched).
+std::string self_binary()
+{
+    try {
+        return current_executable();
+    } catch (const std::exception&) {
+        return {};
+    }
+}
+
+} // namespace
 
 std::string find_script(const std::string& binary, const std::string& name)
 {
@@ -30,13 +42,6 @@ std::string find_script(const std::string& binary, const std::string& name)
     return {};
 }
 
-std::string self_binary()
-{
-    std::error_code ec;
-    const fs::path p = fs::read_symlink("/proc/self/exe", ec);
-    return ec ? std::string() : p.string();
-}
-
 bool run_python_script(const std::string& who, const std::string& script_name, const std::vector<std::string>& args,
                        const std::string& log, const std::string& python)
 {
@@ -50,26 +55,14 @@ bool run_python_script(const std::string& who, const std::string& script_name, c
         std::fprintf(stderr, "%s: note: scripts/%s not found: no figures\n", who.c_str(), script_name.c_str());
         return false;
     }
-    std::vector<std::string> argv_s{python, script};
-    argv_s.insert(argv_s.end(), args.begin(), args.end());
-    std::vector<char*> argv;
-    for (auto& a : argv_s) argv.push_back(a.data());
-    argv.push_back(nullptr);
-    const pid_t pid = ::fork();
-    if (pid < 0) return false;
-    if (pid == 0) {
-        const int fd = ::open(log.c_str(), O_WRONLY | O_CREAT | O_APPEND, 0644);
-        if (fd >= 0) {
-            ::dup2(fd, 1);
-            ::dup2(fd, 2);
-        }
-        ::setenv("MPLBACKEND", "Agg", 1);
-        ::execv(argv[0], argv.data());
-        ::_exit(127);
+    std::vector<std::string> argv{python, script};
+    argv.insert(argv.end(), args.begin(), args.end());
+    int status = kNoChildStatus;
+    try {
+        status = wait_child(start_child(argv, {log, true, {"MPLBACKEND=Agg"}}));
+    } catch (const std::exception&) {  // reported below as a failed script
     }
-    int st = 0;
-    while (::waitpid(pid, &st, 0) < 0 && errno == EINTR) {}
-    const bool ok = WIFEXITED(st) && WEXITSTATUS(st) == 0;
+    const bool ok = status == 0;
     if (!ok) std::fprintf(stderr, "%s: warning: %s failed: no figures; see %s\n", who.c_str(), script.c_str(), log.c_str());
     return ok;
 }

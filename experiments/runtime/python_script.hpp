@@ -10,11 +10,9 @@ namespace stratadem {
 //! this binary was built from; "" if neither exists.
 std::string find_script(const std::string& binary, const std::string& name);
 
-//! The running binary's path (/proc/self/exe).
-std::string self_binary();
-
-//! Runs `python script args...` with MPLBACKEND=Agg, its output appended to `log`; waits. Returns
-//! false (after a note on stderr naming `who`) when python or the script is missing or it fails.
+//! Runs `python script args...` (child_process.hpp) with MPLBACKEND=Agg, its output appended to `log`;
+//! waits. Returns false (after a note on stderr naming `who`) when python or the script is missing or it
+//! fails.
 bool run_python_script(const std::string& who, const std::string& script_name, const std::vector<std::string>& args,
                        const std::string& log, const std::string& python = "/usr/bin/python3");
 
