@@ -19,9 +19,11 @@ add_library(stratadem_rocklab STATIC
   rocklab/sample.cpp rocklab/tests.cpp rocklab/walls.cpp)
 target_link_libraries(stratadem_rocklab PUBLIC stratadem_scenes nlohmann_json::nlohmann_json PRIVATE NLopt::nlopt)
 
-# studies/: the stability study's cases and runs
-add_library(stratadem_studies STATIC studies/stability_cases.cpp studies/stability_run.cpp)
-target_link_libraries(stratadem_studies PUBLIC stratadem_scenes)
+# studies/: the stability study's cases and runs; the ensemble runner (members, ranks, statistics)
+add_library(stratadem_studies STATIC
+  studies/ensemble_ranks.cpp studies/ensemble_runner.cpp studies/ensemble_scheduler.cpp studies/stability_cases.cpp
+  studies/stability_run.cpp)
+target_link_libraries(stratadem_studies PUBLIC stratadem_scenes nlohmann_json::nlohmann_json)
 
 # commands/: one file per subcommand, and the CLI that dispatches them
 add_library(stratadem_app STATIC
