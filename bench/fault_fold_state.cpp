@@ -39,7 +39,7 @@ void make_run(const fs::path& run, const std::string& resolution)
                    "output.checkpoint_every_slip=" + std::to_string(kCheckpointEverySlip)};
     o.out = run.string();
     o.command_line = "stratadem_bench (FaultFold/" + resolution + " cache)";
-    if (run_scene(o) != 0 || !finished(run))
+    if (run_scene(o) != ExitStatus::done || !finished(run))
         throw std::runtime_error("FaultFold/" + resolution + ": the run that makes the cached state in " + run.string() +
                                  " did not finish (see its log.txt)");
 }

@@ -32,7 +32,7 @@ namespace {
 constexpr double kPi = 3.14159265358979323846;
 constexpr double strain_window = 50.0;  //!< m of slip for the incremental-strain fault tip
 
-int fail(int status, const std::string& message)
+ExitStatus fail(ExitStatus status, const std::string& message)
 {
     std::fprintf(stderr, "stratadem analyse: error: %s\n", message.c_str());
     return status;
@@ -336,39 +336,46 @@ json make_summary(json& entries, const json& geometry, double bin_width, double 
 
 } // namespace
 
-int analyse_run_directory(const AnalyseOptions& options)
+ExitStatus analyse_run_directory(const AnalyseOptions& options)
 {
     const fs::path run_dir(options.run_dir);
     std::error_code ec;
-    if (!fs::is_directory(run_dir, ec)) return fail(2, "run directory '" + options.run_dir + "' does not exist");
+    if (!fs::is_directory(run_dir, ec))
+        return fail(ExitStatus::bad_input, "run directory '" + options.run_dir + "' does not exist");
     if (!(options.threshold_deg > 0 && options.threshold_deg < 90))
-        return fail(2, "--threshold must be between 0 and 90 degrees");
+        return fail(ExitStatus::bad_input, "--threshold must be between 0 and 90 degrees");
     if (options.breach_persist < 0 || options.breach_persist > 1000)
-        return fail(2, "--breach-persist must be between 0 and 1000 entries (got " + std::to_string(options.breach_persist) + ")");
+        return fail(ExitStatus::bad_input, "--breach-persist must be between 0 and 1000 entries (got " +
+                                               std::to_string(options.breach_persist) + ")");
     if (!std::isfinite(options.breach_min_offset_m))
-        return fail(2, "--breach-min-offset must be a number of m (< 0: half the layer thickness)");
+        return fail(ExitStatus::bad_input, "--breach-min-offset must be a number of m (< 0: half the layer thickness)");
     if (!(options.breach_torn_depth_m >= 0 && options.breach_torn_depth_m < 1e5))
-        return fail(2, "--breach-torn-depth must be between 0 and 1e5 m (got " + std::to_string(options.breach_torn_depth_m) + ")");
+        return fail(ExitStatus::bad_input, "--breach-torn-depth must be between 0 and 1e5 m (got " +
+                                               std::to_string(options.breach_torn_depth_m) + ")");
     const std::vector<fs::path> snaps = files_in(run_dir / "snapshots", "snap_");
     const std::vector<fs::path> frames = files_in(run_dir / "frames", "frame_");
     if (snaps.empty() && frames.empty())
-        return fail(2, "no frames (frames/frame_NNNN.h5) or snapshots (snapshots/snap_NNNN.h5) in run directory '" +
-                           options.run_dir + "'");
+        return fail(ExitStatus::bad_input,
+                    "no frames (frames/frame_NNNN.h5) or snapshots (snapshots/snap_NNNN.h5) in run directory '" +
+                        options.run_dir + "'");
 
     // ---- geometry from the resolved configuration
     const fs::path config = run_dir / "config.resolved.toml";
     SceneSpec spec;
     try {
         std::ifstream in(config);
-        if (!in) return fail(2, "cannot read '" + config.string() + "' (the run's resolved configuration)");
+        if (!in)
+            return fail(ExitStatus::bad_input,
+                        "cannot read '" + config.string() + "' (the run's resolved configuration)");
         std::stringstream text;
         text << in.rdbuf();
         spec = parse_scene(text.str(), config.string());
     } catch (const std::exception& err) {
-        return fail(2, err.what());
+        return fail(ExitStatus::bad_input, err.what());
     }
     if (!spec.fault_fold.enabled)
-        return fail(2, "'" + config.string() + "' has no [fault_fold] table: analyse needs a fault-fold run");
+        return fail(ExitStatus::bad_input,
+                    "'" + config.string() + "' has no [fault_fold] table: analyse needs a fault-fold run");
     const FaultFoldSpec& ff = spec.fault_fold;
     const bool hw_right = ff.hanging_wall_right;
     const double tip_actual = ff.tip_x < 0 ? 0.5 * ff.width : ff.tip_x;
@@ -491,7 +498,7 @@ int analyse_run_directory(const AnalyseOptions& options)
             if (cur.snapshot && have_prev_snapshot) {
                 const StrainField sf = particle_strain(prev_snapshot.frame, cur.frame, StrainOptions{});
                 fs::create_directories(figures, ec);
-                if (ec) return fail(1, "cannot create '" + figures.string() + "': " + ec.message());
+                if (ec) return fail(ExitStatus::failed, "cannot create '" + figures.string() + "': " + ec.message());
                 char name[64];
                 std::snprintf(name, sizeof name, "strain_%04d.png", cur.index);
                 StrainMapOptions so;
@@ -506,7 +513,7 @@ int analyse_run_directory(const AnalyseOptions& options)
                     try {
                         render_strain_map(sf.x, sf.y, sf.r, sf.gamma, sf.dilatation, png, so);
                     } catch (const std::exception& err) {
-                        return fail(1, err.what());
+                        return fail(ExitStatus::failed, err.what());
                     }
                     written.push_back(png);
                     std::printf("%s\n", png.c_str());
@@ -524,7 +531,7 @@ int analyse_run_directory(const AnalyseOptions& options)
             while (history.size() > 4) history.pop_front();
         }
     } catch (const std::exception& err) {
-        return fail(2, err.what());
+        return fail(ExitStatus::bad_input, err.what());
     }
 
     json out;
@@ -558,10 +565,10 @@ int analyse_run_directory(const AnalyseOptions& options)
     try {
         write_file_atomically(path, out.dump(1) + "\n");
     } catch (const std::exception& err) {
-        return fail(1, err.what());
+        return fail(ExitStatus::failed, err.what());
     }
     std::printf("%s\n", path.c_str());
-    return 0;
+    return ExitStatus::done;
 }
 
 } // namespace stratadem

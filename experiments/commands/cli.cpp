@@ -9,16 +9,18 @@
 #include "experiments/commands/study_error_time.hpp"
 #include "experiments/commands/study_stability.hpp"
 #include "experiments/runtime/child_process.hpp"
+#include "experiments/runtime/exit_status.hpp"
 
 #include <CLI/CLI.hpp>
 #include <cstdio>
 #include <Kokkos_Core.hpp>
 
 namespace stratadem {
+namespace {
 
-int cli_main(int argc, char** argv)
+//! The options of every subcommand; runs the one given.
+ExitStatus parse_and_run(int argc, char** argv)
 {
-    die_with_parent_if_asked();  // an ensemble's member: before Kokkos starts any thread
     std::string command_line;
     for (int i = 0; i < argc; ++i) command_line += (i ? " " : "") + std::string(argv[i]);
     // Kokkos takes its own --kokkos-* options (e.g. --kokkos-num-threads) out of argv
@@ -149,13 +151,13 @@ int cli_main(int argc, char** argv)
     try {
         app.parse(argc, argv);
     } catch (const CLI::ParseError& e) {
-        return app.exit(e) == 0 ? 0 : 2;
+        return app.exit(e) == 0 ? ExitStatus::done : ExitStatus::bad_input;
     }
     if (*seed_opt) run.seed = seed;
     if (*run_cmd) {
         if (run.scene_file.empty() && run.resume.empty()) {
             std::fprintf(stderr, "stratadem run: error: scene is required (a scene file, or --resume RUN_DIR)\n");
-            return 2;
+            return ExitStatus::bad_input;
         }
         return run_command(run);
     }
@@ -172,7 +174,15 @@ int cli_main(int argc, char** argv)
             if (*opt) lab.seed = lab_seed;
         return lab_command(lab);
     }
-    return 2;
+    return ExitStatus::bad_input;
+}
+
+} // namespace
+
+int cli_main(int argc, char** argv)
+{
+    die_with_parent_if_asked();  // an ensemble's member: before Kokkos starts any thread
+    return exit_code(parse_and_run(argc, argv));
 }
 
 } // namespace stratadem

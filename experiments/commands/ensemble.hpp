@@ -10,8 +10,8 @@ namespace stratadem {
 
 using EnsembleOptions = EnsembleRequest;
 
-//! Refuses (status 2) N outside 1..1000000, J outside 1..4096, a --wait-timeout not > 0 and seeds past
+//! Refuses (bad_input) N outside 1..1000000, J outside 1..4096, a --wait-timeout not > 0 and seeds past
 //! 2^64; else runs the ensemble (run_ensemble).
-int ensemble_command(const EnsembleOptions& options);
+ExitStatus ensemble_command(const EnsembleOptions& options);
 
 } // namespace stratadem

@@ -162,7 +162,7 @@ CalibrationRequest calibration_request(const LabOptions& o)
 
 } // namespace
 
-int lab_command(const LabOptions& o)
+ExitStatus lab_command(const LabOptions& o)
 {
     const std::string who = "stratadem lab " + o.test;
     SceneSpec spec;
@@ -177,7 +177,7 @@ int lab_command(const LabOptions& o)
         if (o.test == "calibrate") check_calibration_request(spec, calibration_request(o));
     } catch (const std::exception& err) {
         std::fprintf(stderr, "%s: error: %s\n", who.c_str(), err.what());
-        return 2;
+        return ExitStatus::bad_input;
     }
     const std::string out = o.out.empty() ? "runs/lab-" + spec.name + "-" + o.test : o.out;
     std::unique_ptr<RunDirectory> dir;
@@ -185,12 +185,12 @@ int lab_command(const LabOptions& o)
         dir = std::make_unique<RunDirectory>(out, spec.resolved_toml);
     } catch (const std::exception& err) {
         std::fprintf(stderr, "%s: error: %s\n", who.c_str(), err.what());
-        return 2;
+        return ExitStatus::bad_input;
     }
     const Provenance prov = make_provenance(spec.seed, spec.name, spec.resolved_toml, o.command_line);
     dir->log(provenance_text(prov));
     LabRun run(o, spec, *dir);
-    int status = 0;
+    ExitStatus status = ExitStatus::done;
     json results;
     try {
         if (o.test == "ucs") results = run.ucs();
@@ -202,7 +202,7 @@ int lab_command(const LabOptions& o)
     } catch (const std::exception& err) {
         dir->log(std::string("failed: ") + err.what());
         std::fprintf(stderr, "%s: failed: %s\n(output so far kept in %s)\n", who.c_str(), err.what(), out.c_str());
-        return 1;
+        return ExitStatus::failed;
     }
     std::error_code ec;
     fs::create_directories(fs::path(out) / "figures", ec);

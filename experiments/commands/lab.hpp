@@ -9,9 +9,11 @@
 //!
 //! Writes DIR (default runs/lab-<scene name>-<test>; must not exist): results.json, curves/*.csv, figures/*.png
 //! (scripts/plot_lab.py), log.txt, config.resolved.toml; calibrate also writes calibrated.toml, a [[material]]
-//! block that scenes can `include`. Seeds S .. S+N-1 (S = scene.seed unless --seed). Exit status: 0 done;
-//! 1 a test failed (guard tripped, sample did not consolidate); 2 bad input; 4 (calibrate) the targets were
-//! not reached within --tolerance (the best point is still written).
+//! block that scenes can `include`. Seeds S .. S+N-1 (S = scene.seed unless --seed). Exit status: done (0);
+//! failed (1) a test failed (guard tripped, sample did not consolidate); bad_input (2); not_reached (4,
+//! calibrate) the targets were not reached within --tolerance (the best point is still written).
+#include "experiments/runtime/exit_status.hpp"
+
 #include <cstdint>
 #include <optional>
 #include <string>
@@ -36,6 +38,6 @@ struct LabOptions {
     int max_evals = 20;                  //!< evaluations of the optimiser at most
 };
 
-int lab_command(const LabOptions& o);
+ExitStatus lab_command(const LabOptions& o);
 
 } // namespace stratadem

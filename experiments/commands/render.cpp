@@ -18,7 +18,7 @@ namespace fs = std::filesystem;
 namespace stratadem {
 namespace {
 
-int fail(int status, const std::string& message)
+ExitStatus fail(ExitStatus status, const std::string& message)
 {
     std::fprintf(stderr, "stratadem render: error: %s\n", message.c_str());
     return status;
@@ -51,14 +51,16 @@ void extend_window(RenderOptions& o, const Frame& f)
 
 } // namespace
 
-int render_run_directory(const RenderCommandOptions& options)
+ExitStatus render_run_directory(const RenderCommandOptions& options)
 {
     const fs::path run_dir(options.run_dir);
     std::error_code ec;
-    if (!fs::is_directory(run_dir, ec)) return fail(2, "run directory '" + options.run_dir + "' does not exist");
+    if (!fs::is_directory(run_dir, ec))
+        return fail(ExitStatus::bad_input, "run directory '" + options.run_dir + "' does not exist");
     const auto files = snapshot_files(run_dir);
     if (files.empty())
-        return fail(2, "no snapshots (snapshots/snap_NNNN.h5) in run directory '" + options.run_dir + "'");
+        return fail(ExitStatus::bad_input,
+                    "no snapshots (snapshots/snap_NNNN.h5) in run directory '" + options.run_dir + "'");
 
     RenderOptions ro;
     ro.width_px = options.width_px;
@@ -71,35 +73,36 @@ int render_run_directory(const RenderCommandOptions& options)
     try {
         for (const auto& file : files) extend_window(ro, read_snapshot(file.string()));
     } catch (const std::exception& err) {
-        return fail(2, err.what());
+        return fail(ExitStatus::bad_input, err.what());
     }
-    if (!(ro.x_max > ro.x_min)) return fail(2, "the snapshots of '" + options.run_dir + "' hold no particles");
+    if (!(ro.x_max > ro.x_min))
+        return fail(ExitStatus::bad_input, "the snapshots of '" + options.run_dir + "' hold no particles");
     const double pad = 0.02 * std::max(ro.x_max - ro.x_min, ro.y_max - ro.y_min);
     ro.x_min -= pad, ro.x_max += pad, ro.y_min -= pad, ro.y_max += pad;
 
     const fs::path figures = run_dir / "figures";
     fs::create_directories(figures, ec);
-    if (ec) return fail(1, "cannot create '" + figures.string() + "': " + ec.message());
+    if (ec) return fail(ExitStatus::failed, "cannot create '" + figures.string() + "': " + ec.message());
     for (const auto& file : files) {
         const std::string png = (figures / file.filename().replace_extension(".png")).string();
         Frame frame;
         try {
             frame = read_snapshot(file.string());
         } catch (const std::exception& err) {
-            return fail(2, err.what());
+            return fail(ExitStatus::bad_input, err.what());
         }
         try {
             render_frame(frame, png, ro);
         } catch (const std::invalid_argument& err) {
-            return fail(2, file.string() + ": " + err.what());
+            return fail(ExitStatus::bad_input, file.string() + ": " + err.what());
         } catch (const std::exception& err) {
-            return fail(1, err.what());
+            return fail(ExitStatus::failed, err.what());
         }
         std::printf("%s\n", png.c_str());
         if (ro.svg) std::printf("%s\n", svg_path_for(png).c_str());
         std::fflush(stdout);
     }
-    return 0;
+    return ExitStatus::done;
 }
 
 } // namespace stratadem

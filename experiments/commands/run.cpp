@@ -3,6 +3,6 @@
 
 namespace stratadem {
 
-int run_command(const RunOptions& options) { return run_scene(options); }
+ExitStatus run_command(const RunOptions& options) { return run_scene(options); }
 
 } // namespace stratadem

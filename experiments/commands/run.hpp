@@ -8,6 +8,6 @@ namespace stratadem {
 
 using RunOptions = SceneRunRequest;
 
-int run_command(const RunOptions& options);
+ExitStatus run_command(const RunOptions& options);
 
 } // namespace stratadem

@@ -27,7 +27,7 @@ using nlohmann::json;
 namespace stratadem {
 namespace {
 
-int fail(int status, const std::string& message)
+ExitStatus fail(ExitStatus status, const std::string& message)
 {
     std::fprintf(stderr, "stratadem study error-vs-time: error: %s\n", message.c_str());
     return status;
@@ -134,22 +134,24 @@ void splice(const std::string& doc, const std::string& table)
 
 } // namespace
 
-int study_error_time_command(const StudyErrorTimeOptions& o)
+ExitStatus study_error_time_command(const StudyErrorTimeOptions& o)
 {
     // ---- input ----------------------------------------------------------------------------------------
-    if (o.seeds < 1) return fail(2, "--seeds must be at least 1 (got " + std::to_string(o.seeds) + ")");
-    if (o.jobs < 1) return fail(2, "-j must be at least 1 (got " + std::to_string(o.jobs) + ")");
+    if (o.seeds < 1)
+        return fail(ExitStatus::bad_input, "--seeds must be at least 1 (got " + std::to_string(o.seeds) + ")");
+    if (o.jobs < 1) return fail(ExitStatus::bad_input, "-j must be at least 1 (got " + std::to_string(o.jobs) + ")");
     if (!(o.tolerance >= 0) || !std::isfinite(o.tolerance))
-        return fail(2, "--tolerance must be a number >= 0 (a fraction of |reference mean|; got " + g(o.tolerance) + ")");
+        return fail(ExitStatus::bad_input,
+                    "--tolerance must be a number >= 0 (a fraction of |reference mean|; got " + g(o.tolerance) + ")");
     if (!(o.noise_factor > 0) || !std::isfinite(o.noise_factor))
-        return fail(2, "--noise-factor must be a number > 0 (got " + g(o.noise_factor) + ")");
+        return fail(ExitStatus::bad_input, "--noise-factor must be a number > 0 (got " + g(o.noise_factor) + ")");
     std::error_code ec;
     if (o.scene_file.empty() || !fs::is_regular_file(o.scene_file, ec))
-        return fail(2, "scene file '" + o.scene_file + "' not found");
+        return fail(ExitStatus::bad_input, "scene file '" + o.scene_file + "' not found");
     for (const std::string& s : o.overrides)
         for (const char* k : kLevelKeys)
             if (s.rfind(std::string(k) + "=", 0) == 0)
-                return fail(2, "--set " + s + ": " + k +
+                return fail(ExitStatus::bad_input, "--set " + s + ": " + k +
                                    " is set by each level (--levels RES:RATE[:SAFETY[:ESTIMATE[:SETTLE]]])");
     std::string scene_name;
     double slip_end = 0;
@@ -159,7 +161,8 @@ int study_error_time_command(const StudyErrorTimeOptions& o)
     try {
         const SceneSpec spec = read_scene(o.scene_file, o.overrides, o.first_seed);
         if (!spec.fault_fold.enabled)
-            return fail(2, "'" + o.scene_file + "' is not a fault-fold scene (no [fault_fold] table)");
+            return fail(ExitStatus::bad_input,
+                        "'" + o.scene_file + "' is not a fault-fold scene (no [fault_fold] table)");
         scene_name = spec.name;
         slip_end = spec.fault_fold.slip;
         scene_defaults.safety = spec.time.safety;
@@ -168,7 +171,8 @@ int study_error_time_command(const StudyErrorTimeOptions& o)
         std::set<std::string> names;
         for (const std::string& t : o.levels) {
             LevelSpec l = parse_level(t, scene_defaults);
-            if (!names.insert(l.name).second) return fail(2, "level '" + t + "' is given twice (as " + l.name + ")");
+            if (!names.insert(l.name).second)
+                return fail(ExitStatus::bad_input, "level '" + t + "' is given twice (as " + l.name + ")");
             std::vector<std::string> sets = o.overrides;
             sets.insert(sets.end(), l.sets.begin(), l.sets.end());
             (void)read_scene(o.scene_file, sets, o.first_seed);  // refuses a level the scene cannot run
@@ -176,9 +180,11 @@ int study_error_time_command(const StudyErrorTimeOptions& o)
         }
         for (const std::string& m : o.metrics) metrics.push_back(parse_error_metric(m));
     } catch (const std::exception& e) {
-        return fail(2, e.what());
+        return fail(ExitStatus::bad_input, e.what());
     }
-    if (specs.size() < 2) return fail(2, "--levels needs at least 2 levels (got " + std::to_string(specs.size()) + ")");
+    if (specs.size() < 2)
+        return fail(ExitStatus::bad_input,
+                    "--levels needs at least 2 levels (got " + std::to_string(specs.size()) + ")");
     int ref = -1;
     if (!o.reference.empty()) {
         try {
@@ -186,9 +192,9 @@ int study_error_time_command(const StudyErrorTimeOptions& o)
             for (std::size_t i = 0; i < specs.size(); ++i)
                 if (specs[i].name == name) ref = static_cast<int>(i);
         } catch (const std::exception& e) {
-            return fail(2, std::string("--reference: ") + e.what());
+            return fail(ExitStatus::bad_input, std::string("--reference: ") + e.what());
         }
-        if (ref < 0) return fail(2, "--reference '" + o.reference + "' is not one of --levels");
+        if (ref < 0) return fail(ExitStatus::bad_input, "--reference '" + o.reference + "' is not one of --levels");
     }
     if (metrics.empty()) {
         std::vector<double> slips;
@@ -199,16 +205,16 @@ int study_error_time_command(const StudyErrorTimeOptions& o)
     try {
         binary = o.binary.empty() ? current_executable() : o.binary;
     } catch (const std::exception& e) {
-        return fail(1, e.what());
+        return fail(ExitStatus::failed, e.what());
     }
     const fs::path dir = o.out.empty() ? fs::path("runs") / (scene_name + "-error-vs-time") : fs::path(o.out);
     for (const char* sub : {"levels", "logs", "figures"}) {
         fs::create_directories(dir / sub, ec);
-        if (ec) return fail(2, "cannot create '" + (dir / sub).string() + "': " + ec.message());
+        if (ec) return fail(ExitStatus::bad_input, "cannot create '" + (dir / sub).string() + "': " + ec.message());
     }
 
     // ---- run every level as an ensemble (resumable) ------------------------------------------------------
-    int status = 0;
+    ExitStatus status = ExitStatus::done;
     const auto t0 = std::chrono::steady_clock::now();
     for (std::size_t i = 0; i < specs.size() && !o.report_only; ++i) {
         const LevelSpec& l = specs[i];
@@ -226,14 +232,15 @@ int study_error_time_command(const StudyErrorTimeOptions& o)
         try {
             r = run_child(args, log, 1e9);
         } catch (const std::exception& e) {
-            return fail(1, e.what());
+            return fail(ExitStatus::failed, e.what());
         }
-        if (r.status == 2)
-            return fail(2, "the ensemble of level " + l.name + " refused its input or folder; see " + log);
-        if (r.status != 0) {
+        if (status_is(r.status, ExitStatus::bad_input))
+            return fail(ExitStatus::bad_input,
+                        "the ensemble of level " + l.name + " refused its input or folder; see " + log);
+        if (!status_is(r.status, ExitStatus::done)) {
             std::fprintf(stderr, "stratadem study error-vs-time: level %s: ensemble exited with status %d; see %s\n",
                          l.name.c_str(), r.status, log.c_str());
-            status = 1;
+            status = ExitStatus::failed;
         }
     }
 
@@ -253,9 +260,9 @@ int study_error_time_command(const StudyErrorTimeOptions& o)
             std::fprintf(stderr, "stratadem study error-vs-time: level %s has no ensemble.json in %s\n", l.name.c_str(),
                          ld.c_str());
             e.ensemble = json();
-            status = 1;
+            status = ExitStatus::failed;
         } else if (!e.ensemble.value("complete", false)) {
-            status = 1;
+            status = ExitStatus::failed;
         }
         for (int k = 0; k < o.seeds; ++k) {
             double w = 0, steps = 0;
@@ -290,7 +297,7 @@ int study_error_time_command(const StudyErrorTimeOptions& o)
         write_file_atomically((dir / "error-vs-time.md").string(), "# Error against wall time: " + scene_name + "\n\n" + md.str());
         if (!o.doc.empty()) splice(o.doc, md.str());
     } catch (const std::exception& e) {
-        return fail(1, e.what());
+        return fail(ExitStatus::failed, e.what());
     }
     std::printf("%s\n%s\n", (dir / "error-vs-time.json").c_str(), (dir / "error-vs-time.md").c_str());
     if (run_python_script("study error-vs-time", "plot_error_time.py", {(dir / "error-vs-time.json").string(), png},

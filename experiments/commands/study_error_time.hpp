@@ -10,6 +10,8 @@
 //!   levels/RES_RATE_SAFETY/   the level's ensemble folder (members/, ensemble.json, ...)
 //!   logs/RES_RATE_SAFETY.txt  the ensemble's stdout and stderr
 //!   error-vs-time.json, error-vs-time.md, figures/error_vs_time.png
+#include "experiments/runtime/exit_status.hpp"
+
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -34,10 +36,10 @@ struct StudyErrorTimeOptions {
     std::string binary;                  //!< the stratadem binary for the ensembles ("" = /proc/self/exe)
 };
 
-//! Exit status: 0 every level complete and the report written; 1 a level's ensemble failed or is
-//! incomplete (the report of what there is is still written), or an output could not be written;
-//! 2 bad input (scene, level, reference, metric, option, or an ensemble refusing its folder).
-int study_error_time_command(const StudyErrorTimeOptions& options);
+//! Exit status: done (0) every level complete and the report written; failed (1) a level's ensemble failed
+//! or is incomplete (the report of what there is is still written), or an output could not be written;
+//! bad_input (2: scene, level, reference, metric, option, or an ensemble refusing its folder).
+ExitStatus study_error_time_command(const StudyErrorTimeOptions& options);
 
 inline const char* const kErrorTimeTableBegin = "<!-- error-vs-time:begin (written by stratadem study error-vs-time) -->";
 inline const char* const kErrorTimeTableEnd = "<!-- error-vs-time:end -->";

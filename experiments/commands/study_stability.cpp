@@ -187,7 +187,7 @@ void splice(const std::string& doc, const std::string& table)
     fs::rename(tmp, doc);
 }
 
-int run_child_side(const StudyStabilityOptions& o, const std::vector<StabilityCase>& cs)
+ExitStatus run_child_side(const StudyStabilityOptions& o, const std::vector<StabilityCase>& cs)
 {
     for (const auto& c : cs) {
         if (c.name != o.run_case) continue;
@@ -195,21 +195,21 @@ int run_child_side(const StudyStabilityOptions& o, const std::vector<StabilityCa
         const std::string file = (fs::path(o.case_dir) / "result.json").string();
         std::ofstream(file + ".tmp") << to_json(r).dump(2) << "\n";
         fs::rename(file + ".tmp", file);
-        return 0;
+        return ExitStatus::done;
     }
     std::fprintf(stderr, "stratadem study stability: error: no case '%s'\n", o.run_case.c_str());
-    return 2;
+    return ExitStatus::bad_input;
 }
 
 } // namespace
 
-int study_stability_command(const StudyStabilityOptions& o)
+ExitStatus study_stability_command(const StudyStabilityOptions& o)
 {
     const std::vector<StabilityCase> all = stability_cases();
     if (!o.run_case.empty()) return run_child_side(o, all);
     if (o.list) {
         for (const auto& c : all) std::printf("%-32s %s -> %s\n", c.name.c_str(), c.setting.c_str(), c.expected.c_str());
-        return 0;
+        return ExitStatus::done;
     }
     std::vector<StabilityCase> cs;
     for (const auto& name : o.only) {
@@ -217,21 +217,21 @@ int study_stability_command(const StudyStabilityOptions& o)
         for (const auto& c : all) found = found || c.name == name;
         if (!found) {
             std::fprintf(stderr, "stratadem study stability: error: --only '%s': no such case (see --list)\n", name.c_str());
-            return 2;
+            return ExitStatus::bad_input;
         }
     }
     for (const auto& c : all)
         if (o.only.empty() || std::find(o.only.begin(), o.only.end(), c.name) != o.only.end()) cs.push_back(c);
     if (!(o.time_scale > 0)) {
         std::fprintf(stderr, "stratadem study stability: error: --time-scale must be > 0\n");
-        return 2;
+        return ExitStatus::bad_input;
     }
     const std::string scenes = find_scenes(o.scenes);
     std::error_code ec;
     fs::create_directories(fs::path(o.out) / "cases", ec);
     if (ec) {
         std::fprintf(stderr, "stratadem study stability: error: cannot create '%s': %s\n", o.out.c_str(), ec.message().c_str());
-        return 2;
+        return ExitStatus::bad_input;
     }
     const std::string self = current_executable();
     std::vector<CaseResult> rs;
@@ -280,7 +280,7 @@ int study_stability_command(const StudyStabilityOptions& o)
     if (!o.doc.empty()) splice(o.doc, table);
     std::fprintf(stderr, "stability study: %zu of %zu cases pass; table in %s\n", cs.size() - failed, cs.size(),
                  (fs::path(o.out) / "stability.md").string().c_str());
-    return failed == 0 ? 0 : 1;
+    return failed == 0 ? ExitStatus::done : ExitStatus::failed;
 }
 
 } // namespace stratadem

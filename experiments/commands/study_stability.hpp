@@ -3,6 +3,8 @@
 //! (experiments/stability/, experiments/studies/stability_cases.cpp), each as a child process with a
 //! wall-time limit, checks each against its expected outcome, and writes the table (Markdown, JSON,
 //! CSV); optionally splices the table into a Markdown document between marker lines.
+#include "experiments/runtime/exit_status.hpp"
+
 #include <string>
 #include <vector>
 
@@ -20,8 +22,8 @@ struct StudyStabilityOptions {
     std::string case_dir;
 };
 
-//! Exit status: 0 every case passed, 1 some failed, 2 bad options.
-int study_stability_command(const StudyStabilityOptions& options);
+//! Exit status: done (0) every case passed, failed (1) some failed, bad_input (2) bad options.
+ExitStatus study_stability_command(const StudyStabilityOptions& options);
 
 //! Lines between which the table is written in `doc`.
 inline const char* const kStabilityTableBegin = "<!-- stability-table:begin (written by stratadem study stability) -->";

@@ -278,8 +278,8 @@ void check_calibration_request(const SceneSpec& spec, const CalibrationRequest& 
     if (o.max_evals < 1) throw ConfigError("command line", "--max-evals", std::to_string(o.max_evals), "at least 1");
 }
 
-int run_calibration(const SceneSpec& spec, const CalibrationRequest& o, RunDirectory& dir, const LabProgress& progress,
-                    json& results)
+ExitStatus run_calibration(const SceneSpec& spec, const CalibrationRequest& o, RunDirectory& dir,
+                           const LabProgress& progress, json& results)
 {
     Calibration cal(spec, o, progress);
     const Evaluation first = cal.evaluate(cal.start());
@@ -351,7 +351,7 @@ int run_calibration(const SceneSpec& spec, const CalibrationRequest& o, RunDirec
     if (progress)
         progress(std::string("calibrate: ") + (reached ? "targets reached" : "targets NOT reached") + " (" + stop +
                  "); best worst error " + g(100 * best.worst) + "%, written to calibrated.toml");
-    return reached ? 0 : 4;
+    return reached ? ExitStatus::done : ExitStatus::not_reached;
 }
 
 } // namespace stratadem

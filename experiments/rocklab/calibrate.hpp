@@ -14,6 +14,7 @@
 //!     squared relative errors, stopping once every target is within --tolerance or after --max-evals
 //!     evaluations. Each evaluation runs the needed tests on every seed (deterministic for a seed set).
 #include "experiments/rocklab/tests.hpp"
+#include "experiments/runtime/exit_status.hpp"
 
 #include <nlohmann/json.hpp>
 
@@ -35,9 +36,9 @@ struct CalibrationRequest {
 //! material cannot use.
 void check_calibration_request(const SceneSpec& spec, const CalibrationRequest& o);
 
-//! Runs the search; writes calibrated.toml into dir; fills `results`. Returns 0 when every target is
-//! within the tolerance, 4 otherwise.
-int run_calibration(const SceneSpec& spec, const CalibrationRequest& o, RunDirectory& dir, const LabProgress& progress,
-                    nlohmann::json& results);
+//! Runs the search; writes calibrated.toml into dir; fills `results`. Returns done when every target is
+//! within the tolerance, not_reached otherwise.
+ExitStatus run_calibration(const SceneSpec& spec, const CalibrationRequest& o, RunDirectory& dir,
+                           const LabProgress& progress, nlohmann::json& results);
 
 } // namespace stratadem

@@ -2,6 +2,7 @@
 #include "experiments/runtime/python_script.hpp"
 
 #include "experiments/runtime/child_process.hpp"
+#include "experiments/runtime/exit_status.hpp"
 
 #include <cstdio>
 #include <exception>
@@ -62,7 +63,7 @@ bool run_python_script(const std::string& who, const std::string& script_name, c
         status = wait_child(start_child(argv, {log, true, {"MPLBACKEND=Agg"}}));
     } catch (const std::exception&) {  // reported below as a failed script
     }
-    const bool ok = status == 0;
+    const bool ok = status_is(status, ExitStatus::done);
     if (!ok) std::fprintf(stderr, "%s: warning: %s failed: no figures; see %s\n", who.c_str(), script.c_str(), log.c_str());
     return ok;
 }

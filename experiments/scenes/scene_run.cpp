@@ -24,7 +24,7 @@ namespace {
 
 //! Runs the scene in `dir` (from the start, or from `resume`) and turns what stops it into the exit
 //! status. A fresh run refused by a later time-step check with nothing finished leaves no directory.
-int execute(Scene& scene, std::unique_ptr<RunDirectory>& dir, const Provenance& prov, bool quiet,
+ExitStatus execute(Scene& scene, std::unique_ptr<RunDirectory>& dir, const Provenance& prov, bool quiet,
             const Checkpoint* resume)
 {
     const std::string out = dir->path();
@@ -37,7 +37,7 @@ int execute(Scene& scene, std::unique_ptr<RunDirectory>& dir, const Provenance& 
         dir->log(std::string("stopped: ") + err.what());
         std::fprintf(stderr, "stratadem run: stopped: %s\n(snapshots written so far are kept in %s)\n", err.what(),
                      out.c_str());
-        return 3;
+        return ExitStatus::guard;
     } catch (const ConfigError& err) {
         // refused at a later time-step check (after settling or bonding)
         std::fprintf(stderr, "stratadem run: error: %s\n", err.what());
@@ -48,15 +48,15 @@ int execute(Scene& scene, std::unique_ptr<RunDirectory>& dir, const Provenance& 
         } else {
             dir->log(std::string("stopped: ") + err.what());
         }
-        return 2;
+        return ExitStatus::bad_input;
     } catch (const std::exception& err) {
         dir->log(std::string("failed: ") + err.what());
         std::fprintf(stderr, "stratadem run: failed: %s\n(snapshots written so far are kept in %s)\n", err.what(),
                      out.c_str());
-        return 1;
+        return ExitStatus::failed;
     }
     if (!quiet) std::fprintf(stderr, "run directory: %s\n", out.c_str());
-    return 0;
+    return ExitStatus::done;
 }
 
 //! The last non-blank line of a text file ("" if none or unreadable).
@@ -73,7 +73,7 @@ std::string last_line(const std::string& file)
     return t.substr(from, end + 1 - from);
 }
 
-int resume_error(int status, const std::string& what)
+ExitStatus resume_error(ExitStatus status, const std::string& what)
 {
     std::fprintf(stderr, "stratadem run --resume: %s\n", what.c_str());
     return status;
@@ -81,30 +81,34 @@ int resume_error(int status, const std::string& what)
 
 //! `stratadem run --resume RUN_DIR`: continues from the newest good checkpoint, with the run's own
 //! recorded configuration (config.resolved.toml).
-int resume_run(const SceneRunRequest& o)
+ExitStatus resume_run(const SceneRunRequest& o)
 {
     namespace fs = std::filesystem;
     const std::string& path = o.resume;
     if (!o.scene_file.empty() || !o.overrides.empty() || o.seed || !o.out.empty())
-        return resume_error(2, "error: --resume RUN_DIR takes no scene file, --set, --seed or --out (the run "
-                               "continues with its own recorded configuration, " + path + "/config.resolved.toml)");
+        return resume_error(ExitStatus::bad_input,
+                            "error: --resume RUN_DIR takes no scene file, --set, --seed or --out (the run continues "
+                            "with its own recorded configuration, " + path + "/config.resolved.toml)");
     std::error_code ec;
     const fs::path config = fs::path(path) / "config.resolved.toml";
-    if (!fs::is_directory(path, ec)) return resume_error(2, "error: run directory '" + path + "' does not exist");
+    if (!fs::is_directory(path, ec))
+        return resume_error(ExitStatus::bad_input, "error: run directory '" + path + "' does not exist");
     if (!fs::is_regular_file(config, ec))
-        return resume_error(2, "error: '" + path + "' is not a run directory (no config.resolved.toml)");
+        return resume_error(ExitStatus::bad_input,
+                            "error: '" + path + "' is not a run directory (no config.resolved.toml)");
     const std::string last = last_line((fs::path(path) / "log.txt").string());
     if (last.rfind("done:", 0) == 0) {
         if (!o.quiet) std::fprintf(stderr, "stratadem run --resume: '%s' is finished (%s): nothing to resume\n",
                                    path.c_str(), last.c_str());
-        return 0;
+        return ExitStatus::done;
     }
     if (last.rfind("stopped: stability guard", 0) == 0)
-        return resume_error(3, "'" + path + "' was stopped by the stability guard; resuming would stop it again (" +
-                                   last + ")");
+        return resume_error(ExitStatus::guard, "'" + path +
+                                                   "' was stopped by the stability guard; resuming would stop it again (" +
+                                                   last + ")");
     if (last.rfind("stopped:", 0) == 0)
-        return resume_error(2, "error: '" + path + "' was stopped by bad input; resuming would stop it again (" + last +
-                                   ")");
+        return resume_error(ExitStatus::bad_input,
+                            "error: '" + path + "' was stopped by bad input; resuming would stop it again (" + last + ")");
 
     Scene scene;
     std::string recorded;
@@ -117,7 +121,7 @@ int resume_run(const SceneRunRequest& o)
         scene = spec.fault_fold.enabled ? build_fault_fold(spec) : build_scene(spec);
         scene.spec.resolved_toml = recorded;  // provenance: the run's configuration as first written
     } catch (const std::exception& err) {
-        return resume_error(2, std::string("error: ") + err.what());
+        return resume_error(ExitStatus::bad_input, std::string("error: ") + err.what());
     }
     std::unique_ptr<RunDirectory> dir;
     LoadedCheckpoint ckpt;
@@ -136,7 +140,7 @@ int resume_run(const SceneRunRequest& o)
         }
         restore_run(scene, *dir, ckpt.data);
     } catch (const std::exception& err) {
-        return resume_error(2, std::string("error: ") + err.what());
+        return resume_error(ExitStatus::bad_input, std::string("error: ") + err.what());
     }
     if (o.quiet) scene.spec.output.progress_every = 0;
     const Provenance prov = make_provenance(scene.spec.seed, scene.spec.name, recorded, o.command_line);
@@ -153,7 +157,7 @@ int resume_run(const SceneRunRequest& o)
 
 } // namespace
 
-int run_scene(const SceneRunRequest& o)
+ExitStatus run_scene(const SceneRunRequest& o)
 {
     if (!o.resume.empty()) return resume_run(o);
     Scene scene;
@@ -162,7 +166,7 @@ int run_scene(const SceneRunRequest& o)
         scene = spec.fault_fold.enabled ? build_fault_fold(spec) : build_scene(spec);
     } catch (const std::exception& err) {  // ConfigError, or a scene that cannot be built
         std::fprintf(stderr, "stratadem run: error: %s\n", err.what());
-        return 2;
+        return ExitStatus::bad_input;
     }
     const std::string out =
         o.out.empty() ? "runs/" + scene.spec.name + "-seed" + std::to_string(scene.spec.seed) : o.out;
@@ -171,7 +175,7 @@ int run_scene(const SceneRunRequest& o)
         dir = std::make_unique<RunDirectory>(out, scene.spec.resolved_toml);
     } catch (const std::exception& err) {
         std::fprintf(stderr, "stratadem run: error: %s\n", err.what());
-        return 2;
+        return ExitStatus::bad_input;
     }
     if (o.quiet) scene.spec.output.progress_every = 0;
     const Provenance prov = make_provenance(scene.spec.seed, scene.spec.name, scene.spec.resolved_toml, o.command_line);

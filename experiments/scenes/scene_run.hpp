@@ -3,6 +3,8 @@
 //! newest good checkpoint: what `stratadem run` does (experiments/commands/run.hpp is its CLI), and what the
 //! stability study and the FaultFold bench run. Generic scenes run through generic_run.hpp, fault-fold scenes
 //! through fault_fold.hpp.
+#include "experiments/runtime/exit_status.hpp"
+
 #include <cstdint>
 #include <optional>
 #include <string>
@@ -20,15 +22,15 @@ struct SceneRunRequest {
     std::string resume;                  //!< "" = a new run; else the run directory to continue (--resume)
 };
 
-//! Runs a scene: settle, bond, load; snapshots and log in the run directory. Exit status: 0 done,
-//! 1 failed while running (e.g. a disk error; finished snapshots kept), 2 bad input (no run
+//! Runs a scene: settle, bond, load; snapshots and log in the run directory. Exit status: done (0),
+//! failed (1) while running (e.g. a disk error; finished snapshots kept), bad_input (2: no run
 //! directory, unless finished snapshots exist when a later time-step check refuses an explicit dt),
-//! 3 stopped by the stability guard (finished snapshots kept).
+//! guard (3) stopped by the stability guard (finished snapshots kept).
 //! With `resume`: continues the run in that directory from its newest good checkpoint (a damaged one
 //! is refused with a message and the one before it used) with its recorded configuration. Exit status
-//! as above; also 0 when the run is already finished (nothing to do), 2 when the directory is not a
-//! run directory, is in use by another process, has no good checkpoint or was stopped by bad input
-//! (its files are left as they are), 3 when the guard had stopped it (resuming would repeat that).
-int run_scene(const SceneRunRequest& request);
+//! as above; also done when the run is already finished (nothing to do), bad_input when the directory is
+//! not a run directory, is in use by another process, has no good checkpoint or was stopped by bad input
+//! (its files are left as they are), guard when the guard had stopped it (resuming would repeat that).
+ExitStatus run_scene(const SceneRunRequest& request);
 
 } // namespace stratadem

@@ -126,9 +126,10 @@ bool wait_for_ranks(const std::filesystem::path& dir, const EnsembleRank& rank, 
             std::string missing;
             for (int r = 1; r < rank.size; ++r)
                 if (!seen[static_cast<std::size_t>(r)]) missing += " " + std::to_string(r);
-            ensemble_error(1, "timed out after " + Progress::clock(timeout_s) + " waiting for ranks" + missing +
-                                  " (their markers " + (dir / "ranks").string() + "/rank-R.json); the finished " +
-                                  "members are kept: run the ensemble again to aggregate");
+            ensemble_error(ExitStatus::failed,
+                           "timed out after " + Progress::clock(timeout_s) + " waiting for ranks" + missing +
+                               " (their markers " + (dir / "ranks").string() + "/rank-R.json); the finished " +
+                               "members are kept: run the ensemble again to aggregate");
             return false;
         }
         std::this_thread::sleep_for(std::chrono::seconds(2));

@@ -99,54 +99,62 @@ struct Ensemble {
 };
 
 //! The scene and the member binary; a refusal is the exit status to stop with (the error printed).
-std::optional<int> check_scene_and_binary(Ensemble& e)
+std::optional<ExitStatus> check_scene_and_binary(Ensemble& e)
 {
     const EnsembleRequest& o = e.o;
     std::error_code ec;
     if (o.scene_file.empty() || !fs::is_regular_file(o.scene_file, ec))
-        return ensemble_error(2, "scene file '" + o.scene_file + "' not found");
+        return ensemble_error(ExitStatus::bad_input, "scene file '" + o.scene_file + "' not found");
     try {
         const SceneSpec spec = read_scene(o.scene_file, o.overrides, o.first_seed);
         if (!spec.fault_fold.enabled)
-            return ensemble_error(2, "'" + o.scene_file + "' is not a fault-fold scene (no [fault_fold] table): " +
-                                         "ensembles aggregate fault-fold metrics");
+            return ensemble_error(ExitStatus::bad_input, "'" + o.scene_file +
+                                                             "' is not a fault-fold scene (no [fault_fold] table): " +
+                                                             "ensembles aggregate fault-fold metrics");
         e.scene_name = spec.name;
     } catch (const std::exception& err) {
-        return ensemble_error(2, err.what());
+        return ensemble_error(ExitStatus::bad_input, err.what());
     }
     try {
         e.binary = o.binary.empty() ? current_executable() : o.binary;
     } catch (const std::exception& err) {
-        return ensemble_error(1, err.what());
+        return ensemble_error(ExitStatus::failed, err.what());
     }
-    if (::access(e.binary.c_str(), X_OK) != 0) return ensemble_error(2, "cannot execute '" + e.binary + "'");
+    if (::access(e.binary.c_str(), X_OK) != 0)
+        return ensemble_error(ExitStatus::bad_input, "cannot execute '" + e.binary + "'");
     return std::nullopt;
 }
 
 //! DIR and its subfolders, this rank, and DIR's lock.
-std::optional<int> open_folder(Ensemble& e)
+std::optional<ExitStatus> open_folder(Ensemble& e)
 {
     std::error_code ec;
     e.dir = e.o.out.empty() ? fs::path("runs") / (e.scene_name + "-ensemble") : fs::path(e.o.out);
     const fs::path& dir = e.dir;
     if (fs::exists(dir, ec) && !fs::is_directory(dir, ec))
-        return ensemble_error(2, "output '" + dir.string() + "' exists and is not a directory");
+        return ensemble_error(ExitStatus::bad_input, "output '" + dir.string() + "' exists and is not a directory");
     for (const char* sub : {"members", "logs"}) {
         fs::create_directories(dir / sub, ec);
-        if (ec) return ensemble_error(2, "cannot create '" + (dir / sub).string() + "': " + ec.message());
+        if (ec)
+            return ensemble_error(ExitStatus::bad_input,
+                                  "cannot create '" + (dir / sub).string() + "': " + ec.message());
     }
     e.rank = detect_rank();
     e.mpi = e.rank.size > 1;
     if (e.mpi) {
         fs::create_directories(dir / "ranks", ec);
-        if (ec) return ensemble_error(2, "cannot create '" + (dir / "ranks").string() + "': " + ec.message());
+        if (ec)
+            return ensemble_error(ExitStatus::bad_input,
+                                  "cannot create '" + (dir / "ranks").string() + "': " + ec.message());
     }
     try {
         e.lock = std::make_unique<DirLock>((dir / (e.mpi ? ".lock-rank-" + std::to_string(e.rank.rank) : ".lock")).string());
     } catch (const std::exception& err) {
-        return ensemble_error(2, err.what());
+        return ensemble_error(ExitStatus::bad_input, err.what());
     }
-    if (!e.lock->held()) return ensemble_error(2, "another ensemble is running in '" + dir.string() + "' (it holds its lock)");
+    if (!e.lock->held())
+        return ensemble_error(ExitStatus::bad_input,
+                              "another ensemble is running in '" + dir.string() + "' (it holds its lock)");
     e.started_unix = std::time(nullptr);
     if (e.mpi) fs::remove(rank_marker(dir, e.rank.rank), ec);  // a stale marker of an earlier job
     return std::nullopt;
@@ -154,7 +162,7 @@ std::optional<int> open_folder(Ensemble& e)
 
 //! This rank's members and what each needs, from what is there already; refuses a member directory of
 //! another configuration.
-std::optional<int> plan_members(const Ensemble& e, std::vector<Job>& jobs, int& reused)
+std::optional<ExitStatus> plan_members(const Ensemble& e, std::vector<Job>& jobs, int& reused)
 {
     const EnsembleRequest& o = e.o;
     std::error_code ec;
@@ -171,13 +179,14 @@ std::optional<int> plan_members(const Ensemble& e, std::vector<Job>& jobs, int& 
             try {
                 expected = read_scene(o.scene_file, o.overrides, j.seed).resolved_toml;
             } catch (const std::exception& err) {
-                return ensemble_error(2, err.what());
+                return ensemble_error(ExitStatus::bad_input, err.what());
             }
             if (without_comment_lines(read_text_file(fs::path(j.dir) / "config.resolved.toml")) !=
                 without_comment_lines(expected))
-                return ensemble_error(2, "member directory '" + j.dir + "' was run with a different configuration " +
-                                             "(config.resolved.toml differs from this scene and --set, comment lines " +
-                                             "aside): use another --out");
+                return ensemble_error(ExitStatus::bad_input,
+                                      "member directory '" + j.dir + "' was run with a different configuration " +
+                                          "(config.resolved.toml differs from this scene and --set, comment lines " +
+                                          "aside): use another --out");
         }
         j.step = state == MemberState::analysed   ? Job::done
                  : state == MemberState::finished ? Job::analyse
@@ -190,7 +199,7 @@ std::optional<int> plan_members(const Ensemble& e, std::vector<Job>& jobs, int& 
 }
 
 //! Removes half-done member directories (no checkpoint to resume from) and the staging folders of killed runs.
-std::optional<int> clean_up(const Ensemble& e, const std::vector<Job>& jobs)
+std::optional<ExitStatus> clean_up(const Ensemble& e, const std::vector<Job>& jobs)
 {
     std::error_code ec;
     for (const Job& j : jobs) {
@@ -201,7 +210,7 @@ std::optional<int> clean_up(const Ensemble& e, const std::vector<Job>& jobs)
             if (!e.o.quiet) std::fprintf(stderr, "ensemble: seed %llu: removing the unfinished run directory %s\n",
                                          static_cast<unsigned long long>(j.seed), j.dir.c_str());
             fs::remove_all(j.dir, ec);
-            if (ec) return ensemble_error(1, "cannot remove '" + j.dir + "': " + ec.message());
+            if (ec) return ensemble_error(ExitStatus::failed, "cannot remove '" + j.dir + "': " + ec.message());
         }
         const std::string staging = fs::path(j.dir).filename().string() + ".partial.";
         for (const auto& entry : fs::directory_iterator(e.dir / "members", ec))
@@ -289,7 +298,7 @@ void run_plot(const Ensemble& e)
     try {
         const int status = wait_child(
             start_child({o.python, script, (e.dir / "ensemble.json").string(), png}, {log, false, {"MPLBACKEND=Agg"}}));
-        if (status != 0 || !fs::is_regular_file(png, ec))
+        if (!status_is(status, ExitStatus::done) || !fs::is_regular_file(png, ec))
             std::fprintf(stderr, "stratadem ensemble: warning: %s failed (%s): no box plots; see %s\n", script.c_str(),
                          describe_status(status).c_str(), log.c_str());
         else
@@ -300,7 +309,7 @@ void run_plot(const Ensemble& e)
 }
 
 //! The statistics of every member (ensemble.json, ensemble.md, box plots).
-int aggregate(const Ensemble& e, const EnsembleFailures& failures)
+ExitStatus aggregate(const Ensemble& e, const EnsembleFailures& failures)
 {
     const EnsembleRequest& o = e.o;
     EnsembleDescription d;
@@ -322,27 +331,27 @@ int aggregate(const Ensemble& e, const EnsembleFailures& failures)
         write_file_atomically((e.dir / "ensemble.md").string(), ensemble_markdown(ens));
         std::printf("%s\n", (e.dir / "ensemble.md").c_str());
     } catch (const std::exception& err) {
-        return ensemble_error(1, err.what());
+        return ensemble_error(ExitStatus::failed, err.what());
     }
     run_plot(e);
     if (failed) {
         std::fprintf(stderr, "stratadem ensemble: %d of %d members failed (see above and %s); statistics of the %d "
                              "finished members written; run the command again to retry the failed ones\n",
                      failed, o.seeds, (e.dir / "ensemble.md").c_str(), o.seeds - failed);
-        return 1;
+        return ExitStatus::failed;
     }
-    return 0;
+    return ExitStatus::done;
 }
 
 } // namespace
 
-int ensemble_error(int status, const std::string& message)
+ExitStatus ensemble_error(ExitStatus status, const std::string& message)
 {
     std::fprintf(stderr, "stratadem ensemble: error: %s\n", message.c_str());
     return status;
 }
 
-int run_ensemble(const EnsembleRequest& o)
+ExitStatus run_ensemble(const EnsembleRequest& o)
 {
     Ensemble e(o);
     if (const auto refused = check_scene_and_binary(e)) return *refused;
@@ -364,13 +373,14 @@ int run_ensemble(const EnsembleRequest& o)
         try {
             write_rank_marker(e.dir, e.rank, e.started_unix, failures);
         } catch (const std::exception& err) {
-            return ensemble_error(1, err.what());
+            return ensemble_error(ExitStatus::failed, err.what());
         }
         if (e.rank.rank != 0) {
             if (!o.quiet) std::fprintf(stderr, "ensemble: rank %d finished; rank 0 aggregates\n", e.rank.rank);
-            return failures.empty() ? 0 : 1;
+            return failures.empty() ? ExitStatus::done : ExitStatus::failed;
         }
-        if (!wait_for_ranks(e.dir, e.rank, e.started_unix, o.wait_timeout_s, o.quiet, failures)) return 1;
+        if (!wait_for_ranks(e.dir, e.rank, e.started_unix, o.wait_timeout_s, o.quiet, failures))
+            return ExitStatus::failed;
     }
     return aggregate(e, failures);
 }

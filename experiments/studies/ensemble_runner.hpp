@@ -19,7 +19,7 @@
 //! unfinished one with a restart checkpoint is continued from it (`run --resume`), and any other member
 //! directory (no usable checkpoint; leftover seed-K.partial.* staging folders) is removed and the member
 //! rerun. A member directory whose config.resolved.toml differs from what this ensemble would run is never
-//! touched: the command refuses (status 2).
+//! touched: the command refuses (bad_input).
 //!
 //! MPI (no MPI library; ensemble_ranks.hpp): when OMPI_COMM_WORLD_SIZE / OMPI_COMM_WORLD_RANK (else
 //! PMI_SIZE / PMI_RANK) are set, rank r of size s handles the members with index % s == r (index = seed -
@@ -32,12 +32,14 @@
 //! DIR must be on a file system all ranks share. Ranks lock DIR/.lock-rank-R (a plain run: DIR/.lock), so
 //! an MPI ensemble and a plain one must not share DIR at once.
 //!
-//! Exit status: 0 every member done and the statistics written; 1 a member failed (its exit status and log
-//! are reported; the finished members are kept and the statistics of those are written, with
-//! "complete": false), an output could not be written, or rank 0 timed out waiting; 2 bad input (N < 1,
+//! Exit status: done (0) every member done and the statistics written; failed (1) a member failed (its exit
+//! status and log are reported; the finished members are kept and the statistics of those are written, with
+//! "complete": false), an output could not be written, or rank 0 timed out waiting; bad_input (2: N < 1,
 //! J < 1, a missing or invalid scene, not a fault-fold scene, an unusable DIR, another ensemble holding
 //! DIR's lock, a member directory from a different configuration). A missing python3 or a failing plot
 //! script is reported on stderr but does not change the status.
+#include "experiments/runtime/exit_status.hpp"
+
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -62,9 +64,9 @@ struct EnsembleRequest {
 //! done / total, at each member's end and every 5 min, with an ETA from the mean wall time of the members
 //! finished so far, J at a time: eta_of_equal_jobs in progress.hpp), the files written on stdout, and a
 //! last line "ensemble: ran R, analysed A, reused U of N members" (on each rank, for its own members).
-int run_ensemble(const EnsembleRequest& request);
+ExitStatus run_ensemble(const EnsembleRequest& request);
 
 //! Prints "stratadem ensemble: error: MESSAGE" on stderr; returns `status`.
-int ensemble_error(int status, const std::string& message);
+ExitStatus ensemble_error(ExitStatus status, const std::string& message);
 
 } // namespace stratadem

@@ -2,6 +2,7 @@
 #include "experiments/studies/ensemble_scheduler.hpp"
 
 #include "experiments/runtime/child_process.hpp"
+#include "experiments/runtime/exit_status.hpp"
 #include "experiments/runtime/progress.hpp"
 #include "repro/ensemble.hpp"
 
@@ -81,13 +82,13 @@ bool EnsembleScheduler::reap_ended()
 void EnsembleScheduler::run_ended(Job& j, int status, double secs)
 {
     const bool resumed = j.step == Job::resume;
-    if (status == 0 && member_state(j.dir) != MemberState::incomplete) {
+    if (status_is(status, ExitStatus::done) && member_state(j.dir) != MemberState::incomplete) {
         ++ran_;
         note("seed " + std::to_string(j.seed) + (resumed ? ": resumed run finished in " : ": run finished in ") +
              Progress::clock(secs));
         j.step = Job::analyse;
         queue_.push_front(&j);
-    } else if (resumed && status == 2) {
+    } else if (resumed && status_is(status, ExitStatus::bad_input)) {
         // no usable checkpoint (every one refused): start the member again from the beginning
         note("seed " + std::to_string(j.seed) + ": resume refused (exit 2: no usable checkpoint); rerunning from the start");
         std::error_code ec;
@@ -95,18 +96,18 @@ void EnsembleScheduler::run_ended(Job& j, int status, double secs)
         j.step = Job::run;
         queue_.push_front(&j);
     } else {
-        mark_failed(j, "run", status == 0 ? kNoChildStatus : status);
+        mark_failed(j, "run", status_is(status, ExitStatus::done) ? kNoChildStatus : status);
     }
 }
 
 void EnsembleScheduler::analysis_ended(Job& j, int status)
 {
-    if (status == 0 && member_state(j.dir) == MemberState::analysed) {
+    if (status_is(status, ExitStatus::done) && member_state(j.dir) == MemberState::analysed) {
         ++analysed_;
         j.step = Job::done;
         finished_one(j);
     } else {
-        mark_failed(j, "analyse", status == 0 ? kNoChildStatus : status);
+        mark_failed(j, "analyse", status_is(status, ExitStatus::done) ? kNoChildStatus : status);
     }
 }
 

@@ -1,5 +1,7 @@
 #include "experiments/studies/stability_cases.hpp"
 
+#include "experiments/runtime/exit_status.hpp"
+
 #include <array>
 #include <cmath>
 #include <cstdio>
@@ -175,7 +177,8 @@ void judge(const StabilityCase& c, CaseResult& r)
     if (r.outcome != want) return fail("expected " + want + ", got " + r.outcome + (r.message.empty() ? "" : ": " + r.message));
     if (c.expect == Expect::refused) {
         if (r.message.find(c.must_mention) == std::string::npos) return fail("the message does not name " + c.must_mention);
-        if (c.mode == CaseMode::command && r.exit_status != 2) return fail("exit status " + std::to_string(r.exit_status) + ", not 2");
+        if (c.mode == CaseMode::command && !status_is(r.exit_status, ExitStatus::bad_input))
+            return fail("exit status " + std::to_string(r.exit_status) + ", not 2");
         if (r.run_directory_left) return fail("a run directory was left behind");
         r.verdict = "refused, naming " + c.must_mention;
         return;
@@ -184,11 +187,13 @@ void judge(const StabilityCase& c, CaseResult& r)
         if (!std::regex_search(r.message, std::regex("at step [0-9]+"))) return fail("the message does not name the step");
         if (!std::regex_search(r.message, std::regex("particle id [0-9]+"))) return fail("the message does not name the particle");
         if (r.message.find(c.must_mention) == std::string::npos) return fail("the message does not name " + c.must_mention);
-        if (c.mode == CaseMode::command && r.exit_status != 3) return fail("exit status " + std::to_string(r.exit_status) + ", not 3");
+        if (c.mode == CaseMode::command && !status_is(r.exit_status, ExitStatus::guard))
+            return fail("exit status " + std::to_string(r.exit_status) + ", not 3");
         r.verdict = "stopped by the guard: step, particle, " + c.must_mention;
         return;
     }
-    if (c.mode == CaseMode::command && r.exit_status != 0) return fail("exit status " + std::to_string(r.exit_status));
+    if (c.mode == CaseMode::command && !status_is(r.exit_status, ExitStatus::done))
+        return fail("exit status " + std::to_string(r.exit_status));
     std::string why;
     if (c.mode == CaseMode::onset) {
         const double f = 0.5 * (r.onset_stable + r.onset_unstable);

@@ -64,7 +64,7 @@ struct CaseResult {
     std::string name;
     std::string outcome;      //!< "stable", "refused", "guard", "failed", "timeout", "crashed"
     std::string message;      //!< the error or guard message, or a note
-    int exit_status = 0;      //!< command mode: the status of `stratadem run`
+    int exit_status = 0;      //!< command mode: the status of `stratadem run` (exit_code of run_scene)
     bool run_directory_left = false;  //!< command mode: the run directory exists afterwards
     long steps = 0;
     double model_time = 0;    //!< s

@@ -208,13 +208,16 @@ void run_command_case(const StabilityCase& c, const std::string& file, const std
     }
     for (const auto& s : o.overrides) o.command_line += " --set " + s;
     const std::string err = with_stderr_to((fs::path(case_dir) / "stderr.txt").string(),
-                                           [&] { r.exit_status = run_scene(o); });
+                                           [&] { r.exit_status = exit_code(run_scene(o)); });
     r.run_directory_left = fs::exists(o.out, ec);
-    r.outcome = r.exit_status == 0 ? "stable" : r.exit_status == 2 ? "refused" : r.exit_status == 3 ? "guard" : "failed";
-    if (r.exit_status == 2) r.message = line_with(err, "error: ");
-    if (r.exit_status == 3) r.message = line_with(err, "stopped: ");
-    if (r.exit_status != 0 && r.message.empty()) r.message = err;
-    if (r.exit_status != 0) return;
+    const bool done = status_is(r.exit_status, ExitStatus::done);
+    const bool refused = status_is(r.exit_status, ExitStatus::bad_input);
+    const bool guard = status_is(r.exit_status, ExitStatus::guard);
+    r.outcome = done ? "stable" : refused ? "refused" : guard ? "guard" : "failed";
+    if (refused) r.message = line_with(err, "error: ");
+    if (guard) r.message = line_with(err, "stopped: ");
+    if (!done && r.message.empty()) r.message = err;
+    if (!done) return;
     // what the run left: the last snapshot (speeds, steps) and the depositions of the log
     std::vector<fs::path> snaps;
     for (const auto& p : fs::directory_iterator(fs::path(o.out) / "snapshots", ec)) snaps.push_back(p.path());

@@ -1,6 +1,7 @@
 // `stratadem study stability` on a quick subset of its cases (the full matrix is in
 // docs/stability.md), and the check of an expected outcome, which must be able to fail.
 #include "../support/scene_helpers.hpp"
+#include "experiments/runtime/exit_status.hpp"
 #include "experiments/studies/stability_cases.hpp"
 
 #include <nlohmann/json.hpp>
@@ -83,7 +84,7 @@ TEST(StabilityStudy, TheCheckFailsWhenTheOutcomeIsNotTheExpectedOne)
         judge(c, r);
         EXPECT_FALSE(r.pass);
         r.outcome = "guard";
-        r.exit_status = 3;
+        r.exit_status = exit_code(ExitStatus::guard);
         r.message = "stability guard at step 300 (t = 1 s): something left the domain";
         judge(c, r);
         EXPECT_FALSE(r.pass) << "no particle named";
@@ -113,7 +114,7 @@ TEST(StabilityStudy, TheCheckFailsWhenTheOutcomeIsNotTheExpectedOne)
         const StabilityCase& c = case_named(cs, "dt_1.2_explicit");
         CaseResult r;
         r.outcome = "refused";
-        r.exit_status = 2;
+        r.exit_status = exit_code(ExitStatus::bad_input);
         r.message = "s.toml: key 'time.dt' = 0.0137: expected at most the critical time step";
         judge(c, r);
         EXPECT_TRUE(r.pass) << r.verdict;

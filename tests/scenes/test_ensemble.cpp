@@ -246,9 +246,9 @@ TEST(Ensemble, FailingMemberIsReportedAndTheOthersKept)
     o.python = tmp / "no-python";  // also: a missing python3 is reported, not fatal
     o.quiet = true;
     ::testing::internal::CaptureStderr();
-    const int status = ensemble_command(o);
+    const ExitStatus status = ensemble_command(o);
     const std::string err = ::testing::internal::GetCapturedStderr();
-    EXPECT_EQ(status, 1) << err;
+    EXPECT_EQ(status, ExitStatus::failed) << err;
     EXPECT_TRUE(contains(err, "seed 2: run failed (exit status 3); log " + o.out + "/logs/seed-2.txt")) << err;
     EXPECT_TRUE(contains(err, "1 of 3 members failed")) << err;
     EXPECT_TRUE(contains(err, "no-python not found")) << err;
@@ -269,7 +269,7 @@ TEST(Ensemble, FailingMemberIsReportedAndTheOthersKept)
     const auto t1 = fs::last_write_time(o.out + "/members/seed-1/log.txt");
     o.binary = STRATADEM_BINARY;
     ::testing::internal::CaptureStdout();
-    EXPECT_EQ(ensemble_command(o), 0);
+    EXPECT_EQ(ensemble_command(o), ExitStatus::done);
     const std::string out = ::testing::internal::GetCapturedStdout();
     EXPECT_TRUE(contains(out, "ensemble: ran 1, analysed 1, reused 2 of 3 members")) << out;
     EXPECT_EQ(fs::last_write_time(o.out + "/members/seed-1/log.txt"), t1);

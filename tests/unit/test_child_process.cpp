@@ -1,7 +1,8 @@
 // The one process spawner (experiments/runtime/child_process.hpp): the log (appended or truncated), the
 // extra environment, polling, killing, the wall-time limit, errors; a member started with die_with_parent
-// is killed with its parent.
+// is killed with its parent; a child's status against the named exit statuses (exit_status.hpp).
 #include "experiments/runtime/child_process.hpp"
+#include "experiments/runtime/exit_status.hpp"
 #include "tests/support/scene_helpers.hpp"
 
 #include <gtest/gtest.h>
@@ -70,6 +71,15 @@ TEST(ChildProcess, ErrorsNameWhatFailed)
         EXPECT_TRUE(contains(e.what(), "cannot open '" + tmp / "no-such-folder/log.txt" + "'")) << e.what();
     }
     EXPECT_EQ(current_executable().front(), '/');
+}
+
+TEST(ExitStatus, NumbersAreTheProcessStatuses)
+{
+    static_assert(exit_code(ExitStatus::done) == 0 && exit_code(ExitStatus::failed) == 1 &&
+                  exit_code(ExitStatus::bad_input) == 2 && exit_code(ExitStatus::guard) == 3 &&
+                  exit_code(ExitStatus::not_reached) == 4);
+    EXPECT_TRUE(status_is(wait_child(start_child(sh("exit 2"), {"/dev/null"})), ExitStatus::bad_input));
+    EXPECT_FALSE(status_is(-SIGKILL, ExitStatus::done));
 }
 
 //! Whether the process has ended (gone, or a zombie nobody has reaped yet).

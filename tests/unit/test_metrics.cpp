@@ -729,12 +729,12 @@ TEST(Metrics, AnalyseCommand)
     TempDir dir;
     AnalyseOptions o;
     o.run_dir = (dir.path() / "absent").string();
-    EXPECT_EQ(analyse_run_directory(o), 2);
+    EXPECT_EQ(analyse_run_directory(o), ExitStatus::bad_input);
     const fs::path run = dir.path() / "run";
     fs::create_directories(run / "snapshots");
     fs::create_directories(run / "frames");
     o.run_dir = run.string();
-    EXPECT_EQ(analyse_run_directory(o), 2);  // no frames
+    EXPECT_EQ(analyse_run_directory(o), ExitStatus::bad_input);  // no frames
 
     // a resolved configuration of the real scene, and synthetic frames on its geometry
     const SceneSpec spec = read_scene(std::string(STRATADEM_SOURCE_DIR) + "/experiments/fault_fold/flexural_slip_weak_growth.toml");
@@ -752,16 +752,16 @@ TEST(Metrics, AnalyseCommand)
         if (k == 3) write_snapshot((run / "snapshots/snap_0001.h5").string(), g, p);  // same slip as frame 2
     }
     o.threshold_deg = 0;
-    EXPECT_EQ(analyse_run_directory(o), 2);  // bad threshold
+    EXPECT_EQ(analyse_run_directory(o), ExitStatus::bad_input);  // bad threshold
     o.threshold_deg = 3;
     o.breach_torn_depth_m = -1;
-    EXPECT_EQ(analyse_run_directory(o), 2);  // bad torn depth
+    EXPECT_EQ(analyse_run_directory(o), ExitStatus::bad_input);  // bad torn depth
     EXPECT_FALSE(fs::exists(run / "metrics.json"));
     o.breach_torn_depth_m = 200;
     ::testing::internal::CaptureStdout();
-    const int status = analyse_run_directory(o);
+    const ExitStatus status = analyse_run_directory(o);
     const std::string printed = ::testing::internal::GetCapturedStdout();
-    ASSERT_EQ(status, 0);
+    ASSERT_EQ(status, ExitStatus::done);
     EXPECT_TRUE(fs::exists(run / "metrics.json"));
     EXPECT_TRUE(fs::exists(run / "figures" / "strain_0001.png"));
     EXPECT_NE(printed.find("metrics.json"), std::string::npos);
@@ -818,7 +818,7 @@ TEST(Metrics, AnalyseBreachNeedsTheCoverTornThroughItsTop)
         AnalyseOptions o;
         o.run_dir = run.string();
         ::testing::internal::CaptureStdout();
-        ASSERT_EQ(analyse_run_directory(o), 0);
+        ASSERT_EQ(analyse_run_directory(o), ExitStatus::done);
         ::testing::internal::GetCapturedStdout();
         std::ifstream in(run / "metrics.json");
         const auto m = nlohmann::json::parse(in);
@@ -840,7 +840,7 @@ TEST(Metrics, AnalyseBreachNeedsTheCoverTornThroughItsTop)
             EXPECT_TRUE(m["summary"]["bond_band_breach_slip_m"].is_null());  // nothing broke below it
             o.breach_torn_depth_m = 0;                               // without the depth: a "breach"
             ::testing::internal::CaptureStdout();
-            ASSERT_EQ(analyse_run_directory(o), 0);
+            ASSERT_EQ(analyse_run_directory(o), ExitStatus::done);
             ::testing::internal::GetCapturedStdout();
             std::ifstream again(run / "metrics.json");
             EXPECT_DOUBLE_EQ(nlohmann::json::parse(again)["summary"]["breach_slip_m"].get<double>(), 75.0);

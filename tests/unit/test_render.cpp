@@ -289,10 +289,10 @@ TEST(Render, RunDirectoryCommand)
     o.svg = true;
 
     o.run_dir = dir.file("absent");
-    EXPECT_EQ(render_run_directory(o), 2);
+    EXPECT_EQ(render_run_directory(o), ExitStatus::bad_input);
     fs::create_directories(dir.path() / "run" / "snapshots");
     o.run_dir = dir.file("run");
-    EXPECT_EQ(render_run_directory(o), 2);  // no snapshots
+    EXPECT_EQ(render_run_directory(o), ExitStatus::bad_input);  // no snapshots
     EXPECT_FALSE(fs::exists(dir.path() / "run" / "figures"));
 
     Provenance p;
@@ -304,9 +304,9 @@ TEST(Render, RunDirectoryCommand)
     write_snapshot(dir.file("run/snapshots/snap_0001.h5"), f, p);
 
     ::testing::internal::CaptureStdout();
-    const int status = render_run_directory(o);
+    const ExitStatus status = render_run_directory(o);
     const std::string printed = ::testing::internal::GetCapturedStdout();
-    ASSERT_EQ(status, 0);
+    ASSERT_EQ(status, ExitStatus::done);
     const fs::path figs = dir.path() / "run" / "figures";
     for (const char* name : {"snap_0000.png", "snap_0000.svg", "snap_0001.png", "snap_0001.svg"}) {
         EXPECT_TRUE(fs::exists(figs / name)) << name;
