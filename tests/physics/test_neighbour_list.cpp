@@ -101,12 +101,14 @@ struct Case {
     double skin;      // 0: engine default (0.2 rmin)
     int count;        // discs
     std::uint64_t seed;
+    double width = 24.0, height = 18.0;  // m, the box of the pack
+    int steps = 800;                     // steps checked against the brute force
 };
 
 void run_case(const Case& c)
 {
     SCOPED_TRACE(c.name);
-    const double width = 24.0, height = 18.0;
+    const double width = c.width, height = c.height;
     Random rng(c.seed);
     const std::vector<Disc> discs = random_pack(0.0, 0.0, width, height, c.rmin, c.rmax, c.classes, c.count, 0.2, rng);
     ASSERT_EQ(static_cast<int>(discs.size()), c.count);
@@ -142,7 +144,7 @@ void run_case(const Case& c)
 
     int last_rebuild = e.rebuild_count();
     int rebuilds_checked = 0, steps_checked = 0;
-    for (int s = 0; s < 800; ++s) {
+    for (int s = 0; s < c.steps; ++s) {
         e.step();
         const HostState now = to_host(e.state());
         const auto listed = listed_id_pairs(e);
@@ -173,6 +175,18 @@ TEST(NeighbourList, UniformRadiiStaticAndMoving) { run_case({"uniform 0.5-1.5", 
 TEST(NeighbourList, FourSizeClassesWithBondRangeStaticAndMoving)
 {
     run_case({"4 classes 0.25-1.0, eps_b 0.08", 0.25, 1.0, 4, 0.08, 0.0, 260, 12});
+}
+
+// A strip more than 512 cells wide: the cell order runs in bands of 256 columns (kernels/neighbour_list.cpp),
+// so candidates of the cells at a band's edge are found in two ranges of slots.
+TEST(NeighbourList, WideStripOrderedInBandsStaticAndMoving)
+{
+    Case c{"wide strip, uniform 0.08-0.12", 0.08, 0.12, 0, 0.0, 0.0, 3000, 14};
+    c.width = 150.0;
+    c.height = 1.2;
+    c.steps = 120;
+    ASSERT_GT(c.width / (2 * c.rmax + 0.2 * c.rmin), 2 * 256.0) << "the strip must span three bands";
+    run_case(c);
 }
 
 TEST(NeighbourList, LargeSkinStaticAndMoving) { run_case({"uniform 0.4-0.6, skin 0.5", 0.4, 0.6, 0, 0.02, 0.5, 320, 13}); }
