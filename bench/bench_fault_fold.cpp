@@ -54,7 +54,7 @@ void BM_FaultFold(benchmark::State& st, const std::string& resolution)
     st.counters["critical_local_ms"] = local * 1e3;
 }
 
-} // namespace
+}  // namespace
 
 void register_fault_fold_benchmarks()
 {
@@ -75,4 +75,4 @@ void profile_fault_fold(const std::string& filter, long steps)
     }
 }
 
-} // namespace stratadem::bench
+}  // namespace stratadem::bench

@@ -14,4 +14,4 @@ void register_fault_fold_benchmarks();
 //! --stratadem_profile for the FaultFold cases selected by `filter` (case_selected, bench_models.hpp).
 void profile_fault_fold(const std::string& filter, long steps);
 
-} // namespace stratadem::bench
+}  // namespace stratadem::bench

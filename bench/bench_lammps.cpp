@@ -21,7 +21,8 @@ void write_lammps_case(const std::string& case_and_path)
         throw std::invalid_argument("--stratadem_lammps_data=" + case_and_path +
                                     ": expected <model>/<N>:PATH, e.g. frictional/50000:/tmp/pack");
     const Case c = parse_case(case_and_path.substr(0, colon));
-    const std::string path = std::filesystem::absolute(case_and_path.substr(colon + 1)).string();  // read_data from any directory
+    const std::string path =
+        std::filesystem::absolute(case_and_path.substr(colon + 1)).string();  // read_data from any directory
     if (c.model == Model::bonded)
         throw std::invalid_argument("--stratadem_lammps_data: the bonded model has no LAMMPS counterpart here "
                                     "(Debian's LAMMPS has no BPM package); use repulsion or frictional");
@@ -42,8 +43,8 @@ void write_lammps_case(const std::string& case_and_path)
     const HostState particles = pack_particles(pack, rc);
     write_lammps_data(path, particles, scene);
     write_lammps_settings(path + ".in", path, particles, scene);
-    std::printf("wrote %s (%d discs) and %s (model %s, dt %.6g s)\n", path.c_str(), particles.n,
-                (path + ".in").c_str(), model_name(c.model), scene.dt);
+    std::printf("wrote %s (%d discs) and %s (model %s, dt %.6g s)\n", path.c_str(), particles.n, (path + ".in").c_str(),
+                model_name(c.model), scene.dt);
 }
 
 void run_case(const std::string& case_name, long steps)
@@ -62,9 +63,9 @@ void run_case(const std::string& case_name, long steps)
         xsum += h.x(i, 0);
         ysum += h.x(i, 1);
     }
-    std::printf("stratadem_run case=%s steps=%ld loop_s=%.6f ke=%.15g xsum=%.15g ysum=%.15g\n", c.name().c_str(),
-                steps, loop, kinetic_energy(engine->state()), xsum, ysum);
+    std::printf("stratadem_run case=%s steps=%ld loop_s=%.6f ke=%.15g xsum=%.15g ysum=%.15g\n", c.name().c_str(), steps,
+                loop, kinetic_energy(engine->state()), xsum, ysum);
     std::fflush(stdout);
 }
 
-} // namespace stratadem::bench
+}  // namespace stratadem::bench

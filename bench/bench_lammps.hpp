@@ -16,4 +16,4 @@ void write_lammps_case(const std::string& case_and_path);
 //! and the sums of the disc centres, m: the same as bench/lammps/in.pack's thermo line).
 void run_case(const std::string& case_name, long steps);
 
-} // namespace stratadem::bench
+}  // namespace stratadem::bench

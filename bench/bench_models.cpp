@@ -9,9 +9,12 @@ namespace stratadem::bench {
 const char* model_name(Model m)
 {
     switch (m) {
-    case Model::repulsion: return "repulsion";
-    case Model::bonded: return "bonded";
-    case Model::frictional: return "frictional";
+    case Model::repulsion:
+        return "repulsion";
+    case Model::bonded:
+        return "bonded";
+    case Model::frictional:
+        return "frictional";
     }
     return "?";
 }
@@ -35,8 +38,9 @@ PairRule rule_of(Model m)
 std::unique_ptr<Engine> make_engine(Model m, const SettledPack& pack)
 {
     const PackRecipe rc;
-    auto e = std::make_unique<Engine>(bench_params(kDamping), pack_particles(pack, rc), std::vector<PairRule>{rule_of(m)},
-                                      1, box_walls(pack, rc.kn), std::vector<Body>{});
+    auto e =
+        std::make_unique<Engine>(bench_params(kDamping), pack_particles(pack, rc), std::vector<PairRule>{rule_of(m)}, 1,
+                                 box_walls(pack, rc.kn), std::vector<Body>{});
     if (m == Model::bonded) e->create_bonds(kBondTolerance);
     e->set_time_step(rc.dt_factor * e->critical_step(6).dt);  // after bonding: bonds count in Z
     return e;
@@ -45,7 +49,8 @@ std::unique_ptr<Engine> make_engine(Model m, const SettledPack& pack)
 Case parse_case(const std::string& text)
 {
     const auto slash = text.find('/');
-    const std::string usage = "bench case '" + text + "': expected <model>/<N>, e.g. frictional/50000 "
+    const std::string usage = "bench case '" + text +
+                              "': expected <model>/<N>, e.g. frictional/50000 "
                               "(models repulsion, bonded, frictional)";
     if (slash == std::string::npos) throw std::invalid_argument(usage);
     Case c;
@@ -73,4 +78,4 @@ bool case_selected(const std::string& name, const std::string& filter)
     return name.size() >= tail.size() && name.compare(name.size() - tail.size(), tail.size(), tail) == 0;
 }
 
-} // namespace stratadem::bench
+}  // namespace stratadem::bench

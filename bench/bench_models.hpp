@@ -36,4 +36,4 @@ bool case_selected(const std::string& name, const std::string& filter);
 //! Parses "<model>/<N>"; throws std::invalid_argument with the accepted form.
 Case parse_case(const std::string& text);
 
-} // namespace stratadem::bench
+}  // namespace stratadem::bench

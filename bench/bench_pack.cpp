@@ -112,8 +112,7 @@ std::vector<Disc> loose_start(SettledPack& pack, const PackRecipe& rc)
     pack.width = rc.aspect * h;
     Random rng(pack.seed);
     // loose_pack stops at an area, not a count: ask for 5% more and keep the first n (the lowest rows)
-    std::vector<Disc> discs =
-        loose_pack(0.0, 0.0, pack.width, 1.05 * h, rc.rmin, rc.rmax, rc.classes, rc.fill, rng);
+    std::vector<Disc> discs = loose_pack(0.0, 0.0, pack.width, 1.05 * h, rc.rmin, rc.rmax, rc.classes, rc.fill, rng);
     if (static_cast<int>(discs.size()) < pack.n) throw std::runtime_error("bench pack: loose_pack gave too few discs");
     discs.resize(static_cast<std::size_t>(pack.n));
     return discs;
@@ -189,7 +188,7 @@ void settle(SettledPack& pack, std::vector<Disc> discs, const PackRecipe& rc)
                  pack.n, steps, pack.settle_seconds, pack.width, pack.height, pack.max_speed);
 }
 
-} // namespace
+}  // namespace
 
 std::string default_cache_dir()
 {
@@ -293,4 +292,4 @@ int intact_listed_bonds(const Engine& engine)
     return count;
 }
 
-} // namespace stratadem::bench
+}  // namespace stratadem::bench

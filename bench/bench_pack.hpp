@@ -22,33 +22,33 @@ namespace stratadem::bench {
 struct PackRecipe {
     double rmin = 6.25, rmax = 15.625;  //!< m
     int classes = 4;
-    double density = 2500;  //!< kg/m^3
-    double fill = 0.8;      //!< loose_pack area fraction of the box once settled
-    double aspect = 2.5;    //!< box width / settled height
-    double kn = 2e9;        //!< N/m, contacts and walls
-    double gy = -9.81;      //!< m/s^2
-    double dt_factor = 0.35;  //!< dt = dt_factor * critical_step(6)
-    double fall_damping = 0.25;   //!< 1/s while the pack falls
-    double quench_damping = 2.0;  //!< 1/s once the fall is over (KE < 2% of its peak), to stop the bouncing
-    long min_quench_steps = 2000; //!< at least this many steps at quench_damping
-    double settled_speed = 1.0;   //!< m/s: settled when the fastest disc is slower. A frictionless pack
-                                  //!< keeps creeping (rattlers, local slips): the rms speed is then ~0.03 m/s
-    long max_steps = 60000;       //!< give up settling after this many steps (the pack is used anyway)
+    double density = 2500;         //!< kg/m^3
+    double fill = 0.8;             //!< loose_pack area fraction of the box once settled
+    double aspect = 2.5;           //!< box width / settled height
+    double kn = 2e9;               //!< N/m, contacts and walls
+    double gy = -9.81;             //!< m/s^2
+    double dt_factor = 0.35;       //!< dt = dt_factor * critical_step(6)
+    double fall_damping = 0.25;    //!< 1/s while the pack falls
+    double quench_damping = 2.0;   //!< 1/s once the fall is over (KE < 2% of its peak), to stop the bouncing
+    long min_quench_steps = 2000;  //!< at least this many steps at quench_damping
+    double settled_speed = 1.0;    //!< m/s: settled when the fastest disc is slower. A frictionless pack
+                                   //!< keeps creeping (rattlers, local slips): the rms speed is then ~0.03 m/s
+    long max_steps = 60000;        //!< give up settling after this many steps (the pack is used anyway)
 };
 
 //! A settled pack: discs in slot order (already sorted by cell), and the box.
 struct SettledPack {
     int n = 0;
     std::uint64_t seed = 0;
-    double width = 0;         //!< box [0, width] x [0, ...], m
-    double height = 0;        //!< highest disc top after settling, m
-    double wall_height = 0;   //!< height of the side walls, m
-    int tiles = 1;            //!< boxes side by side (each a copy of one settled pack, with its own side walls)
+    double width = 0;        //!< box [0, width] x [0, ...], m
+    double height = 0;       //!< highest disc top after settling, m
+    double wall_height = 0;  //!< height of the side walls, m
+    int tiles = 1;           //!< boxes side by side (each a copy of one settled pack, with its own side walls)
     double tile_width = 0, tile_pitch = 0;  //!< m: a box's width and the distance from one box to the next
     std::vector<Disc> discs;
-    long settle_steps = 0;    //!< steps it took (0 when loaded from the cache)
+    long settle_steps = 0;  //!< steps it took (0 when loaded from the cache)
     double settle_seconds = 0;
-    double max_speed = 0;     //!< fastest disc at the end of settling, m/s
+    double max_speed = 0;  //!< fastest disc at the end of settling, m/s
     bool from_cache = false;
     std::string cache_path;
 };
@@ -76,4 +76,4 @@ int touching_pairs(const Engine& engine);
 //! Intact bonds whose pair is listed now.
 int intact_listed_bonds(const Engine& engine);
 
-} // namespace stratadem::bench
+}  // namespace stratadem::bench

@@ -45,7 +45,7 @@ using namespace stratadem::bench;
 
 constexpr long kWarmup = 200;
 constexpr long kStepsPerIteration = 200;
-constexpr double kMinTime = 2.0;        // s of timed steps per benchmark (default --benchmark_min_time)
+constexpr double kMinTime = 2.0;  // s of timed steps per benchmark (default --benchmark_min_time)
 
 void BM_Step(benchmark::State& st, Model model, int n)
 {
@@ -75,13 +75,12 @@ void BM_Step(benchmark::State& st, Model model, int n)
     st.counters["contacts_per_particle"] = touching_pairs(*engine) / nd;
     st.counters["pairs_per_particle"] = engine->neighbours().npairs / nd;  // half-list entries
     st.counters["bonds_per_particle"] = intact_listed_bonds(*engine) / nd;
-    st.counters["rebuilds_per_1000_steps"] = 1000.0 * (engine->rebuild_count() - rebuilds0) / static_cast<double>(steps);
+    st.counters["rebuilds_per_1000_steps"] =
+        1000.0 * (engine->rebuild_count() - rebuilds0) / static_cast<double>(steps);
     st.counters["dt_ms"] = engine->params().dt * 1e3;
     st.counters["max_speed"] = fastest_particle(engine->state()).speed;
     st.counters["rss_MB"] = resident_megabytes();  // the whole process, the cached packs of earlier cases included
 }
-
-
 
 //! --stratadem_profile for one case: kWarmup steps, then `steps` timed kernel by kernel.
 void profile_case(Model m, int n, long steps)
@@ -115,7 +114,7 @@ void checksum(Model m, int n)
     std::fflush(stdout);
 }
 
-} // namespace
+}  // namespace
 
 int main(int argc, char** argv)
 {
@@ -141,9 +140,12 @@ int main(int argc, char** argv)
     for (int k = 1; k < argc; ++k) {
         const std::string a = argv[k];
         const auto value = [&](const char* f) { return a.substr(std::strlen(f)); };
-        if (a.rfind("--stratadem_lammps_data=", 0) == 0) lammps_data = value("--stratadem_lammps_data=");
-        else if (a.rfind("--stratadem_run=", 0) == 0) run_name = value("--stratadem_run=");
-        else if (a.rfind("--steps=", 0) == 0) run_steps = std::atol(value("--steps=").c_str());
+        if (a.rfind("--stratadem_lammps_data=", 0) == 0)
+            lammps_data = value("--stratadem_lammps_data=");
+        else if (a.rfind("--stratadem_run=", 0) == 0)
+            run_name = value("--stratadem_run=");
+        else if (a.rfind("--steps=", 0) == 0)
+            run_steps = std::atol(value("--steps=").c_str());
     }
     if (!lammps_data.empty() || !run_name.empty()) {
         try {
@@ -190,9 +192,7 @@ int main(int argc, char** argv)
     for (int n : kSizes)
         for (Model m : kModels) {
             const std::string name = std::string("Step/") + model_name(m) + "/" + std::to_string(n);
-            benchmark::RegisterBenchmark(name.c_str(), BM_Step, m, n)
-                ->UseManualTime()
-                ->Unit(benchmark::kMillisecond);
+            benchmark::RegisterBenchmark(name.c_str(), BM_Step, m, n)->UseManualTime()->Unit(benchmark::kMillisecond);
         }
 
     register_fault_fold_benchmarks();

@@ -20,11 +20,14 @@ namespace fs = std::filesystem;
 
 // The cached run goes this far: past the first checkpoint, before the first growth deposition
 // (growth_interval is 50 m at paper resolution, more when coarser).
-constexpr double kCachedSlip = 4.0;             // m
-constexpr double kCheckpointEverySlip = 2.0;    // m
+constexpr double kCachedSlip = 4.0;           // m
+constexpr double kCheckpointEverySlip = 2.0;  // m
 
 //! A finished run: its log's last line is "done: ..." (the test `stratadem ensemble` uses too).
-bool finished(const fs::path& run) { return log_ends_with_done((run / "log.txt").string()); }
+bool finished(const fs::path& run)
+{
+    return log_ends_with_done((run / "log.txt").string());
+}
 
 void make_run(const fs::path& run, const std::string& resolution)
 {
@@ -40,11 +43,11 @@ void make_run(const fs::path& run, const std::string& resolution)
     o.out = run.string();
     o.command_line = "stratadem_bench (FaultFold/" + resolution + " cache)";
     if (run_scene(o) != ExitStatus::done || !finished(run))
-        throw std::runtime_error("FaultFold/" + resolution + ": the run that makes the cached state in " + run.string() +
-                                 " did not finish (see its log.txt)");
+        throw std::runtime_error("FaultFold/" + resolution + ": the run that makes the cached state in " +
+                                 run.string() + " did not finish (see its log.txt)");
 }
 
-} // namespace
+}  // namespace
 
 std::string fault_fold_scene_file()
 {
@@ -65,4 +68,4 @@ Scene fault_fold_state(const std::string& resolution, const std::string& cache_d
     return scene;
 }
 
-} // namespace stratadem::bench
+}  // namespace stratadem::bench

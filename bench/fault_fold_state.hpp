@@ -18,4 +18,4 @@ std::string fault_fold_scene_file();
 //! one core). Throws std::runtime_error naming the directory when it cannot be made or read.
 Scene fault_fold_state(const std::string& resolution, const std::string& cache_dir);
 
-} // namespace stratadem::bench
+}  // namespace stratadem::bench

@@ -34,7 +34,10 @@ void end_kernel(std::uint64_t)
     ++k.calls;
     open_kernels.pop_back();
 }
-void push_region(const char* name) { open_regions.emplace_back(name, Clock::now()); }
+void push_region(const char* name)
+{
+    open_regions.emplace_back(name, Clock::now());
+}
 void pop_region()
 {
     const auto t = Clock::now();
@@ -57,7 +60,7 @@ void set_callbacks(bool on)
     kt::set_pop_region_callback(on ? pop_region : nullptr);
 }
 
-} // namespace
+}  // namespace
 
 void profile_steps(Engine& engine, const std::string& label, long elements, long steps)
 {
@@ -73,11 +76,12 @@ void profile_steps(Engine& engine, const std::string& label, long elements, long
     set_callbacks(false);
     const double per = 1e9 / (static_cast<double>(elements) * static_cast<double>(steps));
     std::vector<std::pair<std::string, Total>> rows(kernels.begin(), kernels.end());
-    std::sort(rows.begin(), rows.end(), [](const auto& a, const auto& b) { return a.second.seconds > b.second.seconds; });
+    std::sort(rows.begin(), rows.end(),
+              [](const auto& a, const auto& b) { return a.second.seconds > b.second.seconds; });
     double in_kernels = 0;
     for (const auto& r : rows) in_kernels += r.second.seconds;
-    std::printf("\nprofile %s: %ld steps, %d rebuilds, %.2f ns per element-step (wall, timers on)\n", label.c_str(), steps,
-                engine.rebuild_count() - rebuilds0, wall * per);
+    std::printf("\nprofile %s: %ld steps, %d rebuilds, %.2f ns per element-step (wall, timers on)\n", label.c_str(),
+                steps, engine.rebuild_count() - rebuilds0, wall * per);
     std::printf("  %-44s %8s %12s %7s\n", "kernel", "calls", "ns/(N step)", "share");
     for (const auto& r : rows)
         std::printf("  %-44s %8ld %12.3f %6.1f%%\n", r.first.c_str(), r.second.calls, r.second.seconds * per,
@@ -90,4 +94,4 @@ void profile_steps(Engine& engine, const std::string& label, long elements, long
     std::fflush(stdout);
 }
 
-} // namespace stratadem::bench
+}  // namespace stratadem::bench

@@ -11,4 +11,4 @@ namespace stratadem::bench {
 //! `elements` is the count the per-element figures divide by.
 void profile_steps(Engine& engine, const std::string& label, long elements, long steps);
 
-} // namespace stratadem::bench
+}  // namespace stratadem::bench

@@ -18,7 +18,7 @@ double thread_cpu_seconds()
     return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
 }
 
-} // namespace
+}  // namespace
 
 double resident_megabytes()
 {
@@ -58,4 +58,4 @@ TimedSteps time_steps(benchmark::State& st, Engine& engine, long steps_per_itera
     return t;
 }
 
-} // namespace stratadem::bench
+}  // namespace stratadem::bench

@@ -19,4 +19,4 @@ double resident_megabytes();
 //! Runs the benchmark loop; a GuardError ends it with SkipWithError.
 TimedSteps time_steps(benchmark::State& st, Engine& engine, long steps_per_iteration);
 
-} // namespace stratadem::bench
+}  // namespace stratadem::bench

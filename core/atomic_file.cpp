@@ -54,7 +54,7 @@ void rename_and_sync_dir(const std::string& temp, const std::string& final_path)
     fsync_path(directory_of(final_path), true);
 }
 
-} // namespace
+}  // namespace
 
 std::string temp_path_for(const std::string& final_path)
 {
@@ -107,4 +107,4 @@ void write_file_atomically(const std::string& path, const std::string& bytes)
     rename_and_sync_dir(temp, path);
 }
 
-} // namespace stratadem
+}  // namespace stratadem

@@ -20,4 +20,4 @@ std::string temp_path_for(const std::string& final_path);
 //! failure the temp file is removed.
 void commit_temp(const std::string& temp, const std::string& final_path);
 
-} // namespace stratadem
+}  // namespace stratadem

@@ -18,4 +18,4 @@ void draw_text(cairo_t* cr, const std::string& text, double size, double x, doub
     cairo_show_text(cr, text.c_str());
 }
 
-} // namespace stratadem
+}  // namespace stratadem

@@ -17,4 +17,4 @@ void set_colour(cairo_t* cr, std::uint32_t rgb);
 //! centred, 1: right edge) and vertically centred on y_middle.
 void draw_text(cairo_t* cr, const std::string& text, double size, double x, double y_middle, double align);
 
-} // namespace stratadem
+}  // namespace stratadem

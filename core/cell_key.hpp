@@ -12,4 +12,4 @@ inline long long cell_key(long long a, long long b)
                                   (static_cast<unsigned long long>(b) & 0xffffffffULL));
 }
 
-} // namespace stratadem
+}  // namespace stratadem

@@ -10,7 +10,10 @@ namespace {
 
 using namespace h5;
 
-std::string where_of(const std::string& path) { return "checkpoint '" + path + "'"; }
+std::string where_of(const std::string& path)
+{
+    return "checkpoint '" + path + "'";
+}
 
 //! FNV-1a 64, fed piece by piece.
 struct Fnv {
@@ -29,8 +32,7 @@ struct Fnv {
     }
 };
 
-template <class T>
-std::vector<std::string> names_of(const std::map<std::string, T>& m)
+template <class T> std::vector<std::string> names_of(const std::map<std::string, T>& m)
 {
     std::vector<std::string> out;
     for (const auto& kv : m) out.push_back(kv.first);
@@ -47,8 +49,7 @@ const typename M::mapped_type& lookup(const M& m, const std::string& k, const Ch
     return it->second;
 }
 
-template <class T>
-T scalar(const std::vector<T>& v, const std::string& k, const Checkpoint& c)
+template <class T> T scalar(const std::vector<T>& v, const std::string& k, const Checkpoint& c)
 {
     if (v.size() != 1)
         throw std::runtime_error(where_of(c.source) + ": entry '" + k + "' has " + std::to_string(v.size()) +
@@ -56,15 +57,36 @@ T scalar(const std::vector<T>& v, const std::string& k, const Checkpoint& c)
     return v[0];
 }
 
-} // namespace
+}  // namespace
 
-const std::vector<double>& Checkpoint::f64s(const std::string& k) const { return lookup(f64, k, *this, "float64"); }
-const std::vector<int>& Checkpoint::i32s(const std::string& k) const { return lookup(i32, k, *this, "int32"); }
-const std::vector<std::int64_t>& Checkpoint::i64s(const std::string& k) const { return lookup(i64, k, *this, "int64"); }
-double Checkpoint::real(const std::string& k) const { return scalar(f64s(k), k, *this); }
-int Checkpoint::int32(const std::string& k) const { return scalar(i32s(k), k, *this); }
-std::int64_t Checkpoint::int64(const std::string& k) const { return scalar(i64s(k), k, *this); }
-const std::string& Checkpoint::str(const std::string& k) const { return lookup(text, k, *this, "text"); }
+const std::vector<double>& Checkpoint::f64s(const std::string& k) const
+{
+    return lookup(f64, k, *this, "float64");
+}
+const std::vector<int>& Checkpoint::i32s(const std::string& k) const
+{
+    return lookup(i32, k, *this, "int32");
+}
+const std::vector<std::int64_t>& Checkpoint::i64s(const std::string& k) const
+{
+    return lookup(i64, k, *this, "int64");
+}
+double Checkpoint::real(const std::string& k) const
+{
+    return scalar(f64s(k), k, *this);
+}
+int Checkpoint::int32(const std::string& k) const
+{
+    return scalar(i32s(k), k, *this);
+}
+std::int64_t Checkpoint::int64(const std::string& k) const
+{
+    return scalar(i64s(k), k, *this);
+}
+const std::string& Checkpoint::str(const std::string& k) const
+{
+    return lookup(text, k, *this, "text");
+}
 bool Checkpoint::has(const std::string& k) const
 {
     return f64.count(k) || i32.count(k) || i64.count(k) || text.count(k);
@@ -105,7 +127,8 @@ Checkpoint read_checkpoint(const std::string& path, Provenance* prov)
     if (read_attribute<int>(file, "complete", w) != 1) fail(w, "not marked complete");
     Checkpoint c;
     c.source = path;
-    for (const auto& k : read_string_dataset(file, "index.f64", w)) c.f64[k] = read_dataset<double>(file, k.c_str(), 0, w);
+    for (const auto& k : read_string_dataset(file, "index.f64", w))
+        c.f64[k] = read_dataset<double>(file, k.c_str(), 0, w);
     for (const auto& k : read_string_dataset(file, "index.i32", w)) c.i32[k] = read_dataset<int>(file, k.c_str(), 0, w);
     for (const auto& k : read_string_dataset(file, "index.i64", w))
         c.i64[k] = read_dataset<std::int64_t>(file, k.c_str(), 0, w);
@@ -120,4 +143,4 @@ Checkpoint read_checkpoint(const std::string& path, Provenance* prov)
     return c;
 }
 
-} // namespace stratadem
+}  // namespace stratadem

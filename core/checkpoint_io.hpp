@@ -61,4 +61,4 @@ void write_checkpoint(const std::string& path, const Checkpoint& c, const Proven
 //! and what is wrong. `prov`, when given, receives the stored provenance.
 Checkpoint read_checkpoint(const std::string& path, Provenance* prov = nullptr);
 
-} // namespace stratadem
+}  // namespace stratadem

@@ -13,9 +13,10 @@ struct ConfigError : std::runtime_error {
     explicit ConfigError(const std::string& message) : std::runtime_error(message) {}
 
     //! Formats "WHERE: key 'KEY' = VALUE: expected EXPECTED"; WHERE is a file name, optionally with ":line".
-    ConfigError(const std::string& where, const std::string& key, const std::string& value,
-                const std::string& expected)
-        : std::runtime_error(where + ": key '" + key + "' = " + value + ": expected " + expected) {}
+    ConfigError(const std::string& where, const std::string& key, const std::string& value, const std::string& expected)
+        : std::runtime_error(where + ": key '" + key + "' = " + value + ": expected " + expected)
+    {
+    }
 };
 
-} // namespace stratadem
+}  // namespace stratadem

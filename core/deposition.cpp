@@ -16,13 +16,9 @@ namespace {
 class DiscGrid {
 public:
     DiscGrid(double cell, double x0) : cell_(cell), x0_(x0) {}
-    void add(const Disc& d, int index)
-    {
-        cells_[key(cx(d.x), cy(d.y))].push_back(index);
-    }
+    void add(const Disc& d, int index) { cells_[key(cx(d.x), cy(d.y))].push_back(index); }
     //! Calls fn(index) for every disc whose cell is within `reach` of (x, y).
-    template <class Fn>
-    void near(double x, double y, double reach, Fn&& fn) const
+    template <class Fn> void near(double x, double y, double reach, Fn&& fn) const
     {
         const long a0 = cx(x - reach), a1 = cx(x + reach), b0 = cy(y - reach), b1 = cy(y + reach);
         for (long a = a0; a <= a1; ++a)
@@ -101,8 +97,7 @@ private:
         }
     }
 
-    template <class Fn>
-    static void wall_spot(const Disc& a, double r, double x, Fn&& consider)
+    template <class Fn> static void wall_spot(const Disc& a, double r, double x, Fn&& consider)
     {
         const double dx = x - a.x, reach = a.r + r;
         if (std::abs(dx) >= reach) return;
@@ -172,7 +167,7 @@ private:
     std::unique_ptr<DiscGrid> grid_;
 };
 
-} // namespace
+}  // namespace
 
 std::vector<Disc> deposit(const std::vector<Disc>& existing, const DepositionLimits& limits,
                           const std::vector<double>& sizes, const std::function<std::size_t()>& next_class,
@@ -180,8 +175,7 @@ std::vector<Disc> deposit(const std::vector<Disc>& existing, const DepositionLim
 {
     if (sizes.empty()) return {};
     Depositor dep(existing, limits, sizes);
-    const std::size_t smallest =
-        static_cast<std::size_t>(std::min_element(sizes.begin(), sizes.end()) - sizes.begin());
+    const std::size_t smallest = static_cast<std::size_t>(std::min_element(sizes.begin(), sizes.end()) - sizes.begin());
     std::vector<Disc> placed;
     while (placed.size() < max_discs) {
         std::size_t k = next_class();
@@ -197,4 +191,4 @@ std::vector<Disc> deposit(const std::vector<Disc>& existing, const DepositionLim
     return placed;
 }
 
-} // namespace stratadem
+}  // namespace stratadem

@@ -11,9 +11,9 @@
 namespace stratadem {
 
 struct DepositionLimits {
-    double x_left = 0, x_right = 0;  //!< side walls, m (discs stay inside)
-    double sea_level = 0;            //!< m: every placed disc has y + r <= sea_level
-    double overlap_tolerance = 1e-9; //!< m: a candidate closer than r_i + r_j - tolerance is rejected
+    double x_left = 0, x_right = 0;   //!< side walls, m (discs stay inside)
+    double sea_level = 0;             //!< m: every placed disc has y + r <= sea_level
+    double overlap_tolerance = 1e-9;  //!< m: a candidate closer than r_i + r_j - tolerance is rejected
 };
 
 //! Places discs on top of `existing` until the accommodation below sea level is full. The radii come
@@ -23,4 +23,4 @@ std::vector<Disc> deposit(const std::vector<Disc>& existing, const DepositionLim
                           const std::vector<double>& sizes, const std::function<std::size_t()>& next_class,
                           std::size_t max_discs = 10000000);
 
-} // namespace stratadem
+}  // namespace stratadem

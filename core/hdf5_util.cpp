@@ -73,7 +73,7 @@ std::vector<std::string> read_strings(hid_t file_type, std::size_t n, Read read,
     return out;
 }
 
-} // namespace
+}  // namespace
 
 QuietHdf5::QuietHdf5()
 {
@@ -81,9 +81,15 @@ QuietHdf5::QuietHdf5()
     H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
 }
 
-QuietHdf5::~QuietHdf5() { H5Eset_auto2(H5E_DEFAULT, func_, data_); }
+QuietHdf5::~QuietHdf5()
+{
+    H5Eset_auto2(H5E_DEFAULT, func_, data_);
+}
 
-void fail(const std::string& where, const std::string& what) { throw std::runtime_error(where + ": " + what); }
+void fail(const std::string& where, const std::string& what)
+{
+    throw std::runtime_error(where + ": " + what);
+}
 
 void fail_hdf5(const std::string& where, const std::string& what)
 {
@@ -299,4 +305,4 @@ Provenance read_provenance(hid_t file, const std::string& where)
     return p;
 }
 
-} // namespace stratadem::h5
+}  // namespace stratadem::h5

@@ -139,8 +139,7 @@ struct OpenDataset {
 };
 OpenDataset open_dataset(hid_t file, const char* name, H5T_class_t cls, hsize_t cols, const std::string& where);
 
-template <class T>
-std::vector<T> read_dataset(hid_t file, const char* name, hsize_t cols, const std::string& where)
+template <class T> std::vector<T> read_dataset(hid_t file, const char* name, hsize_t cols, const std::string& where)
 {
     const OpenDataset d = open_dataset(file, name, Traits<T>::cls, cols, where);
     std::vector<T> out(d.rows * (cols > 0 ? cols : 1));
@@ -168,4 +167,4 @@ Handle open_tagged_file(const std::string& path, const std::string& where, const
 void write_provenance(hid_t file, const Provenance& p, const std::string& where);
 Provenance read_provenance(hid_t file, const std::string& where);
 
-} // namespace stratadem::h5
+}  // namespace stratadem::h5

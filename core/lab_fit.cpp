@@ -82,4 +82,4 @@ double mohr_coulomb_peak(double phi_deg, double c, double sigma3)
     return 2 * c * std::sqrt(q) + q * sigma3;
 }
 
-} // namespace stratadem
+}  // namespace stratadem

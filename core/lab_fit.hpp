@@ -23,15 +23,15 @@ double secant_modulus(const std::vector<double>& strain, const std::vector<doubl
 //! sigma_1(peak) = ucs + q sigma_3 fitted by least squares; sin(phi) = (q - 1) / (q + 1),
 //! c = ucs / (2 sqrt(q)). r2 is the coefficient of determination (1 for two points).
 struct MohrCoulombFit {
-    double q = 0, ucs = 0;        //!< slope, dimensionless; intercept, Pa
-    double phi_deg = 0, c = 0;    //!< friction angle, degrees; cohesion, Pa
+    double q = 0, ucs = 0;      //!< slope, dimensionless; intercept, Pa
+    double phi_deg = 0, c = 0;  //!< friction angle, degrees; cohesion, Pa
     double r2 = 0;
-    double rms_residual = 0;      //!< Pa
-    bool valid = false;           //!< false with fewer than two distinct sigma_3 or q <= 1
+    double rms_residual = 0;  //!< Pa
+    bool valid = false;       //!< false with fewer than two distinct sigma_3 or q <= 1
 };
 MohrCoulombFit fit_mohr_coulomb(const std::vector<double>& sigma3, const std::vector<double>& sigma1_peak);
 
 //! The peak sigma_1 of a Mohr-Coulomb material (phi in degrees, c in Pa) at confining sigma_3.
 double mohr_coulomb_peak(double phi_deg, double c, double sigma3);
 
-} // namespace stratadem
+}  // namespace stratadem

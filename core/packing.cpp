@@ -119,4 +119,4 @@ bool overlap_free(const std::vector<Disc>& discs, double tolerance)
     return true;
 }
 
-} // namespace stratadem
+}  // namespace stratadem

@@ -50,4 +50,4 @@ double area_fraction(const std::vector<Disc>& discs, double x0, double y0, doubl
 //! True when no two discs overlap by more than tolerance (m). O(n log n) by cell binning.
 bool overlap_free(const std::vector<Disc>& discs, double tolerance);
 
-} // namespace stratadem
+}  // namespace stratadem

@@ -20,12 +20,14 @@ namespace {
 enum Column { col_x, col_y, col_r, col_material, col_layer, n_columns };
 const std::array<std::string, n_columns> kColumnNames{"x", "y", "r", "material", "layer"};
 
-std::string trim(const std::string& s) {
+std::string trim(const std::string& s)
+{
     const auto b = s.find_first_not_of(" \t"), e = s.find_last_not_of(" \t");
     return b == std::string::npos ? "" : s.substr(b, e - b + 1);
 }
 
-std::vector<std::string> split(const std::string& line) {
+std::vector<std::string> split(const std::string& line)
+{
     std::vector<std::string> out;
     std::istringstream in(line);
     for (std::string field; std::getline(in, field, ',');) out.push_back(trim(field));
@@ -34,11 +36,13 @@ std::vector<std::string> split(const std::string& line) {
 }
 
 //! Reports a bad field: "FILE:LINE: column 'NAME' = "VALUE": expected WHAT".
-[[noreturn]] void bad(const std::string& where, int column, const std::string& value, const std::string& expected) {
+[[noreturn]] void bad(const std::string& where, int column, const std::string& value, const std::string& expected)
+{
     throw ConfigError(where + ": column '" + kColumnNames[column] + "' = \"" + value + "\": expected " + expected);
 }
 
-double number(const std::string& where, int column, const std::string& field) {
+double number(const std::string& where, int column, const std::string& field)
+{
     char* end = nullptr;
     errno = 0;
     const double v = std::strtod(field.c_str(), &end);
@@ -48,7 +52,8 @@ double number(const std::string& where, int column, const std::string& field) {
 }
 
 //! A non-negative integer below `limit`, or -1 when the field is not one.
-long index_below(const std::string& field, long limit) {
+long index_below(const std::string& field, long limit)
+{
     if (field.empty() || !std::all_of(field.begin(), field.end(), [](char c) { return c >= '0' && c <= '9'; }))
         return -1;
     errno = 0;
@@ -59,7 +64,8 @@ long index_below(const std::string& field, long limit) {
 using FieldOf = std::array<int, n_columns>;  // field index of each column, -1 = absent
 
 //! The column layout of a header line.
-FieldOf read_header(const std::string& where, const std::string& line, bool material_required) {
+FieldOf read_header(const std::string& where, const std::string& line, bool material_required)
+{
     const std::string expected = "columns x, y, r and optionally material, layer";
     FieldOf field_of;
     field_of.fill(-1);
@@ -82,22 +88,24 @@ FieldOf read_header(const std::string& where, const std::string& line, bool mate
 }
 
 //! Material index of a field holding a name from `names` or an index into it.
-int material_of(const std::string& where, const std::string& field, const std::vector<std::string>& names) {
+int material_of(const std::string& where, const std::string& field, const std::vector<std::string>& names)
+{
     const auto it = std::find(names.begin(), names.end(), field);
     const long m = it != names.end() ? long(it - names.begin()) : index_below(field, long(names.size()));
     if (m < 0) {
         std::string list;
         for (const auto& n : names) list += (list.empty() ? "" : ", ") + n;
-        bad(where, col_material, field, "a material name (" + list + ") or an index below " +
-                                            std::to_string(names.size()));
+        bad(where, col_material, field,
+            "a material name (" + list + ") or an index below " + std::to_string(names.size()));
     }
     return int(m);
 }
 
-} // namespace
+}  // namespace
 
 ParticleTable parse_particle_csv(const std::string& text, const std::string& name_for_errors,
-                                 const std::vector<std::string>& material_names, int default_material) {
+                                 const std::vector<std::string>& material_names, int default_material)
+{
     if (default_material >= int(material_names.size()))
         throw std::invalid_argument("parse_particle_csv: default material index out of range");
     std::optional<FieldOf> field_of;  // set once the header is read
@@ -140,7 +148,8 @@ ParticleTable parse_particle_csv(const std::string& text, const std::string& nam
 }
 
 ParticleTable read_particle_file(const std::string& path, const std::vector<std::string>& material_names,
-                                 int default_material) {
+                                 int default_material)
+{
     std::error_code ec;
     if (std::filesystem::is_directory(path, ec))
         throw ConfigError(path + ": is a directory: expected a particle CSV file");
@@ -152,4 +161,4 @@ ParticleTable read_particle_file(const std::string& path, const std::vector<std:
     return parse_particle_csv(text.str(), path, material_names, default_material);
 }
 
-} // namespace stratadem
+}  // namespace stratadem

@@ -11,10 +11,10 @@ namespace stratadem {
 
 //! One row per particle.
 struct ParticleTable {
-    std::vector<double> x, y;  //!< centre, m
-    std::vector<double> r;     //!< radius, m (> 0)
-    std::vector<int> material; //!< index into the scene's materials
-    std::vector<int> layer;    //!< layer id >= 0 (0 when the file has no layer column)
+    std::vector<double> x, y;   //!< centre, m
+    std::vector<double> r;      //!< radius, m (> 0)
+    std::vector<int> material;  //!< index into the scene's materials
+    std::vector<int> layer;     //!< layer id >= 0 (0 when the file has no layer column)
     std::size_t size() const { return x.size(); }
 };
 
@@ -28,4 +28,4 @@ ParticleTable read_particle_file(const std::string& path, const std::vector<std:
 ParticleTable parse_particle_csv(const std::string& text, const std::string& name_for_errors,
                                  const std::vector<std::string>& material_names, int default_material = -1);
 
-} // namespace stratadem
+}  // namespace stratadem

@@ -33,10 +33,10 @@ std::string utc_now_iso8601()
     return buf;
 }
 
-} // namespace
+}  // namespace
 
-Provenance make_provenance(std::uint64_t seed, const std::string& scene_name,
-                           const std::string& resolved_config, const std::string& command_line)
+Provenance make_provenance(std::uint64_t seed, const std::string& scene_name, const std::string& resolved_config,
+                           const std::string& command_line)
 {
     if (!Kokkos::is_initialized())
         throw std::runtime_error("make_provenance: Kokkos is not initialized (call it after Kokkos::initialize)");
@@ -74,4 +74,4 @@ std::string provenance_text(const Provenance& p)
     return out.str();
 }
 
-} // namespace stratadem
+}  // namespace stratadem

@@ -21,11 +21,11 @@ struct Provenance {
 
 //! Fills a Provenance for the current build and process. Must be called after Kokkos::initialize
 //! (throws std::runtime_error otherwise); created_utc is the current time.
-Provenance make_provenance(std::uint64_t seed, const std::string& scene_name,
-                           const std::string& resolved_config, const std::string& command_line);
+Provenance make_provenance(std::uint64_t seed, const std::string& scene_name, const std::string& resolved_config,
+                           const std::string& command_line);
 
 //! Human-readable "key: value" lines (each ending in '\n') for logs and benchmark headers. The resolved
 //! config, which may span several lines, comes last, each of its lines indented by two spaces.
 std::string provenance_text(const Provenance& p);
 
-} // namespace stratadem
+}  // namespace stratadem

@@ -39,4 +39,4 @@ private:
     std::mt19937_64 engine_;
 };
 
-} // namespace stratadem
+}  // namespace stratadem

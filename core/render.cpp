@@ -30,7 +30,7 @@ constexpr std::uint32_t yellow = 0xf2d16b, red = 0xc8553d, green = 0x6a994e, blu
 constexpr std::uint32_t grey_light = 0xa6a6a6, grey_dark = 0x858585;
 constexpr std::uint32_t ink = figure_ink;  //!< text, scale bar, broken bonds
 constexpr double pi = 3.14159265358979323846;
-constexpr int max_image_side = 32767;    //!< Cairo's limit for an image surface
+constexpr int max_image_side = 32767;  //!< Cairo's limit for an image surface
 
 //! Layout constants, as fractions of the image width.
 struct Style {
@@ -41,7 +41,6 @@ struct Style {
     {
     }
 };
-
 
 int floor_mod(int a, int n)
 {
@@ -83,7 +82,6 @@ std::string default_title(const Frame& f)
         std::snprintf(buf, sizeof buf, "t = %.4g s", f.time);
     return f.label.empty() ? std::string(buf) : f.label + ", " + buf;
 }
-
 
 //! Lowest layer id of each package bucket among the free particles (0 where a package is absent).
 std::array<int, 3> first_layers(const Frame& f)
@@ -214,16 +212,19 @@ void write_figure(const std::string& path, bool svg, const Frame& f, const World
     commit_temp(temp, path);
 }
 
-} // namespace
+}  // namespace
 
 std::uint32_t particle_colour(int package, int layer_in_package, int body)
 {
     if (body >= 0) return body % 2 == 0 ? grey_light : grey_dark;
     const bool second = floor_mod(layer_in_package, 4) >= 2;  // layers 0,1 first colour; 2,3 second; ...
     switch (package_bucket(package)) {
-    case 0: return second ? red : yellow;
-    case 1: return second ? red : green;
-    default: return second ? blue : yellow;
+    case 0:
+        return second ? red : yellow;
+    case 1:
+        return second ? red : green;
+    default:
+        return second ? blue : yellow;
     }
 }
 
@@ -281,9 +282,8 @@ void render_frame(const Frame& frame, const std::string& out_path, const RenderO
     if (fs::path(out_path).extension() != ".png")
         throw std::invalid_argument("render: output '" + out_path + "' must end in .png");
     const WorldToPixel t = figure_layout(frame, options);
-    if (options.broken_bonds &&
-        (frame.id.size() != frame.x.size() || frame.bond_b.size() != frame.bond_a.size() ||
-         frame.bond_broken.size() != frame.bond_a.size()))
+    if (options.broken_bonds && (frame.id.size() != frame.x.size() || frame.bond_b.size() != frame.bond_a.size() ||
+                                 frame.bond_broken.size() != frame.bond_a.size()))
         throw std::invalid_argument("render: the frame's id or bond vectors have inconsistent lengths");
     write_figure(out_path, false, frame, t, options);
     if (options.svg) write_figure(svg_path_for(out_path), true, frame, t, options);
@@ -309,4 +309,4 @@ RgbImage read_png(const std::string& path)
     return img;
 }
 
-} // namespace stratadem
+}  // namespace stratadem

@@ -34,11 +34,11 @@ std::uint32_t particle_colour(int package, int layer_in_package, int body);
 
 //! World (m, y up) to pixel (y down) transform of a figure, with the image size it implies.
 struct WorldToPixel {
-    double scale = 1;           //!< pixels per metre, the same in x and y
-    double x_min = 0, y_max = 0;//!< world point drawn at (left, top)
-    double left = 0, top = 0;   //!< pixel offset of the plot area (margins for the title and scale bar)
+    double scale = 1;                        //!< pixels per metre, the same in x and y
+    double x_min = 0, y_max = 0;             //!< world point drawn at (left, top)
+    double left = 0, top = 0;                //!< pixel offset of the plot area (margins for the title and scale bar)
     double plot_width = 0, plot_height = 0;  //!< plot area, pixels (discs and bonds are clipped to it)
-    int width = 0, height = 0;  //!< image size, pixels
+    int width = 0, height = 0;               //!< image size, pixels
     double px(double x) const { return left + (x - x_min) * scale; }
     double py(double y) const { return top + (y_max - y) * scale; }
 };
@@ -65,4 +65,4 @@ struct RgbImage {
 //! Throws std::runtime_error naming the path if it is not a readable PNG.
 RgbImage read_png(const std::string& path);
 
-} // namespace stratadem
+}  // namespace stratadem

@@ -23,7 +23,10 @@ inline const std::vector<std::string>& resolution_names()
     return names;
 }
 
-inline const std::string& to_string(Resolution r) { return resolution_names()[static_cast<std::size_t>(r)]; }
+inline const std::string& to_string(Resolution r)
+{
+    return resolution_names()[static_cast<std::size_t>(r)];
+}
 
 //! The resolution named `name`; throws std::invalid_argument naming what is expected.
 inline Resolution parse_resolution(const std::string& name)
@@ -35,9 +38,15 @@ inline Resolution parse_resolution(const std::string& name)
 }
 
 //! Factor on every length given at paper resolution.
-inline double length_scale(Resolution r) { return r == Resolution::paper ? 1.0 : r == Resolution::medium ? 2.0 : 4.0; }
+inline double length_scale(Resolution r)
+{
+    return r == Resolution::paper ? 1.0 : r == Resolution::medium ? 2.0 : 4.0;
+}
 
 //! Factor on the cohesion force C0 of a contact (a force per contact: it scales with the radii).
-inline double cohesion_scale(Resolution r) { return length_scale(r); }
+inline double cohesion_scale(Resolution r)
+{
+    return length_scale(r);
+}
 
-} // namespace stratadem
+}  // namespace stratadem

@@ -18,12 +18,12 @@ namespace {
 
 namespace fs = std::filesystem;
 
-const std::vector<std::string> kCohesionNames{"cap", "spring"};          // CohesionMode order
+const std::vector<std::string> kCohesionNames{"cap", "spring"};            // CohesionMode order
 const std::vector<std::string> kBondNames{"none", "all", "within_layer"};  // BondRule order
 const std::vector<std::string> kSourceNames{"pack", "hex", "file"};        // ParticleSource order
 const std::vector<std::string> kBondAtNames{"start", "after_settle"};
 const std::vector<std::string> kEstimateNames{"global", "local"};  // StepEstimate order
-const std::vector<std::string> kSideNames{"right", "left"};                    // hanging-wall side
+const std::vector<std::string> kSideNames{"right", "left"};        // hanging-wall side
 const std::vector<std::string> kGrowthNames{"none", "weak", "lithified"};
 constexpr std::int64_t kIntMax = std::numeric_limits<int>::max();
 constexpr std::int64_t kInt64Max = std::numeric_limits<std::int64_t>::max();
@@ -34,7 +34,8 @@ constexpr double kMaxParticles = 1e8;
 // ---- literals: used both in error messages and by to_toml ------------------------------------------
 
 //! `v` with the fewest significant digits from `first` on that read back exactly.
-std::string exact(double v, int first) {
+std::string exact(double v, int first)
+{
     char buf[40];
     for (int digits = first; digits <= 17; ++digits) {
         std::snprintf(buf, sizeof buf, "%.*g", digits, v);
@@ -44,7 +45,8 @@ std::string exact(double v, int first) {
 }
 
 //! Short decimal text that reads back to exactly `v` ("1e+09", "2600.0", "0.35"), a TOML float literal.
-std::string num(double v) {
+std::string num(double v)
+{
     const std::string with_exponent = exact(v, 1), plain = exact(v, 15);  // plain: no exponent below 1e15
     std::string s = with_exponent.size() < plain.size() ? with_exponent : plain;
     if (s.find_first_of(".en") == std::string::npos) s += ".0";  // "2" -> "2.0"; "1e+09", "inf" stay
@@ -52,7 +54,8 @@ std::string num(double v) {
 }
 
 //! A TOML basic string.
-std::string str(const std::string& s) {
+std::string str(const std::string& s)
+{
     std::string out = "\"";
     for (unsigned char c : s) {
         if (c == '"' || c == '\\') {
@@ -69,26 +72,33 @@ std::string str(const std::string& s) {
     return out + "\"";
 }
 
-std::string vec(std::initializer_list<double> xs) {
+std::string vec(std::initializer_list<double> xs)
+{
     std::string out = "[";
     for (double x : xs) out += (out.size() > 1 ? ", " : "") + num(x);
     return out + "]";
 }
 
-std::string join(const std::vector<std::string>& xs, const std::string& sep = ", ") {
+std::string join(const std::vector<std::string>& xs, const std::string& sep = ", ")
+{
     std::string out;
     for (const auto& x : xs) out += (out.empty() ? "" : sep) + x;
     return out;
 }
 
 //! One-line text of a TOML value for error messages (long ones cut at 80 characters).
-std::string show(const toml::node& n) {
+std::string show(const toml::node& n)
+{
     std::vector<std::string> items;
     std::string s;
-    if (auto v = n.as_string()) s = str(v->get());
-    else if (auto v = n.as_floating_point()) s = num(v->get());
-    else if (auto v = n.as_integer()) s = std::to_string(v->get());
-    else if (auto v = n.as_boolean()) s = v->get() ? "true" : "false";
+    if (auto v = n.as_string())
+        s = str(v->get());
+    else if (auto v = n.as_floating_point())
+        s = num(v->get());
+    else if (auto v = n.as_integer())
+        s = std::to_string(v->get());
+    else if (auto v = n.as_boolean())
+        s = v->get() ? "true" : "false";
     else if (auto a = n.as_array()) {
         for (auto&& e : *a) items.push_back(show(e));
         s = "[" + join(items) + "]";
@@ -104,14 +114,16 @@ std::string show(const toml::node& n) {
 }
 
 //! "file:line" when the node was read from `file`, else "file" (defaults, --set values).
-std::string where(const std::string& file, const toml::node* n) {
+std::string where(const std::string& file, const toml::node* n)
+{
     if (n && n->source().path && *n->source().path == file && n->source().begin.line > 0)
         return file + ":" + std::to_string(n->source().begin.line);
     return file;
 }
 
 [[noreturn]] void fail_at(const std::string& file, const std::string& key, const toml::node* n,
-                          const std::string& expected) {
+                          const std::string& expected)
+{
     throw ConfigError(where(file, n), key, n ? show(*n) : "(missing)", expected);
 }
 
@@ -124,21 +136,22 @@ const char* const kBoundText[] = {"a finite number", "a number >= 0", "a number 
 //! A TOML table (possibly absent: every key then reads as missing) with its dotted path for messages.
 class Tab {
 public:
-    Tab(const std::string& file, std::string path, const toml::table* t)
-        : file_(file), path_(std::move(path)), t_(t) {}
+    Tab(const std::string& file, std::string path, const toml::table* t) : file_(file), path_(std::move(path)), t_(t) {}
 
     std::string key(std::string_view k) const { return path_.empty() ? std::string(k) : path_ + "." + std::string(k); }
     const toml::node* get(std::string_view k) const { return t_ ? t_->get(k) : nullptr; }
     bool has(std::string_view k) const { return get(k) != nullptr; }
 
-    [[noreturn]] void fail(std::string_view k, const std::string& expected) const {
+    [[noreturn]] void fail(std::string_view k, const std::string& expected) const
+    {
         const toml::node* n = get(k);
         if (n) fail_at(file_, key(k), n, expected);
         throw ConfigError(where(file_, path_.empty() ? nullptr : t_), key(k), "(missing)", expected);
     }
 
     //! Refuses any key not in `keys`; `here` says where they are allowed ("here", "in an included file").
-    void allow(const std::vector<std::string>& keys, const std::string& here = "here") const {
+    void allow(const std::vector<std::string>& keys, const std::string& here = "here") const
+    {
         if (!t_) return;
         for (auto&& [k, n] : *t_)
             if (std::find(keys.begin(), keys.end(), k.str()) == keys.end())
@@ -147,24 +160,29 @@ public:
 
     //! A number (an integer is accepted) within `b`; `unit` names its SI unit; no default = required.
     double number(std::string_view k, std::optional<double> def, Bound b, const std::string& unit,
-                  const std::string& alt = "") const {
+                  const std::string& alt = "") const
+    {
         const std::string expected = kBoundText[int(b)] + (" (" + unit + ")") + alt;
         const toml::node* n = get(k);
         if (!n) return def ? *def : required<double>(k, expected);
         double v = 0;
-        if (auto i = n->as_integer()) v = double(i->get());
-        else if (auto f = n->as_floating_point()) v = f->get();
-        else fail(k, expected);
-        const bool ok = std::isfinite(v) && (b == Bound::finite || (b == Bound::non_negative && v >= 0) ||
-                                             (b == Bound::positive && v > 0) ||
-                                             (b == Bound::fraction && v > 0 && v <= 1));
+        if (auto i = n->as_integer())
+            v = double(i->get());
+        else if (auto f = n->as_floating_point())
+            v = f->get();
+        else
+            fail(k, expected);
+        const bool ok =
+            std::isfinite(v) && (b == Bound::finite || (b == Bound::non_negative && v >= 0) ||
+                                 (b == Bound::positive && v > 0) || (b == Bound::fraction && v > 0 && v <= 1));
         if (!ok) fail(k, expected);
         return v;
     }
 
     //! An integer in [min, max]; no default = required.
     std::int64_t integer(std::string_view k, std::optional<std::int64_t> def, std::int64_t min,
-                         std::int64_t max = kIntMax) const {
+                         std::int64_t max = kIntMax) const
+    {
         const toml::node* n = get(k);
         const std::string expected = "an integer >= " + std::to_string(min);
         if (!n) return def ? *def : required<std::int64_t>(k, expected);
@@ -175,7 +193,8 @@ public:
     }
 
     //! A string; with no default the key is required and must not be empty.
-    std::string text(std::string_view k, std::optional<std::string> def) const {
+    std::string text(std::string_view k, std::optional<std::string> def) const
+    {
         const toml::node* n = get(k);
         if (!n) return def ? *def : required<std::string>(k, "a non-empty string");
         auto s = n->as_string();
@@ -185,7 +204,8 @@ public:
 
     //! Index of the string value in `options`; no default = required.
     std::size_t choice(std::string_view k, std::optional<std::size_t> def,
-                       const std::vector<std::string>& options) const {
+                       const std::vector<std::string>& options) const
+    {
         std::vector<std::string> quoted;
         for (const auto& o : options) quoted.push_back(str(o));
         const std::string expected = "one of " + join(quoted, " | ");
@@ -197,7 +217,8 @@ public:
         return std::size_t(it - options.begin());
     }
 
-    bool flag(std::string_view k, bool def) const {
+    bool flag(std::string_view k, bool def) const
+    {
         const toml::node* n = get(k);
         if (!n) return def;
         auto b = n->as_boolean();
@@ -207,7 +228,8 @@ public:
 
     //! An array of `count` finite numbers; `what` describes it with its unit, e.g. "[x, y] (m)".
     std::vector<double> numbers(std::string_view k, std::optional<std::vector<double>> def, std::size_t count,
-                                const std::string& what) const {
+                                const std::string& what) const
+    {
         const std::string expected = "an array " + what + " of " + std::to_string(count) + " finite numbers";
         const toml::node* n = get(k);
         if (!n) return def ? *def : required<std::vector<double>>(k, expected);
@@ -225,7 +247,8 @@ public:
 
     //! An array of at least `min_count` numbers, each within `b`; `unit` names the SI unit.
     std::vector<double> number_list(std::string_view k, std::vector<double> def, std::size_t min_count, Bound b,
-                                    const std::string& unit) const {
+                                    const std::string& unit) const
+    {
         const std::string expected = "an array of at least " + std::to_string(min_count) + " numbers, each " +
                                      kBoundText[int(b)] + " (" + unit + ")";
         const toml::node* n = get(k);
@@ -237,15 +260,17 @@ public:
             auto i = e.as_integer();
             auto f = e.as_floating_point();
             const double v = i ? double(i->get()) : f ? f->get() : std::nan("");
-            const bool ok = std::isfinite(v) && (b == Bound::finite || (b == Bound::non_negative && v >= 0) ||
-                                                 (b == Bound::positive && v > 0) || (b == Bound::fraction && v > 0 && v <= 1));
+            const bool ok =
+                std::isfinite(v) && (b == Bound::finite || (b == Bound::non_negative && v >= 0) ||
+                                     (b == Bound::positive && v > 0) || (b == Bound::fraction && v > 0 && v <= 1));
             if (!ok) fail(k, expected);
             out.push_back(v);
         }
         return out;
     }
 
-    Vec2 vec2(std::string_view k, std::optional<Vec2> def, const std::string& what) const {
+    Vec2 vec2(std::string_view k, std::optional<Vec2> def, const std::string& what) const
+    {
         std::optional<std::vector<double>> d;
         if (def) d = std::vector<double>{def->x, def->y};
         const auto v = numbers(k, d, 2, what);
@@ -253,21 +278,24 @@ public:
     }
 
     //! A box [x0, y0, x1, y1] in m with x1 > x0 and y1 > y0 (required).
-    void box(std::string_view k, double& x0, double& y0, double& x1, double& y1) const {
+    void box(std::string_view k, double& x0, double& y0, double& x1, double& y1) const
+    {
         const auto b = numbers(k, {}, 4, "[x0, y0, x1, y1] (m)");
         if (!(b[2] > b[0] && b[3] > b[1])) fail(k, "a box [x0, y0, x1, y1] (m) with x1 > x0 and y1 > y0");
         x0 = b[0], y0 = b[1], x1 = b[2], y1 = b[3];
     }
 
     //! The sub-table `k` (absent if missing).
-    Tab table(std::string_view k) const {
+    Tab table(std::string_view k) const
+    {
         const toml::node* n = get(k);
         if (n && !n->is_table()) fail(k, "a table [" + key(k) + "]");
         return Tab(file_, key(k), n ? n->as_table() : nullptr);
     }
 
     //! The array of tables `k` ([[k]]); empty if missing.
-    std::vector<Tab> tables(std::string_view k) const {
+    std::vector<Tab> tables(std::string_view k) const
+    {
         const toml::node* n = get(k);
         if (!n) return {};
         if (!n->is_array()) fail(k, "an array of tables [[" + key(k) + "]]");
@@ -284,8 +312,8 @@ public:
 
 private:
     //! Fails for a missing required key; typed so that it fits in `def ? *def : required<T>(...)`.
-    template <class T>
-    [[noreturn]] T required(std::string_view k, const std::string& expected) const {
+    template <class T> [[noreturn]] T required(std::string_view k, const std::string& expected) const
+    {
         fail(k, expected + "; the key is required");
     }
 
@@ -294,8 +322,8 @@ private:
     const toml::table* t_;
 };
 
-template <class T>
-std::vector<std::string> names_of(const std::vector<T>& xs) {
+template <class T> std::vector<std::string> names_of(const std::vector<T>& xs)
+{
     std::vector<std::string> out;
     for (const auto& x : xs) out.push_back(x.name);
     return out;
@@ -303,58 +331,62 @@ std::vector<std::string> names_of(const std::vector<T>& xs) {
 
 //! Refuses `name` (at key k of t) unless it is one of `names` (a `what`, e.g. "[[material]]").
 void require_name(const Tab& t, std::string_view k, const std::string& name, const std::vector<std::string>& names,
-                  const std::string& what) {
+                  const std::string& what)
+{
     if (std::find(names.begin(), names.end(), name) == names.end())
         t.fail(k, "the name of a defined " + what + " (" + (names.empty() ? "none defined" : join(names)) + ")");
 }
 
 //! Refuses `name` if it is already one of `names`.
 void require_unique(const Tab& t, std::string_view k, const std::string& name, const std::vector<std::string>& names,
-                    const std::string& what) {
-    if (std::find(names.begin(), names.end(), name) != names.end())
-        t.fail(k, "a name not used by another " + what);
+                    const std::string& what)
+{
+    if (std::find(names.begin(), names.end(), name) != names.end()) t.fail(k, "a name not used by another " + what);
 }
 
-const MaterialSpec& material_named(const SceneSpec& s, const std::string& name) {
+const MaterialSpec& material_named(const SceneSpec& s, const std::string& name)
+{
     return *std::find_if(s.materials.begin(), s.materials.end(), [&](const auto& m) { return m.name == name; });
 }
 
 // ---- the sections of a scene --------------------------------------------------------------------------
 
-void read_header(const Tab& root, SceneSpec& s) {
+void read_header(const Tab& root, SceneSpec& s)
+{
     const Tab t = root.table("scene");
     t.allow({"name", "seed", "gravity", "damping", "cohesion"});
-    s.name = t.text("name", {});                                           // scene name (required)
+    s.name = t.text("name", {});  // scene name (required)
     // the name becomes the default run directory runs/<name>-seed<seed>: keep it a plain file name
     const bool plain = s.name.find_first_of("/\\") == std::string::npos && s.name[0] != '.' &&
                        std::none_of(s.name.begin(), s.name.end(), [](unsigned char c) { return c < 32; });
     if (!plain) t.fail("name", "a plain file name (no '/', '\\' or control characters, not starting with '.')");
-    s.seed = std::uint64_t(t.integer("seed", 1, 0, kInt64Max));            // random seed, integer >= 0
+    s.seed = std::uint64_t(t.integer("seed", 1, 0, kInt64Max));           // random seed, integer >= 0
     s.gravity = t.vec2("gravity", Vec2{0.0, -9.81}, "[gx, gy] (m/s^2)");  // m/s^2
-    s.damping = t.number("damping", 0.5, Bound::non_negative, "1/s");      // drag alpha, 1/s
+    s.damping = t.number("damping", 0.5, Bound::non_negative, "1/s");     // drag alpha, 1/s
     s.cohesion = CohesionMode(t.choice("cohesion", 0, kCohesionNames));   // where C0 sits, no unit
 }
 
 //! One [[material]] table; its name must not be one of `taken` (`what` names where those come from).
-MaterialSpec read_material(const Tab& t, const std::vector<std::string>& taken, const std::string& what) {
+MaterialSpec read_material(const Tab& t, const std::vector<std::string>& taken, const std::string& what)
+{
     const MaterialSpec d;
     t.allow({"name", "density", "kn", "ks", "mu", "c0", "eps_b", "bond"});
     MaterialSpec m;
     m.name = t.text("name", {});  // material name (required, unique)
     require_unique(t, "name", m.name, taken, what);
-    m.density = t.number("density", d.density, Bound::positive, "kg/m^3");  // kg/m^3
-    m.kn = t.number("kn", d.kn, Bound::positive, "N/m");                    // normal stiffness, N/m
-    m.ks = t.number("ks", d.ks, Bound::non_negative, "N/m");                // shear stiffness, N/m
-    m.mu = t.number("mu", d.mu, Bound::non_negative, "dimensionless");      // friction coefficient
-    m.c0 = t.number("c0", d.c0, Bound::non_negative, "N");                  // cohesion, N
-    m.eps_b = t.number("eps_b", d.eps_b, Bound::positive, "dimensionless"); // bond breaking strain
-    m.bond = BondRule(t.choice("bond", 0, kBondNames));                     // bonding rule, no unit
+    m.density = t.number("density", d.density, Bound::positive, "kg/m^3");   // kg/m^3
+    m.kn = t.number("kn", d.kn, Bound::positive, "N/m");                     // normal stiffness, N/m
+    m.ks = t.number("ks", d.ks, Bound::non_negative, "N/m");                 // shear stiffness, N/m
+    m.mu = t.number("mu", d.mu, Bound::non_negative, "dimensionless");       // friction coefficient
+    m.c0 = t.number("c0", d.c0, Bound::non_negative, "N");                   // cohesion, N
+    m.eps_b = t.number("eps_b", d.eps_b, Bound::positive, "dimensionless");  // bond breaking strain
+    m.bond = BondRule(t.choice("bond", 0, kBondNames));                      // bonding rule, no unit
     return m;
 }
 
 //! Runs `f`; a ConfigError it throws gets "(included by FILE)" added to its message.
-template <class F>
-void included_by(const std::string& file, F&& f) {
+template <class F> void included_by(const std::string& file, F&& f)
+{
     try {
         f();
     } catch (const ConfigError& e) {
@@ -363,18 +395,21 @@ void included_by(const std::string& file, F&& f) {
 }
 
 //! Puts `x` in place of the first of xs[0, n) that `same` matches, or else appends it.
-template <class T, class Same>
-void replace_or_append(std::vector<T>& xs, std::size_t n, const T& x, Same same) {
+template <class T, class Same> void replace_or_append(std::vector<T>& xs, std::size_t n, const T& x, Same same)
+{
     const auto end = xs.begin() + std::ptrdiff_t(n);
     const auto it = std::find_if(xs.begin(), end, [&](const T& y) { return same(x, y); });
-    if (it != end) *it = x;
-    else xs.push_back(x);
+    if (it != end)
+        *it = x;
+    else
+        xs.push_back(x);
 }
 
 //! The [[material]] tables of the included files, then the scene's own. Names are unique across the
 //! included files and within the scene; a scene material with the name of an included one replaces it
 //! (in its place, so material indices stay those of the included files).
-void read_materials(const Tab& root, const std::vector<Tab>& included, SceneSpec& s) {
+void read_materials(const Tab& root, const std::vector<Tab>& included, SceneSpec& s)
+{
     for (const Tab& inc : included)
         included_by(root.file(), [&] {
             for (const Tab& t : inc.tables("material"))
@@ -390,12 +425,14 @@ void read_materials(const Tab& root, const std::vector<Tab>& included, SceneSpec
     if (s.materials.empty()) root.fail("material", "at least one [[material]] table");
 }
 
-bool same_pair(const PairRuleSpec& p, const PairRuleSpec& q) {
+bool same_pair(const PairRuleSpec& p, const PairRuleSpec& q)
+{
     return (q.a == p.a && q.b == p.b) || (q.a == p.b && q.b == p.a);
 }
 
 //! One [[pair_rule]] table between materials of `s`; its pair must not be one of `taken`.
-PairRuleSpec read_pair_rule(const Tab& t, const SceneSpec& s, const std::vector<PairRuleSpec>& taken) {
+PairRuleSpec read_pair_rule(const Tab& t, const SceneSpec& s, const std::vector<PairRuleSpec>& taken)
+{
     const MaterialSpec d;
     const auto materials = names_of(s.materials);
     t.allow({"a", "b", "kn", "ks", "mu", "c0", "eps_b", "bond", "within_layer"});
@@ -421,7 +458,8 @@ PairRuleSpec read_pair_rule(const Tab& t, const SceneSpec& s, const std::vector<
 
 //! The [[pair_rule]] tables of the included files, then the scene's own, between the merged materials; a
 //! scene rule for the pair of an included one replaces it.
-void read_pair_rules(const Tab& root, const std::vector<Tab>& included, SceneSpec& s) {
+void read_pair_rules(const Tab& root, const std::vector<Tab>& included, SceneSpec& s)
+{
     for (const Tab& inc : included)
         included_by(root.file(), [&] {
             for (const Tab& t : inc.tables("pair_rule")) s.pair_rules.push_back(read_pair_rule(t, s, s.pair_rules));
@@ -436,8 +474,9 @@ void read_pair_rules(const Tab& root, const std::vector<Tab>& included, SceneSpe
 
 //! `path` (the value `n` at `key` in `file`) made absolute, relative to the folder of `file`; it must name
 //! an existing regular file, a `what` ("file", "TOML file").
-std::string resolve_file(const std::string& file, const std::string& key, const toml::node* n,
-                         const std::string& path, const std::string& what) {
+std::string resolve_file(const std::string& file, const std::string& key, const toml::node* n, const std::string& path,
+                         const std::string& what)
+{
     fs::path p(path);
     if (p.is_relative()) p = fs::path(file).parent_path() / p;
     p = fs::absolute(p).lexically_normal();
@@ -449,7 +488,8 @@ std::string resolve_file(const std::string& file, const std::string& key, const 
 }
 
 //! The whole text of the file at `path`, a `what` ("scene file").
-std::string read_text(const std::string& path, const std::string& what) {
+std::string read_text(const std::string& path, const std::string& what)
+{
     std::ifstream in(path, std::ios::binary);
     std::ostringstream text;
     text << in.rdbuf();
@@ -463,7 +503,8 @@ std::string read_text(const std::string& path, const std::string& what) {
 //! after a bare word (`x"...`, `a."..."`) opens no string here: toml++ scans such a word as one value, so the
 //! rest of that line is checked too (only keys we refuse anyway can look like that). Returns the offset of the
 //! first such byte, or npos.
-std::size_t unsafe_for_toml(const std::string& t) {
+std::size_t unsafe_for_toml(const std::string& t)
+{
     enum { plain, comment, basic, literal, multi_basic, multi_literal } state = plain;
     bool bare = false;     // the last character was part of a bare word (key, number, date, ...)
     bool tainted = false;  // a quote came within a bare word: check the line to its end as plain text
@@ -472,18 +513,29 @@ std::size_t unsafe_for_toml(const std::string& t) {
         const char c = t[i];
         if (state == plain) {
             if ((unsigned char)c >= 0x80) return i;
-            if (c == '\n') bare = tainted = false;
-            else if (tainted) continue;
-            else if ((c == '"' || c == '\'') && bare) tainted = true;
-            else if (c == '#') state = comment;
-            else if (at(i, "\"\"\"")) state = multi_basic, i += 2;
-            else if (at(i, "'''")) state = multi_literal, i += 2;
-            else if (c == '"') state = basic;
-            else if (c == '\'') state = literal;
-            else bare = std::strchr(" \t\r=[]{},", c) == nullptr;
+            if (c == '\n')
+                bare = tainted = false;
+            else if (tainted)
+                continue;
+            else if ((c == '"' || c == '\'') && bare)
+                tainted = true;
+            else if (c == '#')
+                state = comment;
+            else if (at(i, "\"\"\""))
+                state = multi_basic, i += 2;
+            else if (at(i, "'''"))
+                state = multi_literal, i += 2;
+            else if (c == '"')
+                state = basic;
+            else if (c == '\'')
+                state = literal;
+            else
+                bare = std::strchr(" \t\r=[]{},", c) == nullptr;
         } else if (state == comment || state == basic || state == literal) {
-            if (c == '\n' || (state == basic && c == '"') || (state == literal && c == '\'')) state = plain, bare = false;
-            else if (state == basic && c == '\\') ++i;  // an escape: \" does not end the string
+            if (c == '\n' || (state == basic && c == '"') || (state == literal && c == '\''))
+                state = plain, bare = false;
+            else if (state == basic && c == '\\')
+                ++i;                                     // an escape: \" does not end the string
         } else if (c == '\\' && state == multi_basic) {  // toml++ looks for whitespace after it
             std::size_t j = t.find_first_not_of(" \t\r", i + 1);
             if (j != std::string::npos && t[j] == '\n') j = t.find_first_not_of(" \t\r\n", j);  // line-ending
@@ -499,13 +551,16 @@ std::size_t unsafe_for_toml(const std::string& t) {
 }
 
 //! TOML text parsed, `name` standing for the file in messages and node sources.
-toml::table parse_toml(const std::string& text, const std::string& name) {
+toml::table parse_toml(const std::string& text, const std::string& name)
+{
     if (const std::size_t i = unsafe_for_toml(text); i != std::string::npos) {
         const std::size_t line_start = text.rfind('\n', i) + 1;  // npos + 1 = 0 on the first line
         const auto column = std::count_if(text.begin() + std::ptrdiff_t(line_start), text.begin() + std::ptrdiff_t(i),
-                                          [](char c) { return ((unsigned char)c & 0xC0) != 0x80; }) + 1;
-        throw ConfigError(name + ":" + std::to_string(std::count(text.begin(), text.begin() + std::ptrdiff_t(i), '\n') + 1) +
-                          ":" + std::to_string(column) + ": TOML syntax error: a non-ASCII character outside strings " +
+                                          [](char c) { return ((unsigned char)c & 0xC0) != 0x80; }) +
+                            1;
+        throw ConfigError(name + ":" +
+                          std::to_string(std::count(text.begin(), text.begin() + std::ptrdiff_t(i), '\n') + 1) + ":" +
+                          std::to_string(column) + ": TOML syntax error: a non-ASCII character outside strings " +
                           "and comments, or right after a line-ending backslash: expected ASCII there");
     }
     try {
@@ -525,12 +580,13 @@ struct Included {
 
 //! The files named by `include = ["a.toml", ...]` of `top` (relative to the folder of its file), parsed and
 //! checked to hold only [[material]] and [[pair_rule]] tables (one level: no include in an included file).
-std::vector<Included> read_includes(const Tab& top) {
+std::vector<Included> read_includes(const Tab& top)
+{
     std::vector<Included> out;
     const toml::node* n = top.get("include");
     if (!n) return out;
-    const std::string expected = "an array of TOML file names [\"a.toml\", ...], relative to the folder of " +
-                                 top.file();
+    const std::string expected =
+        "an array of TOML file names [\"a.toml\", ...], relative to the folder of " + top.file();
     if (!n->is_array()) top.fail("include", expected);
     for (const toml::node& e : *n->as_array()) {
         if (!e.is_string() || e.as_string()->get().empty()) fail_at(top.file(), "include", &e, expected);
@@ -546,7 +602,8 @@ std::vector<Included> read_includes(const Tab& top) {
     return out;
 }
 
-void read_particles(const Tab& root, SceneSpec& s) {
+void read_particles(const Tab& root, SceneSpec& s)
+{
     const Tab t = root.table("particles");
     t.allow({"source", "pack", "hex", "file"});
     const std::size_t source = t.choice("source", {}, kSourceNames);  // particle source, no unit
@@ -561,9 +618,9 @@ void read_particles(const Tab& root, SceneSpec& s) {
         const Tab p = t.table("pack");
         PackSpec& k = s.particles.pack;
         p.allow({"box", "radius_min", "radius_max", "radius_classes", "layer_thickness", "material"});
-        p.box("box", k.x0, k.y0, k.x1, k.y1);                                  // m (required)
-        k.radius_min = p.number("radius_min", {}, Bound::positive, "m");       // m (required)
-        k.radius_max = p.number("radius_max", {}, Bound::positive, "m");       // m (required)
+        p.box("box", k.x0, k.y0, k.x1, k.y1);                             // m (required)
+        k.radius_min = p.number("radius_min", {}, Bound::positive, "m");  // m (required)
+        k.radius_max = p.number("radius_max", {}, Bound::positive, "m");  // m (required)
         if (k.radius_min > k.radius_max) p.fail("radius_min", "at most radius_max = " + num(k.radius_max));
         if (k.x1 - k.x0 < 2 * k.radius_max)
             p.fail("box", "a box at least 2 * radius_max = " + num(2 * k.radius_max) + " m wide");
@@ -573,19 +630,19 @@ void read_particles(const Tab& root, SceneSpec& s) {
                                      num(std::round(most)) + " here)");
         k.radius_classes = int(p.integer("radius_classes", k.radius_classes, 0));  // count, 0 = continuous
         k.layer_thickness = p.number("layer_thickness", k.layer_thickness, Bound::non_negative, "m");  // m
-        k.material = p.text("material", {});                                   // material name (required)
+        k.material = p.text("material", {});  // material name (required)
         require_name(p, "material", k.material, materials, "[[material]]");
     } else if (s.particles.source == ParticleSource::hex) {
         const Tab h = t.table("hex");
         HexSpec& k = s.particles.hex;
         h.allow({"rows", "cols", "radius", "origin", "material"});
-        k.rows = int(h.integer("rows", {}, 1));                               // count (required)
-        k.cols = int(h.integer("cols", {}, 1));                               // count (required)
+        k.rows = int(h.integer("rows", {}, 1));  // count (required)
+        k.cols = int(h.integer("cols", {}, 1));  // count (required)
         if (double(k.rows) * k.cols > kMaxParticles)
             h.fail("cols", "rows * cols at most " + num(kMaxParticles) + " particles");
-        k.radius = h.number("radius", {}, Bound::positive, "m");              // m (required)
-        k.origin = h.vec2("origin", Vec2{}, "[x, y] (m)");                    // first disc centre, m
-        k.material = h.text("material", {});                                  // material name (required)
+        k.radius = h.number("radius", {}, Bound::positive, "m");  // m (required)
+        k.origin = h.vec2("origin", Vec2{}, "[x, y] (m)");        // first disc centre, m
+        k.material = h.text("material", {});                      // material name (required)
         require_name(h, "material", k.material, materials, "[[material]]");
     } else {
         const Tab f = t.table("file");
@@ -597,7 +654,8 @@ void read_particles(const Tab& root, SceneSpec& s) {
     }
 }
 
-void read_bodies(const Tab& root, SceneSpec& s) {
+void read_bodies(const Tab& root, SceneSpec& s)
+{
     for (const Tab& t : root.tables("body")) {
         t.allow({"name", "velocity"});
         BodySpec b;
@@ -631,30 +689,31 @@ void read_bodies(const Tab& root, SceneSpec& s) {
     }
 }
 
-void read_run(const Tab& root, SceneSpec& s) {
+void read_run(const Tab& root, SceneSpec& s)
+{
     const Tab t = root.table("time");
     t.allow({"dt", "safety", "min_coordination", "estimate"});
     const toml::node* dt = t.get("dt");  // time step, s, or "auto"
     s.time.dt_auto = !dt || (dt->is_string() && dt->as_string()->get() == "auto");
     if (!s.time.dt_auto) s.time.dt = t.number("dt", {}, Bound::positive, "s", " or \"auto\"");
-    s.time.safety = t.number("safety", s.time.safety, Bound::fraction, "dimensionless");  // of the critical step
+    s.time.safety = t.number("safety", s.time.safety, Bound::fraction, "dimensionless");       // of the critical step
     s.time.min_coordination = int(t.integer("min_coordination", s.time.min_coordination, 1));  // contacts
     s.time.estimate = kEstimateNames[t.choice("estimate", 0, kEstimateNames)];  // critical-step estimate, no unit
 
     const Tab g = root.table("stages");
     StagesSpec& st = s.stages;
     g.allow({"settle_time", "settle_max_speed", "bond_at", "bond_tolerance", "run_time"});
-    st.settle_time = g.number("settle_time", 0.0, Bound::non_negative, "s");            // s of model time
+    st.settle_time = g.number("settle_time", 0.0, Bound::non_negative, "s");              // s of model time
     st.settle_max_speed = g.number("settle_max_speed", 0.0, Bound::non_negative, "m/s");  // m/s
-    st.bond_at = kBondAtNames[g.choice("bond_at", 0, kBondAtNames)];                    // when bonds form
-    st.bond_tolerance = g.number("bond_tolerance", 0.0, Bound::non_negative, "m");      // m
-    st.run_time = g.number("run_time", 0.0, Bound::non_negative, "s");                  // s of model time
+    st.bond_at = kBondAtNames[g.choice("bond_at", 0, kBondAtNames)];                      // when bonds form
+    st.bond_tolerance = g.number("bond_tolerance", 0.0, Bound::non_negative, "m");        // m
+    st.run_time = g.number("run_time", 0.0, Bound::non_negative, "s");                    // s of model time
     if (st.bond_at == "after_settle" && st.settle_time == 0)
         g.fail("bond_at", "\"start\" when stages.settle_time = 0 (there is no settling stage)");
 
     const Tab n = root.table("neighbour");
     n.allow({"skin", "reorder_every"});
-    s.neighbour.skin = n.number("skin", 0.0, Bound::non_negative, "m");                    // m, 0 = auto
+    s.neighbour.skin = n.number("skin", 0.0, Bound::non_negative, "m");                         // m, 0 = auto
     s.neighbour.reorder_every = int(n.integer("reorder_every", s.neighbour.reorder_every, 0));  // rebuilds
 
     const Tab u = root.table("guard");
@@ -664,12 +723,13 @@ void read_run(const Tab& root, SceneSpec& s) {
     const toml::node* dom = u.get("domain");  // "none" or a box [x0, y0, x1, y1], m
     if (dom && dom->is_string() && dom->as_string()->get() != "none")
         u.fail("domain", "\"none\" or a box [x0, y0, x1, y1] (m) with x1 > x0 and y1 > y0");
-    if (dom && !dom->is_string()) u.box("domain", s.guard.domain_x0, s.guard.domain_y0, s.guard.domain_x1, s.guard.domain_y1);
+    if (dom && !dom->is_string())
+        u.box("domain", s.guard.domain_x0, s.guard.domain_y0, s.guard.domain_x1, s.guard.domain_y1);
 
     const Tab o = root.table("output");
     o.allow({"snapshot_every", "progress_every", "thermo_every", "checkpoint_every_slip", "checkpoint_every_time",
              "checkpoint_every_wall"});
-    s.output.snapshot_every = o.number("snapshot_every", 0.0, Bound::non_negative, "s");   // s of model time
+    s.output.snapshot_every = o.number("snapshot_every", 0.0, Bound::non_negative, "s");  // s of model time
     s.output.progress_every = o.number("progress_every", s.output.progress_every, Bound::non_negative, "s");  // wall s
     s.output.thermo_every = long(o.integer("thermo_every", s.output.thermo_every, 0));  // steps, 0 = none
     // restart checkpoints: by slip in a fault-fold scene, by model time in any other
@@ -679,34 +739,61 @@ void read_run(const Tab& root, SceneSpec& s) {
                ff ? "no such key in a [fault_fold] scene (use output.checkpoint_every_slip, m of slip)"
                   : "a key of [fault_fold] scenes only (use output.checkpoint_every_time, s of model time)");
     OutputSpec& out = s.output;
-    out.checkpoint_every_slip = o.number("checkpoint_every_slip", out.checkpoint_every_slip, Bound::non_negative, "m of slip");
-    out.checkpoint_every_time = o.number("checkpoint_every_time", out.checkpoint_every_time, Bound::non_negative, "s of model time");
-    out.checkpoint_every_wall = o.number("checkpoint_every_wall", out.checkpoint_every_wall, Bound::non_negative, "s of wall time");
+    out.checkpoint_every_slip =
+        o.number("checkpoint_every_slip", out.checkpoint_every_slip, Bound::non_negative, "m of slip");
+    out.checkpoint_every_time =
+        o.number("checkpoint_every_time", out.checkpoint_every_time, Bound::non_negative, "s of model time");
+    out.checkpoint_every_wall =
+        o.number("checkpoint_every_wall", out.checkpoint_every_wall, Bound::non_negative, "s of wall time");
 }
 
-void read_fault_fold(const Tab& root, SceneSpec& s) {
+void read_fault_fold(const Tab& root, SceneSpec& s)
+{
     if (!root.has("fault_fold")) return;
     for (const char* k : {"particles", "body", "wall", "kinematic", "stages"})
-        if (root.has(k)) root.fail(k, std::string("no [") + k + "] in a [fault_fold] scene (the fault-fold builder makes it)");
+        if (root.has(k))
+            root.fail(k, std::string("no [") + k + "] in a [fault_fold] scene (the fault-fold builder makes it)");
     const Tab t = root.table("fault_fold");
     FaultFoldSpec& f = s.fault_fold;
-    t.allow({"resolution", "width", "height", "dip", "tip_x", "hanging_wall", "slip", "slip_rate", "radius_min",
-             "radius_max", "radius_classes", "layer_thickness", "cover", "growth", "growth_material",
-             "growth_interval", "sea_level_offset", "early_late_slip", "bond_tolerance", "merge_top_sliver",
-             "grip_eps_b", "settle_time", "settle_max_speed", "deposit_settle_time", "deposit_settle_speed",
-             "snapshot_every", "frame_every"});
+    t.allow({"resolution",
+             "width",
+             "height",
+             "dip",
+             "tip_x",
+             "hanging_wall",
+             "slip",
+             "slip_rate",
+             "radius_min",
+             "radius_max",
+             "radius_classes",
+             "layer_thickness",
+             "cover",
+             "growth",
+             "growth_material",
+             "growth_interval",
+             "sea_level_offset",
+             "early_late_slip",
+             "bond_tolerance",
+             "merge_top_sliver",
+             "grip_eps_b",
+             "settle_time",
+             "settle_max_speed",
+             "deposit_settle_time",
+             "deposit_settle_speed",
+             "snapshot_every",
+             "frame_every"});
     const FaultFoldSpec d;
     f.enabled = true;
     f.resolution = Resolution(t.choice("resolution", 2, resolution_names()));  // radii x1, x2, x4
-    f.width = t.number("width", d.width, Bound::positive, "m");                      // section width, m
-    f.height = t.number("height", d.height, Bound::positive, "m");                   // cover thickness, m
-    f.dip = t.number("dip", d.dip, Bound::positive, "degrees");                      // fault dip, degrees
+    f.width = t.number("width", d.width, Bound::positive, "m");                // section width, m
+    f.height = t.number("height", d.height, Bound::positive, "m");             // cover thickness, m
+    f.dip = t.number("dip", d.dip, Bound::positive, "degrees");                // fault dip, degrees
     if (f.dip >= 90) t.fail("dip", "a dip in (0, 90) degrees");
-    f.tip_x = t.number("tip_x", f.width / 2, Bound::positive, "m");                  // fault tip, m from the left
+    f.tip_x = t.number("tip_x", f.width / 2, Bound::positive, "m");  // fault tip, m from the left
     if (f.tip_x >= f.width) t.fail("tip_x", "a position inside the section (< width = " + num(f.width) + " m)");
-    f.hanging_wall_right = t.choice("hanging_wall", 0, kSideNames) == 0;             // side of the hanging wall
-    f.slip = t.number("slip", d.slip, Bound::positive, "m");                         // total fault slip, m
-    f.slip_rate = t.number("slip_rate", d.slip_rate, Bound::positive, "m/s");        // m/s of model time
+    f.hanging_wall_right = t.choice("hanging_wall", 0, kSideNames) == 0;       // side of the hanging wall
+    f.slip = t.number("slip", d.slip, Bound::positive, "m");                   // total fault slip, m
+    f.slip_rate = t.number("slip_rate", d.slip_rate, Bound::positive, "m/s");  // m/s of model time
     f.radius_min = t.number("radius_min", d.radius_min, Bound::positive, "m at paper resolution");
     f.radius_max = t.number("radius_max", d.radius_max, Bound::positive, "m at paper resolution");
     if (f.radius_min > f.radius_max) t.fail("radius_min", "at most radius_max = " + num(f.radius_max));
@@ -714,13 +801,13 @@ void read_fault_fold(const Tab& root, SceneSpec& s) {
     if (most > kMaxParticles)
         t.fail("width", "a section of at most " + num(kMaxParticles) + " particles (up to " + num(std::round(most)) +
                             " here, width * height / (pi * r_min^2) at this resolution)");
-    f.radius_classes = int(t.integer("radius_classes", d.radius_classes, 0));        // count, 0 = continuous
+    f.radius_classes = int(t.integer("radius_classes", d.radius_classes, 0));  // count, 0 = continuous
     f.layer_thickness = t.number("layer_thickness", d.layer_thickness, Bound::positive, "m at paper resolution");
     const auto materials = names_of(s.materials);
-    f.cover = t.text("cover", {});                                                   // pregrowth material name
+    f.cover = t.text("cover", {});  // pregrowth material name
     require_name(t, "cover", f.cover, materials, "[[material]]");
-    f.growth = kGrowthNames[t.choice("growth", 1, kGrowthNames)];                    // growth strata style
-    f.growth_material = t.text("growth_material", "");                               // weak growth material
+    f.growth = kGrowthNames[t.choice("growth", 1, kGrowthNames)];  // growth strata style
+    f.growth_material = t.text("growth_material", "");             // weak growth material
     if (f.growth == "weak") {
         if (f.growth_material.empty()) t.fail("growth_material", "a [[material]] name when growth = \"weak\"");
         require_name(t, "growth_material", f.growth_material, materials, "[[material]]");
@@ -729,9 +816,9 @@ void read_fault_fold(const Tab& root, SceneSpec& s) {
     f.sea_level_offset = t.number("sea_level_offset", d.sea_level_offset, Bound::finite, "m");  // above the top
     f.early_late_slip = t.number("early_late_slip", d.early_late_slip, Bound::non_negative, "m of slip");
     f.bond_tolerance = t.number("bond_tolerance", d.bond_tolerance, Bound::non_negative, "m at paper resolution");
-    f.merge_top_sliver = t.flag("merge_top_sliver", d.merge_top_sliver);            // thin top layer joins the next
+    f.merge_top_sliver = t.flag("merge_top_sliver", d.merge_top_sliver);  // thin top layer joins the next
     f.grip_eps_b = t.number("grip_eps_b", d.grip_eps_b, Bound::positive, "dimensionless");  // basement grip
-    f.settle_time = t.number("settle_time", d.settle_time, Bound::non_negative, "s");        // s of model time
+    f.settle_time = t.number("settle_time", d.settle_time, Bound::non_negative, "s");       // s of model time
     f.settle_max_speed = t.number("settle_max_speed", d.settle_max_speed, Bound::non_negative, "m/s");
     f.deposit_settle_time = t.number("deposit_settle_time", d.deposit_settle_time, Bound::non_negative, "s");
     f.deposit_settle_speed = t.number("deposit_settle_speed", d.deposit_settle_speed, Bound::non_negative, "m/s");
@@ -741,25 +828,27 @@ void read_fault_fold(const Tab& root, SceneSpec& s) {
 
 //! [lab]: the virtual rock laboratory (core/lab_spec.hpp). A lab scene has no particles or bodies
 //! of its own: `stratadem lab` cuts the sample and builds the platens.
-void read_lab(const Tab& root, SceneSpec& s) {
+void read_lab(const Tab& root, SceneSpec& s)
+{
     if (!root.has("lab")) return;
     for (const char* k : {"particles", "body", "wall", "kinematic", "stages", "fault_fold"})
         if (root.has(k)) root.fail(k, std::string("no [") + k + "] in a [lab] scene (the lab builds its own sample)");
     const Tab t = root.table("lab");
-    t.allow({"material", "resolution", "radius_min", "radius_max", "radius_classes", "packing", "bond_tolerance",
-             "preload", "relax_time", "width_diameters", "aspect", "strain_per_step", "ramp_steps", "max_strain", "stop_fraction", "confining",
-             "servo_gain", "ke_ratio_max", "record_every", "repose_width_diameters", "repose_aspect", "repose_time",
-             "repose_max_speed"});
+    t.allow({"material",      "resolution",      "radius_min",      "radius_max",   "radius_classes",
+             "packing",       "bond_tolerance",  "preload",         "relax_time",   "width_diameters",
+             "aspect",        "strain_per_step", "ramp_steps",      "max_strain",   "stop_fraction",
+             "confining",     "servo_gain",      "ke_ratio_max",    "record_every", "repose_width_diameters",
+             "repose_aspect", "repose_time",     "repose_max_speed"});
     LabSpec& l = s.lab;
     const LabSpec d;
     l.enabled = true;
-    l.material = t.text("material", {});                                             // material under test
+    l.material = t.text("material", {});  // material under test
     require_name(t, "material", l.material, names_of(s.materials), "[[material]]");
-    l.resolution = Resolution(t.choice("resolution", 0, resolution_names()));   // radii x1, x2, x4
+    l.resolution = Resolution(t.choice("resolution", 0, resolution_names()));  // radii x1, x2, x4
     l.radius_min = t.number("radius_min", d.radius_min, Bound::positive, "m at paper resolution");
     l.radius_max = t.number("radius_max", d.radius_max, Bound::positive, "m at paper resolution");
     if (l.radius_min > l.radius_max) t.fail("radius_min", "at most radius_max = " + num(l.radius_max));
-    l.radius_classes = int(t.integer("radius_classes", d.radius_classes, 0));        // count, 0 = continuous
+    l.radius_classes = int(t.integer("radius_classes", d.radius_classes, 0));         // count, 0 = continuous
     l.packing = t.choice("packing", 0, {"deposit", "hex"}) == 0 ? "deposit" : "hex";  // sample generator
     l.bond_tolerance = t.number("bond_tolerance", d.bond_tolerance, Bound::non_negative, "m at paper resolution");
     l.preload = t.number("preload", d.preload, Bound::non_negative, "Pa");
@@ -769,15 +858,15 @@ void read_lab(const Tab& root, SceneSpec& s) {
     l.aspect = t.number("aspect", d.aspect, Bound::positive, "height / width, dimensionless");
     l.strain_per_step = t.number("strain_per_step", d.strain_per_step, Bound::positive, "strain per time step");
     if (l.strain_per_step > 1e-5) t.fail("strain_per_step", "at most 1e-5 per step (quasi-static loading)");
-    l.ramp_steps = long(t.integer("ramp_steps", d.ramp_steps, 0));                   // time steps
+    l.ramp_steps = long(t.integer("ramp_steps", d.ramp_steps, 0));  // time steps
     l.max_strain = t.number("max_strain", d.max_strain, Bound::fraction, "axial strain, dimensionless");
     l.stop_fraction = t.number("stop_fraction", d.stop_fraction, Bound::fraction, "of the peak stress");
     l.confining = t.number_list("confining", d.confining, 1, Bound::non_negative, "Pa");  // biaxial sigma_3, Pa
     l.servo_gain = t.number("servo_gain", d.servo_gain, Bound::fraction, "of the stress error per step");
     l.ke_ratio_max = t.number("ke_ratio_max", d.ke_ratio_max, Bound::positive, "kinetic / elastic energy");
-    l.record_every = long(t.integer("record_every", d.record_every, 1));             // time steps
-    l.repose_width_diameters = t.number("repose_width_diameters", d.repose_width_diameters, Bound::positive,
-                                        "mean element diameters");
+    l.record_every = long(t.integer("record_every", d.record_every, 1));  // time steps
+    l.repose_width_diameters =
+        t.number("repose_width_diameters", d.repose_width_diameters, Bound::positive, "mean element diameters");
     l.repose_aspect = t.number("repose_aspect", d.repose_aspect, Bound::positive, "height / width, dimensionless");
     l.repose_time = t.number("repose_time", d.repose_time, Bound::positive, "s of model time");
     l.repose_max_speed = t.number("repose_max_speed", d.repose_max_speed, Bound::positive, "m/s");
@@ -785,17 +874,20 @@ void read_lab(const Tab& root, SceneSpec& s) {
 
 // ---- --set overrides ------------------------------------------------------------------------------------
 
-std::string trim(const std::string& s) {
+std::string trim(const std::string& s)
+{
     const auto b = s.find_first_not_of(" \t"), e = s.find_last_not_of(" \t");
     return b == std::string::npos ? "" : s.substr(b, e - b + 1);
 }
 
-bool is_index(const std::string& s) {
+bool is_index(const std::string& s)
+{
     return !s.empty() && s.size() < 10 && std::all_of(s.begin(), s.end(), [](char c) { return c >= '0' && c <= '9'; });
 }
 
 //! "material[0].kn" or "material.0.kn" -> {"material", "0", "kn"}; empty if malformed.
-std::vector<std::string> split_key(const std::string& dotted) {
+std::vector<std::string> split_key(const std::string& dotted)
+{
     std::string flat;  // with "[n]" turned into ".n"
     for (std::size_t i = 0; i < dotted.size(); ++i) {
         if (dotted[i] != '[') {
@@ -808,7 +900,7 @@ std::vector<std::string> split_key(const std::string& dotted) {
         i = close;
     }
     std::vector<std::string> parts;
-    for (std::size_t b = 0;; ) {
+    for (std::size_t b = 0;;) {
         const auto e = flat.find('.', b);
         parts.push_back(flat.substr(b, e == std::string::npos ? std::string::npos : e - b));
         if (parts.back().empty()) return {};
@@ -817,7 +909,8 @@ std::vector<std::string> split_key(const std::string& dotted) {
     }
 }
 
-void apply_override(toml::table& root, const std::string& file, const std::string& item) {
+void apply_override(toml::table& root, const std::string& file, const std::string& item)
+{
     const auto eq = item.find('=');
     if (eq == std::string::npos)
         throw ConfigError(file, trim(item), "(missing)", "key=value (in --set " + str(item) + ")");
@@ -833,8 +926,10 @@ void apply_override(toml::table& root, const std::string& file, const std::strin
         parsed.clear();
     }
     toml::table holder;  // the value to assign sits in holder["v"]
-    if (parsed.size() == 1 && parsed.get("v")) holder.insert_or_assign("v", std::move(*parsed.get("v")));
-    else holder.insert_or_assign("v", text);
+    if (parsed.size() == 1 && parsed.get("v"))
+        holder.insert_or_assign("v", std::move(*parsed.get("v")));
+    else
+        holder.insert_or_assign("v", text);
     toml::node& value = *holder.get("v");
 
     toml::node* cur = &root;
@@ -844,16 +939,20 @@ void apply_override(toml::table& root, const std::string& file, const std::strin
         const bool last = i + 1 == parts.size();
         if (auto* t = cur->as_table()) {
             at += (at.empty() ? "" : ".") + part;
-            if (last) t->insert_or_assign(part, std::move(value));
-            else cur = &t->emplace<toml::table>(part).first->second;
+            if (last)
+                t->insert_or_assign(part, std::move(value));
+            else
+                cur = &t->emplace<toml::table>(part).first->second;
         } else if (auto* a = cur->as_array(); a && is_index(part)) {
             const std::size_t idx = std::stoul(part);
             if (idx >= a->size())
                 throw ConfigError(file, at + "[" + part + "]", "(missing)",
                                   "an index below " + std::to_string(a->size()) + " (in --set " + dotted + ")");
             at += "[" + part + "]";
-            if (last) a->replace(a->cbegin() + std::ptrdiff_t(idx), std::move(value));
-            else cur = a->get(idx);
+            if (last)
+                a->replace(a->cbegin() + std::ptrdiff_t(idx), std::move(value));
+            else
+                cur = a->get(idx);
         } else {
             throw ConfigError(file, at, show(*cur), "a table that can hold '" + part + "' (in --set " + dotted + ")");
         }
@@ -872,14 +971,24 @@ private:
     std::ostringstream os_;
 };
 
-std::string whole(std::int64_t v) { return std::to_string(v); }
-std::string flag(bool v) { return v ? "true" : "false"; }
-std::string pair(Vec2 v) { return vec({v.x, v.y}); }
+std::string whole(std::int64_t v)
+{
+    return std::to_string(v);
+}
+std::string flag(bool v)
+{
+    return v ? "true" : "false";
+}
+std::string pair(Vec2 v)
+{
+    return vec({v.x, v.y});
+}
 
-} // namespace
+}  // namespace
 
 SceneSpec parse_scene(const std::string& toml_text, const std::string& name_for_errors,
-                      const std::vector<std::string>& overrides, std::optional<std::uint64_t> seed) {
+                      const std::vector<std::string>& overrides, std::optional<std::uint64_t> seed)
+{
     toml::table root = parse_toml(toml_text, name_for_errors);
     if (root.empty())
         throw ConfigError(name_for_errors, "scene", "(empty file)", "a scene with at least [scene] and [[material]]");
@@ -911,21 +1020,23 @@ SceneSpec parse_scene(const std::string& toml_text, const std::string& name_for_
     if (!includes.empty()) {  // provenance: say where the merged materials came from
         std::vector<std::string> paths;
         for (const Included& inc : includes) paths.push_back(str(inc.path));
-        s.resolved_toml.insert(s.resolved_toml.find('\n') + 1, "# [[material]] and [[pair_rule]] merged from include = [" +
-                                                                   join(paths) + "]\n");
+        s.resolved_toml.insert(s.resolved_toml.find('\n') + 1,
+                               "# [[material]] and [[pair_rule]] merged from include = [" + join(paths) + "]\n");
     }
     return s;
 }
 
 SceneSpec read_scene(const std::string& path, const std::vector<std::string>& overrides,
-                     std::optional<std::uint64_t> seed) {
+                     std::optional<std::uint64_t> seed)
+{
     std::error_code ec;
     if (fs::is_directory(path, ec)) throw ConfigError(path + ": is a directory, expected a scene TOML file");
     if (!fs::exists(path, ec)) throw ConfigError(path + ": scene file does not exist");
     return parse_scene(read_text(path, "scene file"), path, overrides, seed);
 }
 
-std::string to_toml(const SceneSpec& s) {
+std::string to_toml(const SceneSpec& s)
+{
     Writer w;
     w.section("# stratadem scene, resolved: every key written, SI units\n[scene]");
     w.put("name", str(s.name));
@@ -1018,28 +1129,28 @@ std::string to_toml(const SceneSpec& s) {
     }
     const std::string& source = kSourceNames[std::size_t(s.particles.source)];
     if (!s.fault_fold.enabled && !s.lab.enabled) {
-    w.section("[particles]");
-    w.put("source", str(source));
-    w.section("[particles." + source + "]");
-    if (s.particles.source == ParticleSource::pack) {
-        const PackSpec& k = s.particles.pack;
-        w.put("box", vec({k.x0, k.y0, k.x1, k.y1}));
-        w.put("radius_min", num(k.radius_min));
-        w.put("radius_max", num(k.radius_max));
-        w.put("radius_classes", whole(k.radius_classes));
-        w.put("layer_thickness", num(k.layer_thickness));
-        w.put("material", str(k.material));
-    } else if (s.particles.source == ParticleSource::hex) {
-        const HexSpec& k = s.particles.hex;
-        w.put("rows", whole(k.rows));
-        w.put("cols", whole(k.cols));
-        w.put("radius", num(k.radius));
-        w.put("origin", pair(k.origin));
-        w.put("material", str(k.material));
-    } else {
-        w.put("path", str(s.particles.file.path));
-        w.put("material", str(s.particles.file.material));
-    }
+        w.section("[particles]");
+        w.put("source", str(source));
+        w.section("[particles." + source + "]");
+        if (s.particles.source == ParticleSource::pack) {
+            const PackSpec& k = s.particles.pack;
+            w.put("box", vec({k.x0, k.y0, k.x1, k.y1}));
+            w.put("radius_min", num(k.radius_min));
+            w.put("radius_max", num(k.radius_max));
+            w.put("radius_classes", whole(k.radius_classes));
+            w.put("layer_thickness", num(k.layer_thickness));
+            w.put("material", str(k.material));
+        } else if (s.particles.source == ParticleSource::hex) {
+            const HexSpec& k = s.particles.hex;
+            w.put("rows", whole(k.rows));
+            w.put("cols", whole(k.cols));
+            w.put("radius", num(k.radius));
+            w.put("origin", pair(k.origin));
+            w.put("material", str(k.material));
+        } else {
+            w.put("path", str(s.particles.file.path));
+            w.put("material", str(s.particles.file.material));
+        }
     }
     for (const auto& b : s.bodies) {
         w.section("[[body]]");
@@ -1067,12 +1178,12 @@ std::string to_toml(const SceneSpec& s) {
     // the key existed, which resume only under the same text) stay as they were for "global"
     if (s.time.estimate != kEstimateNames[0]) w.put("estimate", str(s.time.estimate));
     if (!s.fault_fold.enabled && !s.lab.enabled) {
-    w.section("[stages]");
-    w.put("settle_time", num(s.stages.settle_time));
-    w.put("settle_max_speed", num(s.stages.settle_max_speed));
-    w.put("bond_at", str(s.stages.bond_at));
-    w.put("bond_tolerance", num(s.stages.bond_tolerance));
-    w.put("run_time", num(s.stages.run_time));
+        w.section("[stages]");
+        w.put("settle_time", num(s.stages.settle_time));
+        w.put("settle_max_speed", num(s.stages.settle_max_speed));
+        w.put("bond_at", str(s.stages.bond_at));
+        w.put("bond_tolerance", num(s.stages.bond_tolerance));
+        w.put("run_time", num(s.stages.run_time));
     }
     w.section("[neighbour]");
     w.put("skin", num(s.neighbour.skin));
@@ -1081,7 +1192,8 @@ std::string to_toml(const SceneSpec& s) {
     w.put("max_speed", num(s.guard.max_speed));
     w.put("check_every", whole(s.guard.check_every));
     const GuardSpec& gd = s.guard;
-    w.put("domain", gd.domain_x1 > gd.domain_x0 ? vec({gd.domain_x0, gd.domain_y0, gd.domain_x1, gd.domain_y1}) : str("none"));
+    w.put("domain",
+          gd.domain_x1 > gd.domain_x0 ? vec({gd.domain_x0, gd.domain_y0, gd.domain_x1, gd.domain_y1}) : str("none"));
     w.section("[output]");
     w.put("snapshot_every", num(s.output.snapshot_every));
     w.put("progress_every", num(s.output.progress_every));
@@ -1095,4 +1207,4 @@ std::string to_toml(const SceneSpec& s) {
     return w.text();
 }
 
-} // namespace stratadem
+}  // namespace stratadem

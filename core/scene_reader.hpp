@@ -21,11 +21,10 @@ SceneSpec read_scene(const std::string& path, const std::vector<std::string>& ov
 //! As read_scene, from TOML text; `name_for_errors` stands for the file in messages and its folder
 //! resolves relative particle file paths.
 SceneSpec parse_scene(const std::string& toml_text, const std::string& name_for_errors,
-                      const std::vector<std::string>& overrides = {},
-                      std::optional<std::uint64_t> seed = {});
+                      const std::vector<std::string>& overrides = {}, std::optional<std::uint64_t> seed = {});
 
 //! The whole spec as TOML with every key written (source_file and resolved_toml are not). Numbers are
 //! written so that they read back exactly: parse_scene(to_toml(s), ...) gives back s.
 std::string to_toml(const SceneSpec& spec);
 
-} // namespace stratadem
+}  // namespace stratadem

@@ -43,10 +43,10 @@ struct MaterialSpec {
 
 //! Explicit rule for a pair of different materials (default: unbonded, weaker of the two).
 struct PairRuleSpec {
-    std::string a, b;         //!< material names
+    std::string a, b;                                            //!< material names
     double kn = 0.0, ks = 0.0, mu = 0.0, c0 = 0.0, eps_b = 0.0;  //!< as MaterialSpec (SI)
-    bool bond = false;        //!< whether a-b pairs may bond
-    bool within_layer = false;//!< ... only within one layer
+    bool bond = false;                                           //!< whether a-b pairs may bond
+    bool within_layer = false;                                   //!< ... only within one layer
 };
 
 enum class ParticleSource { pack, hex, file };
@@ -103,24 +103,24 @@ struct KinematicSpec {
 
 struct TimeSpec {
     bool dt_auto = true;
-    double dt = 0;             //!< s, used when dt_auto is false; refused above the critical step
-    double safety = 0.35;      //!< dt = safety * critical step when auto
-    int min_coordination = 6;  //!< coordination assumed at least, for the global critical-step estimate
+    double dt = 0;                    //!< s, used when dt_auto is false; refused above the critical step
+    double safety = 0.35;             //!< dt = safety * critical step when auto
+    int min_coordination = 6;         //!< coordination assumed at least, for the global critical-step estimate
     std::string estimate = "global";  //!< critical-step estimate: "global" or "local" (kernels/time_step.hpp)
 };
 
 //! The run: optional settling (bodies paused), bond creation, then the loading stage.
 struct StagesSpec {
-    double settle_time = 0;       //!< s of model time; 0 = no settling stage
-    double settle_max_speed = 0;  //!< m/s; settling ends early when every particle is slower; 0 = never early
-    std::string bond_at = "start";//!< "start" or "after_settle" (only for scenes with bonding materials)
-    double bond_tolerance = 0;    //!< m; pairs with r - (r_i+r_j) < tolerance bond
-    double run_time = 0;          //!< s of model time with the bodies moving
+    double settle_time = 0;         //!< s of model time; 0 = no settling stage
+    double settle_max_speed = 0;    //!< m/s; settling ends early when every particle is slower; 0 = never early
+    std::string bond_at = "start";  //!< "start" or "after_settle" (only for scenes with bonding materials)
+    double bond_tolerance = 0;      //!< m; pairs with r - (r_i+r_j) < tolerance bond
+    double run_time = 0;            //!< s of model time with the bodies moving
 };
 
 struct NeighbourSpec {
-    double skin = 0;        //!< m; 0 = 0.2 * smallest radius
-    int reorder_every = 10; //!< reorder particles by cell every this many rebuilds; 0 = never
+    double skin = 0;         //!< m; 0 = 0.2 * smallest radius
+    int reorder_every = 10;  //!< reorder particles by cell every this many rebuilds; 0 = never
 };
 
 struct GuardSpec {
@@ -146,7 +146,7 @@ struct OutputSpec {
 //! the cohesion force c0 are given at `paper` resolution and multiplied by 1 (paper), 2 (medium) or
 //! 4 (coarse), so every layer stays about 3 elements thick.
 struct FaultFoldSpec {
-    bool enabled = false;            //!< true when the scene has a [fault_fold] table
+    bool enabled = false;  //!< true when the scene has a [fault_fold] table
     Resolution resolution = Resolution::coarse;
     double width = 6250.0;           //!< section width, m
     double height = 2770.0;          //!< cover thickness above the basement, m
@@ -171,19 +171,19 @@ struct FaultFoldSpec {
     //! true: a top layer thinner than half a layer (centres within layer_thickness / 2 of its base) joins
     //! the layer below before bonding, so the cover's top is one bonded layer, not a loose veneer
     bool merge_top_sliver = false;
-    double grip_eps_b = 0.5;         //!< breaking strain of the cover-basement grip bonds
-    double settle_time = 100.0;      //!< s of gravity settling before faulting (upper bound)
-    double settle_max_speed = 0.02;  //!< m/s: settling ends once every particle is slower
+    double grip_eps_b = 0.5;             //!< breaking strain of the cover-basement grip bonds
+    double settle_time = 100.0;          //!< s of gravity settling before faulting (upper bound)
+    double settle_max_speed = 0.02;      //!< m/s: settling ends once every particle is slower
     double deposit_settle_time = 20.0;   //!< s of settling after each deposition (upper bound)
     double deposit_settle_speed = 0.01;  //!< m/s: ... ends once every particle is slower
-    double snapshot_every = 250.0;   //!< m of slip between full snapshots
-    double frame_every = 25.0;       //!< m of slip between light frames
+    double snapshot_every = 250.0;       //!< m of slip between full snapshots
+    double frame_every = 25.0;           //!< m of slip between light frames
     //! Length scale factor of the resolution: 1, 2 or 4 (core/resolution.hpp).
     double scale() const { return length_scale(resolution); }
 };
 
 struct SceneSpec {
-    std::string source_file;   //!< the TOML file it came from
+    std::string source_file;  //!< the TOML file it came from
     std::string name;
     std::uint64_t seed = 1;
     Vec2 gravity{0.0, -9.81};  //!< m/s^2
@@ -201,8 +201,8 @@ struct SceneSpec {
     GuardSpec guard;
     OutputSpec output;
     FaultFoldSpec fault_fold;
-    LabSpec lab;               //!< [lab]: the virtual rock laboratory (stratadem lab ...)
+    LabSpec lab;                //!< [lab]: the virtual rock laboratory (stratadem lab ...)
     std::string resolved_toml;  //!< the full configuration with defaults, as TOML text (provenance)
 };
 
-} // namespace stratadem
+}  // namespace stratadem

@@ -24,7 +24,10 @@ namespace {
 using namespace h5;
 
 //! How messages name a snapshot file.
-std::string where_of(const std::string& path) { return "snapshot '" + path + "'"; }
+std::string where_of(const std::string& path)
+{
+    return "snapshot '" + path + "'";
+}
 
 //! Interleaves (a, b, 0) triples for N x 3 position/velocity datasets.
 std::vector<double> xyz(const std::vector<double>& a, const std::vector<double>& b)
@@ -40,14 +43,19 @@ std::vector<double> xyz(const std::vector<double>& a, const std::vector<double>&
 void check_lengths(const Frame& f, const std::string& path)
 {
     const std::size_t n = f.x.size();
-    const std::pair<const char*, std::size_t> particle[] = {
-        {"y", f.y.size()},           {"vx", f.vx.size()},           {"vy", f.vy.size()},
-        {"radius", f.radius.size()}, {"material", f.material.size()}, {"layer", f.layer.size()},
-        {"package", f.package.size()}, {"body", f.body.size()},     {"id", f.id.size()}};
+    const std::pair<const char*, std::size_t> particle[] = {{"y", f.y.size()},
+                                                            {"vx", f.vx.size()},
+                                                            {"vy", f.vy.size()},
+                                                            {"radius", f.radius.size()},
+                                                            {"material", f.material.size()},
+                                                            {"layer", f.layer.size()},
+                                                            {"package", f.package.size()},
+                                                            {"body", f.body.size()},
+                                                            {"id", f.id.size()}};
     for (const auto& [name, size] : particle)
         if (size != n)
             fail(where_of(path), "Frame." + std::string(name) + " has " + std::to_string(size) + " entries, x has " +
-                           std::to_string(n));
+                                     std::to_string(n));
     if (f.bond_b.size() != f.bond_a.size() || f.bond_broken.size() != f.bond_a.size())
         fail(where_of(path), "Frame.bond_a, bond_b and bond_broken differ in length");
 }
@@ -71,12 +79,23 @@ std::string xml_escape(const std::string& s)
     std::string out;
     for (const char c : s) {
         switch (c) {
-        case '&': out += "&amp;"; break;
-        case '<': out += "&lt;"; break;
-        case '>': out += "&gt;"; break;
-        case '"': out += "&quot;"; break;
-        case '\'': out += "&apos;"; break;
-        default: out += c;
+        case '&':
+            out += "&amp;";
+            break;
+        case '<':
+            out += "&lt;";
+            break;
+        case '>':
+            out += "&gt;";
+            break;
+        case '"':
+            out += "&quot;";
+            break;
+        case '\'':
+            out += "&apos;";
+            break;
+        default:
+            out += c;
         }
     }
     return out;
@@ -93,7 +112,7 @@ std::string exact_decimal(double v)
     return buf;
 }
 
-} // namespace
+}  // namespace
 
 void write_snapshot(const std::string& path, const Frame& f, const Provenance& prov)
 {
@@ -166,9 +185,7 @@ Provenance read_provenance(const std::string& path)
 void write_xdmf(const std::string& xdmf_path, const std::vector<std::pair<std::string, double>>& snapshots,
                 const std::vector<std::int64_t>& counts)
 {
-    const auto bad = [&](const std::string& what) {
-        throw std::runtime_error("XDMF '" + xdmf_path + "': " + what);
-    };
+    const auto bad = [&](const std::string& what) { throw std::runtime_error("XDMF '" + xdmf_path + "': " + what); };
     if (snapshots.size() != counts.size())
         bad(std::to_string(snapshots.size()) + " snapshots but " + std::to_string(counts.size()) + " counts");
 
@@ -198,8 +215,7 @@ void write_xdmf(const std::string& xdmf_path, const std::vector<std::pair<std::s
         };
         x << "      <Grid Name=\"" << xml_escape(file) << "\" GridType=\"Uniform\">\n"
           << "        <Time Value=\"" << exact_decimal(snapshots[i].second) << "\"/>\n"
-          << "        <Topology TopologyType=\"Polyvertex\" NodesPerElement=\"1\" NumberOfElements=\"" << n
-          << "\">\n";
+          << "        <Topology TopologyType=\"Polyvertex\" NodesPerElement=\"1\" NumberOfElements=\"" << n << "\">\n";
         item("vertex", "", "Int", 8);  // explicit connectivity 0..N-1 (XDMF 3 readers need it for cells)
         x << "        </Topology>\n"
           << "        <Geometry GeometryType=\"XYZ\">\n";
@@ -219,4 +235,4 @@ void write_xdmf(const std::string& xdmf_path, const std::vector<std::pair<std::s
     write_file_atomically(xdmf_path, x.str());
 }
 
-} // namespace stratadem
+}  // namespace stratadem

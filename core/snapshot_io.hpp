@@ -28,16 +28,16 @@ inline constexpr const char* snapshot_format = "stratadem-snapshot-1";
 //! Host-side copy of the state at one instant. All per-particle vectors have the same length N,
 //! all per-bond vectors the same length B.
 struct Frame {
-    std::int64_t step = 0;  //!< time step index
-    double time = 0.0;      //!< simulated time, s
-    double slip = 0.0;      //!< fault slip, m (0 if there is no fault)
-    std::string label;      //!< free text, e.g. "end of early growth"
+    std::int64_t step = 0;                     //!< time step index
+    double time = 0.0;                         //!< simulated time, s
+    double slip = 0.0;                         //!< fault slip, m (0 if there is no fault)
+    std::string label;                         //!< free text, e.g. "end of early growth"
     std::vector<double> x, y, vx, vy, radius;  //!< m, m, m/s, m/s, m
-    std::vector<int> material;  //!< material index into material_names
-    std::vector<int> layer;     //!< layer id
-    std::vector<int> package;   //!< growth package: 0 pregrowth, 1 early, 2 late
-    std::vector<int> body;      //!< -1 free, else kinematic body index
-    std::vector<std::int64_t> id;  //!< stable particle id
+    std::vector<int> material;                 //!< material index into material_names
+    std::vector<int> layer;                    //!< layer id
+    std::vector<int> package;                  //!< growth package: 0 pregrowth, 1 early, 2 late
+    std::vector<int> body;                     //!< -1 free, else kinematic body index
+    std::vector<std::int64_t> id;              //!< stable particle id
     std::vector<std::int64_t> bond_a, bond_b;  //!< bonded particle ids
     std::vector<std::uint8_t> bond_broken;     //!< 1 if the bond has broken
     std::vector<std::string> material_names;   //!< name of each material index
@@ -63,4 +63,4 @@ Provenance read_provenance(const std::string& path);
 void write_xdmf(const std::string& xdmf_path, const std::vector<std::pair<std::string, double>>& snapshots,
                 const std::vector<std::int64_t>& counts);
 
-} // namespace stratadem
+}  // namespace stratadem

@@ -45,8 +45,6 @@ std::uint32_t ramp(double t, const std::vector<Rgb>& stops)
     return pack({a.r + f * (b.r - a.r), a.g + f * (b.g - a.g), a.b + f * (b.b - a.b)});
 }
 
-
-
 double round_length(double limit)
 {
     const double p = std::pow(10.0, std::floor(std::log10(limit)));
@@ -75,7 +73,7 @@ struct Layout {
     double panel_top(int k) const { return title_band + k * (panel_h + gap); }
 };
 
-} // namespace
+}  // namespace
 
 std::uint32_t gamma_colour(double gamma, double gamma_max)
 {
@@ -187,9 +185,9 @@ void render_strain_map(const std::vector<double>& x, const std::vector<double>& 
                 const int steps = 64;
                 for (int s = 0; s < steps; ++s) {
                     const double t = (s + 0.5) / steps;  // 0 at the bottom
-                    const std::uint32_t c = k == 0 ? gamma_colour(t * o.gamma_max, o.gamma_max)
-                                                   : dilatation_colour((2 * t - 1) * o.dilatation_max,
-                                                                       o.dilatation_max);
+                    const std::uint32_t c = k == 0
+                                                ? gamma_colour(t * o.gamma_max, o.gamma_max)
+                                                : dilatation_colour((2 * t - 1) * o.dilatation_max, o.dilatation_max);
                     cairo_rectangle(cr, bx, by + bh * (1 - (s + 1.0) / steps), bw, bh / steps + 0.5);
                     set_colour(cr, c);
                     cairo_fill(cr);
@@ -229,4 +227,4 @@ void render_strain_map(const std::vector<double>& x, const std::vector<double>& 
     commit_temp(temp, png_path);
 }
 
-} // namespace stratadem
+}  // namespace stratadem

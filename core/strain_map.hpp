@@ -31,4 +31,4 @@ void render_strain_map(const std::vector<double>& x, const std::vector<double>& 
                        const std::vector<double>& gamma, const std::vector<double>& dilatation,
                        const std::string& png_path, const StrainMapOptions& options);
 
-} // namespace stratadem
+}  // namespace stratadem

@@ -14,4 +14,4 @@ std::string read_text_file(const std::filesystem::path& path)
     return os.str();
 }
 
-} // namespace stratadem
+}  // namespace stratadem

@@ -10,4 +10,4 @@ namespace stratadem {
 //! tell those apart check existence first).
 std::string read_text_file(const std::filesystem::path& path);
 
-} // namespace stratadem
+}  // namespace stratadem

@@ -16,7 +16,8 @@ void set_bonds(const std::vector<std::int64_t>& a, const std::vector<std::int64_
     // keep one entry per pair; a broken flag wins (breaking is irreversible)
     std::vector<std::tuple<std::int64_t, std::int64_t, int>> unique;
     for (const auto& t : all) {
-        if (!unique.empty() && std::get<0>(unique.back()) == std::get<0>(t) && std::get<1>(unique.back()) == std::get<1>(t))
+        if (!unique.empty() && std::get<0>(unique.back()) == std::get<0>(t) &&
+            std::get<1>(unique.back()) == std::get<1>(t))
             std::get<2>(unique.back()) |= std::get<2>(t);
         else
             unique.push_back(t);
@@ -139,4 +140,4 @@ int count_broken(const Bonds& bonds)
     return n;
 }
 
-} // namespace stratadem
+}  // namespace stratadem

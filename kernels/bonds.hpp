@@ -9,22 +9,22 @@
 namespace stratadem {
 
 struct Bonds {
-    int count = 0;                 //!< number of bonds (intact and broken)
-    View1<std::int64_t> a, b;      //!< particle ids, a < b, sorted by (a, b)
-    View1<int> broken;             //!< 0 intact, 1 broken (irreversible, one flag per bond: symmetric)
-    View1<int> offset;             //!< bonds of id a are [offset(a), offset(a+1)); size max id + 2
+    int count = 0;             //!< number of bonds (intact and broken)
+    View1<std::int64_t> a, b;  //!< particle ids, a < b, sorted by (a, b)
+    View1<int> broken;         //!< 0 intact, 1 broken (irreversible, one flag per bond: symmetric)
+    View1<int> offset;         //!< bonds of id a are [offset(a), offset(a+1)); size max id + 2
 };
 
 //! Bond every listed pair with r - (r_i + r_j) < tolerance whose pair rule allows it (rule.bond 1,
 //! or 2 and same layer), and whose two particles are not both kinematic. Existing bonds are kept
 //! with their state; pairs whose ids are both below min_id are skipped (so growth strata bond
 //! without healing old contacts). Returns the number of new bonds.
-int create_bonds(const State& s, const NeighbourList& nl, const View1<PairRule>& rules, int nmat,
-                 double tolerance, Bonds& bonds, std::int64_t min_id = 0);
+int create_bonds(const State& s, const NeighbourList& nl, const View1<PairRule>& rules, int nmat, double tolerance,
+                 Bonds& bonds, std::int64_t min_id = 0);
 
 //! Replace the bond list (host vectors of ids; a < b not required; duplicates removed).
-void set_bonds(const std::vector<std::int64_t>& a, const std::vector<std::int64_t>& b,
-               const std::vector<int>& broken, std::int64_t id_limit, Bonds& bonds);
+void set_bonds(const std::vector<std::int64_t>& a, const std::vector<std::int64_t>& b, const std::vector<int>& broken,
+               std::int64_t id_limit, Bonds& bonds);
 
 //! Index of the bond of every listed pair, or -1.
 View1<int> bonds_of_pairs(const State& s, const NeighbourList& nl, const Bonds& bonds);
@@ -35,4 +35,4 @@ void break_unlisted_bonds(const NeighbourList& nl, const View1<int>& pair_bond, 
 
 int count_broken(const Bonds& bonds);
 
-} // namespace stratadem
+}  // namespace stratadem

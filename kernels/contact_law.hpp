@@ -11,12 +11,12 @@ namespace stratadem {
 
 //! How a pair of materials interacts (one entry of the pair-rule table). SI units.
 struct PairRule {
-    double kn = 0;    //!< normal spring stiffness, N/m
-    double ks = 0;    //!< tangential spring stiffness, N/m
-    double mu = 0;    //!< Coulomb friction coefficient
-    double c0 = 0;    //!< cohesion, N
-    double eps_b = 0; //!< bond breaking strain: r0 = (1 + eps_b) * R
-    int bond = 0;     //!< 0: never bonded, 1: bonded, 2: bonded only within one layer
+    double kn = 0;     //!< normal spring stiffness, N/m
+    double ks = 0;     //!< tangential spring stiffness, N/m
+    double mu = 0;     //!< Coulomb friction coefficient
+    double c0 = 0;     //!< cohesion, N
+    double eps_b = 0;  //!< bond breaking strain: r0 = (1 + eps_b) * R
+    int bond = 0;      //!< 0: never bonded, 1: bonded, 2: bonded only within one layer
 
     KOKKOS_INLINE_FUNCTION bool frictional() const { return ks > 0 || mu > 0 || c0 > 0; }
 };
@@ -42,8 +42,8 @@ struct CoulombSpring {
     //! cohesion_in_cap = false: Fs = ks Xs + c0 sign(Xs), |Fs| <= mu max(fn, 0)      (eq. 2 as printed);
     //!                          on sliding the spring part is reset to mu max(fn,0) - c0 (>= 0).
     //! Returns the tangential force on i along t and updates history.
-    KOKKOS_INLINE_FUNCTION static double force(double& history, double ks, double vt, double dt, double mu,
-                                               double c0, double fn, bool cohesion_in_cap)
+    KOKKOS_INLINE_FUNCTION static double force(double& history, double ks, double vt, double dt, double mu, double c0,
+                                               double fn, bool cohesion_in_cap)
     {
         const double fn_c = fn > 0.0 ? fn : 0.0;
         double spring = history + ks * vt * dt;
@@ -94,4 +94,4 @@ struct WallSegment {
     }
 };
 
-} // namespace stratadem
+}  // namespace stratadem

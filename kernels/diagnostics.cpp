@@ -19,16 +19,16 @@ View1<double> sum_blocks(int nblocks)
     if (static_cast<int>(blocks.extent(0)) < nblocks) blocks = View1<double>("dem::diag::sum_blocks", nblocks);
     return blocks;
 }
-} // namespace detail
+}  // namespace detail
 
 double kinetic_energy(const State& s)
 {
     const auto v = s.v;
     const auto m = s.mass;
     const auto body = s.body;
-    return deterministic_sum("dem::diag::ke", s.n, KOKKOS_LAMBDA(int i) {
-        return body(i) >= 0 ? 0.0 : 0.5 * m(i) * (v(i, 0) * v(i, 0) + v(i, 1) * v(i, 1));
-    });
+    return deterministic_sum(
+        "dem::diag::ke", s.n,
+        KOKKOS_LAMBDA(int i) { return body(i) >= 0 ? 0.0 : 0.5 * m(i) * (v(i, 0) * v(i, 0) + v(i, 1) * v(i, 1)); });
 }
 
 FastestParticle fastest_particle(const State& s)
@@ -67,8 +67,10 @@ void body_reaction(const State& s, int b, double& fx, double& fy)
 {
     const auto f = s.f;
     const auto body = s.body;
-    fx = deterministic_sum("dem::diag::body_fx", s.n, KOKKOS_LAMBDA(int i) { return body(i) == b ? f(i, 0) : 0.0; });
-    fy = deterministic_sum("dem::diag::body_fy", s.n, KOKKOS_LAMBDA(int i) { return body(i) == b ? f(i, 1) : 0.0; });
+    fx = deterministic_sum(
+        "dem::diag::body_fx", s.n, KOKKOS_LAMBDA(int i) { return body(i) == b ? f(i, 0) : 0.0; });
+    fy = deterministic_sum(
+        "dem::diag::body_fy", s.n, KOKKOS_LAMBDA(int i) { return body(i) == b ? f(i, 1) : 0.0; });
 }
 
 void wall_reaction(const State& s, const View1<WallSegment>& walls, int w, double& fx, double& fy)
@@ -90,7 +92,6 @@ void wall_reaction(const State& s, const View1<WallSegment>& walls, int w, doubl
     fx = deterministic_sum("dem::diag::wall_fx", s.n, wall_fx);
     fy = deterministic_sum("dem::diag::wall_fy", s.n, wall_fy);
 }
-
 
 int count_free(const State& s)
 {
@@ -131,10 +132,11 @@ double group_height_sum(const State& s, const View1<int>& group_of_id, int group
     const auto id = s.id;
     const auto g = group_of_id;
     const std::int64_t nid = static_cast<std::int64_t>(g.extent(0));
-    return deterministic_sum("dem::diag::group_height", s.n, KOKKOS_LAMBDA(int i) {
-        const std::int64_t k = id(i);
-        return k >= 0 && k < nid && g(k) == group ? x(i, 1) : 0.0;
-    });
+    return deterministic_sum(
+        "dem::diag::group_height", s.n, KOKKOS_LAMBDA(int i) {
+            const std::int64_t k = id(i);
+            return k >= 0 && k < nid && g(k) == group ? x(i, 1) : 0.0;
+        });
 }
 
-} // namespace stratadem
+}  // namespace stratadem

@@ -12,12 +12,11 @@ namespace detail {
 //! Block sums of deterministic_sum, kept between calls and grown when too small (host code calls
 //! it from one thread at a time). Released by a Kokkos finalize hook.
 View1<double> sum_blocks(int nblocks);
-} // namespace detail
+}  // namespace detail
 
 //! Sum of value(i) for 0 <= i < n in a fixed order: fixed blocks of 256 summed sequentially,
 //! then the block sums added in order by one thread. Independent of the thread count.
-template <class Fn>
-double deterministic_sum(const char* label, int n, Fn value)
+template <class Fn> double deterministic_sum(const char* label, int n, Fn value)
 {
     constexpr int block = 256;
     const int nblocks = (n + block - 1) / block;
@@ -32,7 +31,8 @@ double deterministic_sum(const char* label, int n, Fn value)
     double total = 0.0;
     // one iteration: the block sums are added in order, on the device, with no host copy
     Kokkos::parallel_reduce(
-        label, RangePolicy(0, 1), KOKKOS_LAMBDA(int, double& t) {
+        label, RangePolicy(0, 1),
+        KOKKOS_LAMBDA(int, double& t) {
             for (int b = 0; b < nblocks; ++b) t += partial(b);
         },
         total);
@@ -78,9 +78,18 @@ struct MaxLowestSlot {
         v.val = Kokkos::reduction_identity<double>::max();
         v.loc = Kokkos::reduction_identity<int>::min();  // INT_MAX: loses every tie
     }
-    KOKKOS_INLINE_FUNCTION value_type& reference() const { return *result_.data(); }
-    KOKKOS_INLINE_FUNCTION result_view_type view() const { return result_; }
-    KOKKOS_INLINE_FUNCTION bool references_scalar() const { return scalar_; }
+    KOKKOS_INLINE_FUNCTION value_type& reference() const
+    {
+        return *result_.data();
+    }
+    KOKKOS_INLINE_FUNCTION result_view_type view() const
+    {
+        return result_;
+    }
+    KOKKOS_INLINE_FUNCTION bool references_scalar() const
+    {
+        return scalar_;
+    }
 
 private:
     result_view_type result_;
@@ -119,4 +128,4 @@ std::int64_t id_limit(const State& s);
 //! (indexed by id; an id past its end belongs to no group). Fixed-order sum.
 double group_height_sum(const State& s, const View1<int>& group_of_id, int group);
 
-} // namespace stratadem
+}  // namespace stratadem

@@ -8,4 +8,4 @@ namespace stratadem {
 //! kn, ks (N/m) of the one material of the pairs (ks = 0: tangential part ignored). Fixed-order sum.
 double pair_elastic_energy(const State& s, const NeighbourList& nl, const VecView& pair_force, double kn, double ks);
 
-} // namespace stratadem
+}  // namespace stratadem

@@ -23,6 +23,9 @@ struct EnergyBudget {
 //! step() leaves at the current positions.
 EnergyBudget energy_budget(const Engine& e, const std::vector<PairRule>& rules, int nmat);
 //! The same with the engine's own pair rules.
-inline EnergyBudget energy_budget(const Engine& e) { return energy_budget(e, e.pair_rules(), e.material_count()); }
+inline EnergyBudget energy_budget(const Engine& e)
+{
+    return energy_budget(e, e.pair_rules(), e.material_count());
+}
 
-} // namespace stratadem
+}  // namespace stratadem

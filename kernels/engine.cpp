@@ -14,7 +14,8 @@ Engine::Engine(const EngineParams& params, const HostState& particles, const std
                const std::vector<WallSegment>& walls, const std::vector<Body>& bodies)
     : params_(params), rules_host_(rules), nmat_(nmat), walls_host_(walls), bodies_(bodies)
 {
-    if (static_cast<int>(rules.size()) != nmat * nmat) throw std::invalid_argument("pair-rule table is not nmat x nmat");
+    if (static_cast<int>(rules.size()) != nmat * nmat)
+        throw std::invalid_argument("pair-rule table is not nmat x nmat");
     rules_ = View1<PairRule>("dem::rules", rules.size());
     auto hr = Kokkos::create_mirror_view(rules_);
     double eps_max = 0;
@@ -64,7 +65,10 @@ void Engine::append_particles(const HostState& extra)
     refresh_forces();
 }
 
-std::int64_t Engine::id_limit() const { return stratadem::id_limit(state_); }
+std::int64_t Engine::id_limit() const
+{
+    return stratadem::id_limit(state_);
+}
 
 void Engine::set_body_velocity(int b, double vx, double vy)
 {
@@ -97,7 +101,8 @@ StiffnessInput Engine::stiffness_input() const
 {
     // pair_bond_ is refreshed at rebuilds only while there are bonds: without any it may be stale
     const View1<int> pair_bond = bonds_.count > 0 ? pair_bond_ : View1<int>();
-    return {state_, nl_, pair_bond, bonds_.broken, rules_, nmat_, walls_, static_cast<int>(walls_host_.size()), nl_.skin};
+    return {state_,  nl_, pair_bond, bonds_.broken, rules_, nmat_, walls_, static_cast<int>(walls_host_.size()),
+            nl_.skin};
 }
 
 double Engine::stiffness_eigenvalue(int iterations) const
@@ -154,8 +159,7 @@ void Engine::rebuild()
     verify_time_step("neighbour-list rebuild");
 }
 
-template <bool Bonded, bool Friction>
-void Engine::compute_forces(double dt_increment)
+template <bool Bonded, bool Friction> void Engine::compute_forces(double dt_increment)
 {
     PairForceData d;
     d.x = state_.x;
@@ -191,7 +195,10 @@ void Engine::dispatch_forces(double dt_increment)
         compute_forces<false, false>(dt_increment);
 }
 
-void Engine::refresh_forces() { dispatch_forces(0.0); }
+void Engine::refresh_forces()
+{
+    dispatch_forces(0.0);
+}
 
 void Engine::move_bodies()
 {
@@ -271,7 +278,8 @@ void Engine::check_guard() const
             << "; the time step is probably above the critical step or the input is broken";
         throw GuardError(msg.str());
     }
-    if (const std::string out = domain_violation(state_, params_.guard_domain); !out.empty()) throw GuardError(msg.str() + out);
+    if (const std::string out = domain_violation(state_, params_.guard_domain); !out.empty())
+        throw GuardError(msg.str() + out);
     const FastestParticle fast = fastest_particle(state_);
     if (fast.speed > params_.guard_max_speed) {
         msg << "runaway kinetic energy: " << describe(fast.slot) << " moves at " << fast.speed
@@ -281,4 +289,4 @@ void Engine::check_guard() const
     }
 }
 
-} // namespace stratadem
+}  // namespace stratadem

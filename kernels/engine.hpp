@@ -21,17 +21,17 @@ struct GuardError : std::runtime_error {
 };
 
 struct EngineParams {
-    double gx = 0.0, gy = -9.81;  //!< gravity, m/s^2
-    double damping = 0.0;         //!< alpha, 1/s (drag -alpha m v)
-    bool cohesion_in_cap = true;  //!< see CoulombSpring
-    double dt = 0.0;              //!< s (set_time_step may change it)
-    double skin = 0.0;            //!< m; 0 = 0.2 * smallest radius
-    int reorder_every = 10;       //!< reorder by cell every this many rebuilds (0 = never)
-    double guard_max_speed = 1e3; //!< m/s
-    int guard_every = 100;        //!< steps
-    DomainBox guard_domain;       //!< free particles must stay in it (kernels/guard_domain.hpp); default off
-    bool portable_forces = false; //!< true: always the portable per-particle gather, never a backend's fast
-                                  //!< path (same bits either way; kernels/forces.hpp, for the test of that)
+    double gx = 0.0, gy = -9.81;   //!< gravity, m/s^2
+    double damping = 0.0;          //!< alpha, 1/s (drag -alpha m v)
+    bool cohesion_in_cap = true;   //!< see CoulombSpring
+    double dt = 0.0;               //!< s (set_time_step may change it)
+    double skin = 0.0;             //!< m; 0 = 0.2 * smallest radius
+    int reorder_every = 10;        //!< reorder by cell every this many rebuilds (0 = never)
+    double guard_max_speed = 1e3;  //!< m/s
+    int guard_every = 100;         //!< steps
+    DomainBox guard_domain;        //!< free particles must stay in it (kernels/guard_domain.hpp); default off
+    bool portable_forces = false;  //!< true: always the portable per-particle gather, never a backend's fast
+                                   //!< path (same bits either way; kernels/forces.hpp, for the test of that)
 };
 
 //! A rigid body translating at a prescribed velocity (m/s); walls and kinematic particles follow it.
@@ -111,8 +111,7 @@ public:
 
 private:
     //! Forces at the current positions; tangential springs advance by ks vt dt_increment.
-    template <bool Bonded, bool Friction>
-    void compute_forces(double dt_increment);
+    template <bool Bonded, bool Friction> void compute_forces(double dt_increment);
     void dispatch_forces(double dt_increment);
     void rebuild();
     //! The re-estimate of step_check_ (a GuardError naming `when` if dt is above it).
@@ -142,7 +141,7 @@ private:
     bool bodies_moving_ = true;
     View1<double> history_;
     View1<int> pair_bond_;
-    View1<int> near_wall_;                  //!< per slot: within r + skin of a wall at the last rebuild
+    View1<int> near_wall_;                     //!< per slot: within r + skin of a wall at the last rebuild
     std::vector<WallSegment> walls_at_build_;  //!< wall positions at the last rebuild
     VecView fpair_;
     // persistent buffers behind history_, fpair_ and near_wall_ (rebuild takes their leading part;
@@ -157,4 +156,4 @@ private:
     StepCheck step_check_;
 };
 
-} // namespace stratadem
+}  // namespace stratadem

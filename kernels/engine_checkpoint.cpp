@@ -8,11 +8,26 @@
 namespace stratadem {
 namespace {
 
-void put_array(Checkpoint& c, const std::string& k, std::vector<double> v) { c.f64[k] = std::move(v); }
-void put_array(Checkpoint& c, const std::string& k, std::vector<int> v) { c.i32[k] = std::move(v); }
-void put_array(Checkpoint& c, const std::string& k, std::vector<std::int64_t> v) { c.i64[k] = std::move(v); }
-const std::vector<double>& get_array(const Checkpoint& c, const std::string& k, double*) { return c.f64s(k); }
-const std::vector<int>& get_array(const Checkpoint& c, const std::string& k, int*) { return c.i32s(k); }
+void put_array(Checkpoint& c, const std::string& k, std::vector<double> v)
+{
+    c.f64[k] = std::move(v);
+}
+void put_array(Checkpoint& c, const std::string& k, std::vector<int> v)
+{
+    c.i32[k] = std::move(v);
+}
+void put_array(Checkpoint& c, const std::string& k, std::vector<std::int64_t> v)
+{
+    c.i64[k] = std::move(v);
+}
+const std::vector<double>& get_array(const Checkpoint& c, const std::string& k, double*)
+{
+    return c.f64s(k);
+}
+const std::vector<int>& get_array(const Checkpoint& c, const std::string& k, int*)
+{
+    return c.i32s(k);
+}
 const std::vector<std::int64_t>& get_array(const Checkpoint& c, const std::string& k, std::int64_t*)
 {
     return c.i64s(k);
@@ -20,8 +35,7 @@ const std::vector<std::int64_t>& get_array(const Checkpoint& c, const std::strin
 
 //! Saves a View (rank 1, or n x 2) as a flat array plus whether it was allocated at all (some code
 //! tests data() != nullptr, so an empty View and a 0-length one must come back as they were).
-template <class V>
-void save_view(Checkpoint& c, const std::string& k, const V& v)
+template <class V> void save_view(Checkpoint& c, const std::string& k, const V& v)
 {
     using T = typename V::non_const_value_type;
     c.put(k + ".allocated", v.data() != nullptr);
@@ -33,8 +47,7 @@ void save_view(Checkpoint& c, const std::string& k, const V& v)
     put_array(c, k, std::move(out));
 }
 
-template <class V>
-void restore_view(const Checkpoint& c, const std::string& k, V& v, const char* label)
+template <class V> void restore_view(const Checkpoint& c, const std::string& k, V& v, const char* label)
 {
     using T = typename V::non_const_value_type;
     if (!c.flag(k + ".allocated")) {
@@ -65,7 +78,7 @@ std::vector<WallSegment> walls_of(const std::vector<double>& v)
     return out;
 }
 
-} // namespace
+}  // namespace
 
 void Engine::save(Checkpoint& c) const
 {
@@ -86,7 +99,8 @@ void Engine::save(Checkpoint& c) const
 
     c.put("engine.state.n", state_.n);
     State s = state_;  // shallow: for_each_array wants a mutable reference
-    for_each_array(s, [&](auto& view, const char* label) { save_view(c, std::string("engine.state.") + (label + 5), view); });
+    for_each_array(
+        s, [&](auto& view, const char* label) { save_view(c, std::string("engine.state.") + (label + 5), view); });
 
     c.i32["engine.nl.counts"] = {nl_.n, nl_.nnz, nl_.npairs};
     c.f64["engine.nl.lengths"] = {nl_.skin, nl_.cutoff_scale, nl_.cell};
@@ -198,4 +212,4 @@ void Engine::restore(const Checkpoint& c)
         bodies_[k] = {bodies[4 * k], bodies[4 * k + 1], bodies[4 * k + 2], bodies[4 * k + 3]};
 }
 
-} // namespace stratadem
+}  // namespace stratadem

@@ -39,7 +39,7 @@ void scatter_forces_serial(const VecView& f, const VecView& x, const View1<doubl
 }
 #endif
 
-} // namespace
+}  // namespace
 
 void gather_forces(const VecView& f, const VecView& x, const View1<double>& radius, const View1<double>& mass,
                    const NeighbourList& nl, const VecView& fpair, const View1<WallSegment>& walls, int nwalls,
@@ -94,4 +94,4 @@ void flag_near_walls(const State& s, const View1<WallSegment>& walls, int nwalls
         });
 }
 
-} // namespace stratadem
+}  // namespace stratadem

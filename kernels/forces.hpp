@@ -17,10 +17,10 @@ struct PairForceData {
     View1<int> pair_i, pair_j;
     View1<PairRule> rules;
     int nmat = 1;
-    View1<int> pair_bond;     //!< bond index of a pair or -1 (Bonded only)
-    View1<int> bond_broken;   //!< per bond (Bonded only)
-    View1<double> history;    //!< tangential spring force per pair, N (Friction only)
-    VecView fpair;            //!< force on pair_i from pair_j, N; pair_j feels the opposite
+    View1<int> pair_bond;    //!< bond index of a pair or -1 (Bonded only)
+    View1<int> bond_broken;  //!< per bond (Bonded only)
+    View1<double> history;   //!< tangential spring force per pair, N (Friction only)
+    VecView fpair;           //!< force on pair_i from pair_j, N; pair_j feels the opposite
     double dt = 0;
     bool cohesion_in_cap = true;
 };
@@ -33,8 +33,7 @@ constexpr int pair_block = std::is_same_v<MemSpace, Kokkos::HostSpace> ? 256 : 1
 //! The pair kernel as a functor (not a lambda: nvcc refuses a variable first captured inside an
 //! `if constexpr` branch of an extended lambda). Bonded / Friction / InCap select the instantiation
 //! on the host: a scene without bonds or friction never runs (or allocates) that code.
-template <bool Bonded, bool Friction, bool InCap>
-struct PairForceKernel {
+template <bool Bonded, bool Friction, bool InCap> struct PairForceKernel {
     PairForceData d;
     int npairs = 0;
 
@@ -98,16 +97,14 @@ struct PairForceKernel {
 };
 
 //! Pair forces for npairs pairs (see PairForceKernel).
-template <bool Bonded, bool Friction, bool InCap>
-void compute_pair_forces(const PairForceData& d, int npairs)
+template <bool Bonded, bool Friction, bool InCap> void compute_pair_forces(const PairForceData& d, int npairs)
 {
     const int nblocks = (npairs + pair_block - 1) / pair_block;
     Kokkos::parallel_for("dem::contact::pair_forces", RangePolicy(0, nblocks),
                          PairForceKernel<Bonded, Friction, InCap>{d, npairs});
 }
 
-template <bool Bonded, bool Friction>
-void compute_pair_forces(const PairForceData& d, int npairs)
+template <bool Bonded, bool Friction> void compute_pair_forces(const PairForceData& d, int npairs)
 {
     if (d.cohesion_in_cap)
         compute_pair_forces<Bonded, Friction, true>(d, npairs);
@@ -130,4 +127,4 @@ void gather_forces(const VecView& f, const VecView& x, const View1<double>& radi
 //! near(i) = 1 when particle i is within r_i + reach of some wall, else 0.
 void flag_near_walls(const State& s, const View1<WallSegment>& walls, int nwalls, double reach, const View1<int>& near);
 
-} // namespace stratadem
+}  // namespace stratadem

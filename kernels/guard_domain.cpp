@@ -39,4 +39,4 @@ std::string domain_violation(const State& s, const DomainBox& box)
     return os.str();
 }
 
-} // namespace stratadem
+}  // namespace stratadem

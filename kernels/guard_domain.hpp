@@ -24,4 +24,4 @@ int first_outside(const State& s, const DomainBox& box);
 //! m/s, left the domain guard.domain = [0, -100, 200, 300] m".
 std::string domain_violation(const State& s, const DomainBox& box);
 
-} // namespace stratadem
+}  // namespace stratadem

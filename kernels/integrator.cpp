@@ -45,4 +45,4 @@ void kick(const State& s, double dt, double alpha)
         });
 }
 
-} // namespace stratadem
+}  // namespace stratadem

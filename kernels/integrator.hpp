@@ -15,4 +15,4 @@ double kick_drift(const State& s, const VecView& body_velocity, double dt, doubl
 //! Second half-kick with implicit drag (free particles only).
 void kick(const State& s, double dt, double alpha);
 
-} // namespace stratadem
+}  // namespace stratadem

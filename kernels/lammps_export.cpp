@@ -33,15 +33,14 @@ std::map<double, int> types_by_mass(const HostState& h)
         types.emplace(h.mass(i), 0);
     }
     if (types.size() > kMaxTypes)
-        throw std::invalid_argument("LAMMPS export: " + std::to_string(types.size()) +
-                                    " distinct masses; at most " + std::to_string(kMaxTypes) +
-                                    " (one LAMMPS atom type each, for the per-type drag)");
+        throw std::invalid_argument("LAMMPS export: " + std::to_string(types.size()) + " distinct masses; at most " +
+                                    std::to_string(kMaxTypes) + " (one LAMMPS atom type each, for the per-type drag)");
     int t = 0;
     for (auto& e : types) e.second = ++t;
     return types;
 }
 
-} // namespace
+}  // namespace
 
 double lammps_sphere_density(double mass, double radius)
 {
@@ -49,8 +48,7 @@ double lammps_sphere_density(double mass, double radius)
     // left to right. Start from the quotient and step by one ulp until the product is exact.
     const double volume = 4.0 * M_PI / 3.0 * radius * radius * radius;
     double rho = mass / volume;
-    for (int k = 0; k < 8 && rho * volume != mass; ++k)
-        rho = std::nextafter(rho, rho * volume < mass ? INFINITY : 0.0);
+    for (int k = 0; k < 8 && rho * volume != mass; ++k) rho = std::nextafter(rho, rho * volume < mass ? INFINITY : 0.0);
     return rho;
 }
 
@@ -83,7 +81,8 @@ void write_lammps_settings(const std::string& path, const std::string& data_path
     // fix viscous applies F = -gamma_t v with gamma_t = damping * scale_t: scale_t = the type's mass makes it
     // stratadem's drag -alpha m v.
     std::string scale;
-    for (const auto& [mass, t] : types) scale += (scale.empty() ? "" : " ") + ("scale " + std::to_string(t) + " " + num(mass));
+    for (const auto& [mass, t] : types)
+        scale += (scale.empty() ? "" : " ") + ("scale " + std::to_string(t) + " " + num(mass));
     std::string s = "# LAMMPS variables of a stratadem scene (kernels/lammps_export.hpp); include before read_data\n";
     // in.pack's pair style: gran/hooke without friction, gran/hooke/history with it
     s += std::string("variable model string ") + (scene.ks > 0 || scene.mu > 0 ? "frictional" : "repulsion") + "\n";
@@ -101,4 +100,4 @@ void write_lammps_settings(const std::string& path, const std::string& data_path
     write_file_atomically(path, s);
 }
 
-} // namespace stratadem
+}  // namespace stratadem

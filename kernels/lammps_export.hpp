@@ -17,15 +17,15 @@ namespace stratadem {
 
 //! The bench box and contact model as LAMMPS sees them (SI units).
 struct LammpsScene {
-    double width = 0;      //!< walls at x = 0, x = width (sides) and y = 0 (base), m
-    double top = 0;        //!< the LAMMPS box reaches this high (above every disc), m
-    double dt = 0;         //!< s
-    double kn = 0;         //!< normal stiffness of contacts and walls, N/m
-    double ks = 0;         //!< tangential stiffness (0: frictionless), N/m
-    double mu = 0;         //!< Coulomb coefficient
-    double gy = -9.81;     //!< gravity along y, m/s^2 (gx = 0)
-    double damping = 0;    //!< mass-proportional drag alpha, 1/s
-    double skin = 0;       //!< neighbour skin, m
+    double width = 0;    //!< walls at x = 0, x = width (sides) and y = 0 (base), m
+    double top = 0;      //!< the LAMMPS box reaches this high (above every disc), m
+    double dt = 0;       //!< s
+    double kn = 0;       //!< normal stiffness of contacts and walls, N/m
+    double ks = 0;       //!< tangential stiffness (0: frictionless), N/m
+    double mu = 0;       //!< Coulomb coefficient
+    double gy = -9.81;   //!< gravity along y, m/s^2 (gx = 0)
+    double damping = 0;  //!< mass-proportional drag alpha, 1/s
+    double skin = 0;     //!< neighbour skin, m
 };
 
 //! The density LAMMPS must read so that its mass density * 4 pi / 3 * r^3 (evaluated as LAMMPS does)
@@ -43,4 +43,4 @@ void write_lammps_data(const std::string& path, const HostState& h, const Lammps
 void write_lammps_settings(const std::string& path, const std::string& data_path, const HostState& h,
                            const LammpsScene& scene);
 
-} // namespace stratadem
+}  // namespace stratadem

@@ -10,8 +10,7 @@ struct Bounds {
 };
 
 //! Minimum (Max = false) or maximum of fn(i) over 0 <= i < n; exact, so order-independent.
-template <bool Max, class Fn>
-double extreme(const char* label, int n, Fn fn)
+template <bool Max, class Fn> double extreme(const char* label, int n, Fn fn)
 {
     double result = 0;
     if constexpr (Max)
@@ -30,11 +29,16 @@ Bounds bounds_of(const State& s)
     auto x = s.x;
     auto r = s.radius;
     const int n = s.n;
-    return {extreme<false>("dem::neigh::xmin", n, KOKKOS_LAMBDA(int i) { return x(i, 0); }),
-            extreme<false>("dem::neigh::ymin", n, KOKKOS_LAMBDA(int i) { return x(i, 1); }),
-            extreme<true>("dem::neigh::xmax", n, KOKKOS_LAMBDA(int i) { return x(i, 0); }),
-            extreme<true>("dem::neigh::ymax", n, KOKKOS_LAMBDA(int i) { return x(i, 1); }),
-            extreme<true>("dem::neigh::rmax", n, KOKKOS_LAMBDA(int i) { return r(i); })};
+    return {extreme<false>(
+                "dem::neigh::xmin", n, KOKKOS_LAMBDA(int i) { return x(i, 0); }),
+            extreme<false>(
+                "dem::neigh::ymin", n, KOKKOS_LAMBDA(int i) { return x(i, 1); }),
+            extreme<true>(
+                "dem::neigh::xmax", n, KOKKOS_LAMBDA(int i) { return x(i, 0); }),
+            extreme<true>(
+                "dem::neigh::ymax", n, KOKKOS_LAMBDA(int i) { return x(i, 1); }),
+            extreme<true>(
+                "dem::neigh::rmax", n, KOKKOS_LAMBDA(int i) { return r(i); })};
 }
 
 //! Cells per band of the cell order: a grid at most this many cells wide is ordered row by row; a wider
@@ -180,7 +184,7 @@ KOKKOS_INLINE_FUNCTION int find_sorted(const View1<int>& a, int lo, int hi, int 
     return (lo < end && a(lo) == value) ? lo : -1;
 }
 
-} // namespace
+}  // namespace
 
 double cell_size(const State& s, double skin, double cutoff_scale)
 {
@@ -277,8 +281,7 @@ void build_neighbour_list(const State& s, double skin, double scale, NeighbourLi
 }
 
 namespace {
-template <class V>
-void permute_view(V& view, const View1<int>& perm)
+template <class V> void permute_view(V& view, const View1<int>& perm)
 {
     V out(view.label(), view.extent(0));
     if constexpr (V::rank == 1) {
@@ -294,7 +297,7 @@ void permute_view(V& view, const View1<int>& perm)
     }
     view = out;
 }
-} // namespace
+}  // namespace
 
 View1<int> reorder_by_cell(State& s, double cell, NeighbourWorkspace& ws)
 {
@@ -353,4 +356,4 @@ View1<int> match_old_pairs(const NeighbourList& old_nl, const NeighbourList& nl,
     return match;
 }
 
-} // namespace stratadem
+}  // namespace stratadem

@@ -10,18 +10,18 @@
 namespace stratadem {
 
 struct NeighbourList {
-    int n = 0;                   //!< particles when built
-    int nnz = 0;                 //!< entries of the full list (2 * npairs)
-    int npairs = 0;              //!< pairs (i < j)
-    double skin = 0;             //!< m
-    double cutoff_scale = 1.0;   //!< pair cutoff = cutoff_scale * (r_i + r_j) + skin
-    double cell = 0;             //!< cell size used by the last build, m
-    View1<int> row_offset;       //!< n+1
-    View1<int> upper_start;      //!< n: first entry of row i with partner > i
-    View1<int> neighbour;        //!< nnz partner slots, ascending within a row
-    View1<int> slot_pair;        //!< nnz: p when the pair is stored as (i, j), ~p (= -p-1) when as (j, i)
-    View1<int> pair_i, pair_j;   //!< npairs, pair_i < pair_j
-    VecView x_at_build;          //!< positions at the last build, m
+    int n = 0;                  //!< particles when built
+    int nnz = 0;                //!< entries of the full list (2 * npairs)
+    int npairs = 0;             //!< pairs (i < j)
+    double skin = 0;            //!< m
+    double cutoff_scale = 1.0;  //!< pair cutoff = cutoff_scale * (r_i + r_j) + skin
+    double cell = 0;            //!< cell size used by the last build, m
+    View1<int> row_offset;      //!< n+1
+    View1<int> upper_start;     //!< n: first entry of row i with partner > i
+    View1<int> neighbour;       //!< nnz partner slots, ascending within a row
+    View1<int> slot_pair;       //!< nnz: p when the pair is stored as (i, j), ~p (= -p-1) when as (j, i)
+    View1<int> pair_i, pair_j;  //!< npairs, pair_i < pair_j
+    VecView x_at_build;         //!< positions at the last build, m
 };
 
 //! The arrays a list is built into.
@@ -41,9 +41,15 @@ struct NeighbourWorkspace {
 };
 
 //! Pair index of a slot_pair entry (branch-free: s >= 0 gives s, s < 0 gives ~s).
-KOKKOS_INLINE_FUNCTION int slot_pair_index(int s) { return s ^ (s >> 31); }
+KOKKOS_INLINE_FUNCTION int slot_pair_index(int s)
+{
+    return s ^ (s >> 31);
+}
 //! +1 when the slot's particle is the pair's first (pair_i), -1 when it is the second.
-KOKKOS_INLINE_FUNCTION double slot_pair_sign(int s) { return static_cast<double>((s >> 31) | 1); }
+KOKKOS_INLINE_FUNCTION double slot_pair_sign(int s)
+{
+    return static_cast<double>((s >> 31) | 1);
+}
 
 //! Build the list from the current positions (cutoff as above). Deterministic.
 void build_neighbour_list(const State& s, double skin, double cutoff_scale, NeighbourList& nl, NeighbourWorkspace& ws);
@@ -68,4 +74,4 @@ View1<int> match_old_pairs(const NeighbourList& old_nl, const NeighbourList& new
 //! values(p) = old_values(match(p)) for an old pair, 0 for a new one (match from match_old_pairs).
 void remap_pair_values(const View1<int>& match, const View1<double>& old_values, const View1<double>& values);
 
-} // namespace stratadem
+}  // namespace stratadem

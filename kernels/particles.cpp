@@ -4,7 +4,8 @@
 
 namespace stratadem {
 
-HostState make_particles(const std::vector<Disc>& discs, const std::vector<double>& density, const std::vector<int>& material)
+HostState make_particles(const std::vector<Disc>& discs, const std::vector<double>& density,
+                         const std::vector<int>& material)
 {
     State dev;
     dev.resize(static_cast<int>(discs.size()));
@@ -63,4 +64,4 @@ int merge_layers_from(State& s, int top)
     return moved;
 }
 
-} // namespace stratadem
+}  // namespace stratadem

@@ -21,4 +21,4 @@ int merge_layers_from(State& s, int top);
 //! Discs (centre, radius) of a state, in slot order.
 std::vector<Disc> discs_of(const HostState& h);
 
-} // namespace stratadem
+}  // namespace stratadem

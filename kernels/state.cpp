@@ -34,4 +34,4 @@ void from_host(const HostState& h, State& s)
     for_each_array_pair(s, src, [](auto& view, auto& mirror) { Kokkos::deep_copy(view, mirror); });
 }
 
-} // namespace stratadem
+}  // namespace stratadem

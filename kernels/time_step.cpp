@@ -9,7 +9,10 @@
 
 namespace stratadem {
 
-const char* step_estimate_name(StepEstimate e) { return e == StepEstimate::local ? "local" : "global"; }
+const char* step_estimate_name(StepEstimate e)
+{
+    return e == StepEstimate::local ? "local" : "global";
+}
 
 std::string describe(const CriticalStep& c)
 {
@@ -96,10 +99,10 @@ KOKKOS_INLINE_FUNCTION double block_norm(double kn, double ks, double geo)
     return kn > t ? kn : t;
 }
 
-} // namespace
+}  // namespace
 
-int max_coordination(const State& s, const NeighbourList& nl, const View1<int>& pair_bond, const View1<int>& bond_broken,
-                     const View1<WallSegment>& walls, int nwalls)
+int max_coordination(const State& s, const NeighbourList& nl, const View1<int>& pair_bond,
+                     const View1<int>& bond_broken, const View1<WallSegment>& walls, int nwalls)
 {
     const auto x = s.x;
     const auto r = s.radius;
@@ -268,15 +271,12 @@ double stiffness_eigenvalue(const StiffnessInput& in, int iterations)
                 z(i, 0) = fx;
                 z(i, 1) = fy;
             });
-        const double yy = deterministic_sum("dem::dt::power_yy", n, KOKKOS_LAMBDA(int i) {
-            return y(i, 0) * y(i, 0) + y(i, 1) * y(i, 1);
-        });
-        const double yz = deterministic_sum("dem::dt::power_yz", n, KOKKOS_LAMBDA(int i) {
-            return y(i, 0) * z(i, 0) + y(i, 1) * z(i, 1);
-        });
-        const double zz = deterministic_sum("dem::dt::power_zz", n, KOKKOS_LAMBDA(int i) {
-            return z(i, 0) * z(i, 0) + z(i, 1) * z(i, 1);
-        });
+        const double yy = deterministic_sum(
+            "dem::dt::power_yy", n, KOKKOS_LAMBDA(int i) { return y(i, 0) * y(i, 0) + y(i, 1) * y(i, 1); });
+        const double yz = deterministic_sum(
+            "dem::dt::power_yz", n, KOKKOS_LAMBDA(int i) { return y(i, 0) * z(i, 0) + y(i, 1) * z(i, 1); });
+        const double zz = deterministic_sum(
+            "dem::dt::power_zz", n, KOKKOS_LAMBDA(int i) { return z(i, 0) * z(i, 0) + z(i, 1) * z(i, 1); });
         if (!(yy > 0) || !(zz > 0)) return 0.0;
         lambda = yz / yy;
         const double scale = 1.0 / std::sqrt(zz);
@@ -289,4 +289,4 @@ double stiffness_eigenvalue(const StiffnessInput& in, int iterations)
     return lambda;
 }
 
-} // namespace stratadem
+}  // namespace stratadem

@@ -37,17 +37,17 @@ enum class StepEstimate { global = 0, local = 1 };
 const char* step_estimate_name(StepEstimate e);
 
 struct CriticalStep {
-    double dt = 0;          //!< s
+    double dt = 0;  //!< s
     StepEstimate estimate = StepEstimate::global;
-    double lambda = 0;      //!< 1/s^2: the bound on the largest eigenvalue of M^-1 K that gives dt
+    double lambda = 0;  //!< 1/s^2: the bound on the largest eigenvalue of M^-1 K that gives dt
     // global estimate
-    double k_max = 0;       //!< N/m
-    double m_min = 0;       //!< kg
-    int coordination = 0;   //!< Z used (max of measured and the floor)
-    int measured = 0;       //!< largest measured coordination
+    double k_max = 0;      //!< N/m
+    double m_min = 0;      //!< kg
+    int coordination = 0;  //!< Z used (max of measured and the floor)
+    int measured = 0;      //!< largest measured coordination
     // local estimate
-    std::int64_t id = -1;   //!< the particle whose row gives lambda (the smallest id among equal rows)
-    int partners = 0;       //!< its stiff partners (pairs and walls)
+    std::int64_t id = -1;  //!< the particle whose row gives lambda (the smallest id among equal rows)
+    int partners = 0;      //!< its stiff partners (pairs and walls)
 };
 
 //! The engine's re-estimate of the critical step at every neighbour-list rebuild and bond creation
@@ -55,9 +55,9 @@ struct CriticalStep {
 struct StepCheck {
     bool on = false;
     StepEstimate estimate = StepEstimate::global;
-    int min_coordination = 6;     //!< floor of Z for the global estimate
-    long evaluations = 0;         //!< re-estimates done
-    double smallest = 0;          //!< smallest critical step re-estimated, s (0: none yet)
+    int min_coordination = 6;  //!< floor of Z for the global estimate
+    long evaluations = 0;      //!< re-estimates done
+    double smallest = 0;       //!< smallest critical step re-estimated, s (0: none yet)
 };
 
 //! What the estimate rests on, for messages: "k_max = .. N/m, m_min = .. kg, coordination Z" (global) or
@@ -94,4 +94,4 @@ CriticalStep local_critical_step(const StiffnessInput& in);
 //! value that rises with the iterations. Deterministic (fixed-order sums).
 double stiffness_eigenvalue(const StiffnessInput& in, int iterations);
 
-} // namespace stratadem
+}  // namespace stratadem

@@ -25,7 +25,7 @@ double surface_at(const Horizon& h, double x)
     return metrics_nan;
 }
 
-} // namespace
+}  // namespace
 
 BondBandResult broken_bond_band(const Frame& frame, const std::vector<Horizon>& horizons, int top,
                                 const FaultTrace& fault, double surface_depth)
@@ -89,4 +89,4 @@ BondBandResult broken_bond_band(const Frame& frame, const std::vector<Horizon>& 
     return out;
 }
 
-} // namespace stratadem
+}  // namespace stratadem

@@ -23,14 +23,14 @@ struct LayerBonds {
 };
 
 struct BondBand {
-    bool available = false;  //!< some bond joins two free pregrowth elements
-    int broken = 0;          //!< broken bonds between free pregrowth elements
-    int band_size = 0;       //!< of those, in the band
+    bool available = false;                   //!< some bond joins two free pregrowth elements
+    int broken = 0;                           //!< broken bonds between free pregrowth elements
+    int band_size = 0;                        //!< of those, in the band
     double x = metrics_nan, y = metrics_nan;  //!< the band's highest midpoint (NaN: no band)
     //! depth below the top pregrowth surface (its smoothed z at the nearest valid bin) of the band's
     //! shallowest bond of that horizon (NaN: none)
     double top_depth = metrics_nan;
-    bool at_top = false;     //!< top_depth <= surface_depth (any depth when surface_depth <= 0): it reaches the surface
+    bool at_top = false;  //!< top_depth <= surface_depth (any depth when surface_depth <= 0): it reaches the surface
 };
 
 struct BondBandResult {
@@ -42,4 +42,4 @@ struct BondBandResult {
 BondBandResult broken_bond_band(const Frame& frame, const std::vector<Horizon>& horizons, int top,
                                 const FaultTrace& fault, double surface_depth);
 
-} // namespace stratadem
+}  // namespace stratadem

@@ -8,8 +8,7 @@
 
 namespace stratadem {
 
-std::vector<GroupBlocks> bonded_blocks(const Frame& frame, const std::vector<int>& group, int ngroups,
-                                       int min_size)
+std::vector<GroupBlocks> bonded_blocks(const Frame& frame, const std::vector<int>& group, int ngroups, int min_size)
 {
     const int n = static_cast<int>(frame.id.size());
     std::unordered_map<std::int64_t, int> slot_of_id;
@@ -66,4 +65,4 @@ std::string bonded_blocks_summary(const std::vector<GroupBlocks>& layers_blocks)
            " (joined by contacts only, across gaps above the bond tolerance)";
 }
 
-} // namespace stratadem
+}  // namespace stratadem

@@ -32,4 +32,4 @@ std::vector<int> free_element_layers(const Frame& frame, int& ngroups);
 //! One line for the run log: one block in each layer with elements, or which layers have how many.
 std::string bonded_blocks_summary(const std::vector<GroupBlocks>& layers);
 
-} // namespace stratadem
+}  // namespace stratadem

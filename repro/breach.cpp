@@ -19,7 +19,7 @@ bool persists(const std::vector<bool>& flag, std::size_t k, int persist)
     return true;
 }
 
-} // namespace
+}  // namespace
 
 int first_persistent(const std::vector<bool>& flag, int persist)
 {
@@ -48,10 +48,12 @@ BreachResult find_breach(const std::vector<BreachSample>& s, const BreachCriteri
         }
         if (confirmed && s[k].snapshot && !(r.slip_snapshots_m == r.slip_snapshots_m)) r.slip_snapshots_m = s[k].slip_m;
         if (persists(split, k, c.persist) && !(r.split_slip_m == r.split_slip_m)) r.split_slip_m = s[k].slip_m;
-        if (persists(step, k, c.persist) && !(r.untorn_step_slip_m == r.untorn_step_slip_m)) r.untorn_step_slip_m = s[k].slip_m;
-        if (persists(torn_top, k, c.persist) && !(r.torn_top_slip_m == r.torn_top_slip_m)) r.torn_top_slip_m = s[k].slip_m;
+        if (persists(step, k, c.persist) && !(r.untorn_step_slip_m == r.untorn_step_slip_m))
+            r.untorn_step_slip_m = s[k].slip_m;
+        if (persists(torn_top, k, c.persist) && !(r.torn_top_slip_m == r.torn_top_slip_m))
+            r.torn_top_slip_m = s[k].slip_m;
     }
     return r;
 }
 
-} // namespace stratadem
+}  // namespace stratadem

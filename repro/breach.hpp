@@ -26,23 +26,23 @@ struct BreachSample {
 };
 
 struct BreachCriterion {
-    double min_offset_m = 0;  //!< the step must be at least this (m); the analysis uses half a layer thickness
+    double min_offset_m = 0;      //!< the step must be at least this (m); the analysis uses half a layer thickness
     double torn_depth_m = 200.0;  //!< m of cover the tear must reach down (see BreachSample::torn_through)
-    int persist = 2;          //!< the evidence must also hold in the next `persist` entries (fewer at the end
-                              //!< of the run, but at least one when persist > 0)
+    int persist = 2;              //!< the evidence must also hold in the next `persist` entries (fewer at the end
+                                  //!< of the run, but at least one when persist > 0)
 };
 
 struct BreachResult {
     static constexpr double none = std::numeric_limits<double>::quiet_NaN();
-    int index = -1;                   //!< entry of the breach (-1: never)
-    double slip_m = none;             //!< its slip
-    double slip_snapshots_m = none;   //!< the first snapshot entry that is a confirmed breach
-    double first_offset_m = none;     //!< the first entry with `offset` at all (the unguarded criterion)
-    double split_slip_m = none;       //!< the first persistent contact-graph split (with or without a step)
-    double untorn_step_slip_m = none; //!< the first persistent offset with jump >= min_offset, torn or not
-                                      //!< (the criterion before the tear guard, kept for comparison)
-    double torn_top_slip_m = none;    //!< the same, with the top layer alone torn (the first tear guard)
-    std::vector<bool> evidence;       //!< per entry: offset, torn_through and jump >= min_offset
+    int index = -1;                    //!< entry of the breach (-1: never)
+    double slip_m = none;              //!< its slip
+    double slip_snapshots_m = none;    //!< the first snapshot entry that is a confirmed breach
+    double first_offset_m = none;      //!< the first entry with `offset` at all (the unguarded criterion)
+    double split_slip_m = none;        //!< the first persistent contact-graph split (with or without a step)
+    double untorn_step_slip_m = none;  //!< the first persistent offset with jump >= min_offset, torn or not
+                                       //!< (the criterion before the tear guard, kept for comparison)
+    double torn_top_slip_m = none;     //!< the same, with the top layer alone torn (the first tear guard)
+    std::vector<bool> evidence;        //!< per entry: offset, torn_through and jump >= min_offset
 };
 
 //! Index of the first entry whose flag holds there and in each of the next `persist` entries (fewer at
@@ -52,4 +52,4 @@ int first_persistent(const std::vector<bool>& flag, int persist);
 //! The evidence per entry, and the first entry whose evidence persists (see BreachCriterion).
 BreachResult find_breach(const std::vector<BreachSample>& samples, const BreachCriterion& criterion);
 
-} // namespace stratadem
+}  // namespace stratadem

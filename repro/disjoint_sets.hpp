@@ -22,4 +22,4 @@ struct DisjointSets {
     }
 };
 
-} // namespace stratadem
+}  // namespace stratadem

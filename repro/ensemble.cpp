@@ -33,7 +33,10 @@ double number(const json& j, const char* key)
     return kNaN;
 }
 
-json num(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
+json num(double v)
+{
+    return std::isfinite(v) ? json(v) : json(nullptr);
+}
 
 std::vector<const json*> pregrowth(const json& entry)
 {
@@ -109,28 +112,38 @@ const std::vector<EntryMetric>& entry_table()
         add("slip_m", "m", "slip of the entry used (nearest to the target slip)",
             [](const json& e) { return number(e, "slip_m"); });
         add("max_limb_dip_p95_deg", "deg", "max over pregrowth horizons of the 95th-percentile limb dip |θ − θ_r|",
-            [](const json& e) { return max_over_pregrowth(e, [](const json& h) { return number(h, "limb_dip_p95_deg"); }); });
-        add("max_limb_dip_max_deg", "deg", "max over pregrowth horizons of the maximum limb dip",
-            [](const json& e) { return max_over_pregrowth(e, [](const json& h) { return number(h, "limb_dip_max_deg"); }); });
+            [](const json& e) {
+                return max_over_pregrowth(e, [](const json& h) { return number(h, "limb_dip_p95_deg"); });
+            });
+        add("max_limb_dip_max_deg", "deg", "max over pregrowth horizons of the maximum limb dip", [](const json& e) {
+            return max_over_pregrowth(e, [](const json& h) { return number(h, "limb_dip_max_deg"); });
+        });
         add("top_limb_dip_p95_deg", "deg", "95th-percentile limb dip of the top pregrowth horizon", [](const json& e) {
             const json* h = top_pregrowth(e);
             return h ? number(*h, "limb_dip_p95_deg") : kNaN;
         });
         add("max_monocline_width_m", "m", "max over pregrowth horizons of the monocline zone width at θ_t",
             [](const json& e) { return max_over_pregrowth(e, [](const json& h) { return number(h, "width_m"); }); });
-        add("top_monocline_width_m", "m", "monocline zone width at θ_t of the top pregrowth horizon", [](const json& e) {
-            const json* h = top_pregrowth(e);
-            return h ? number(*h, "width_m") : kNaN;
-        });
+        add("top_monocline_width_m", "m", "monocline zone width at θ_t of the top pregrowth horizon",
+            [](const json& e) {
+                const json* h = top_pregrowth(e);
+                return h ? number(*h, "width_m") : kNaN;
+            });
         add("max_tanh_width_m", "m", "max over significant tanh fits (pregrowth) of the model width at θ_t",
-            [](const json& e) { return max_over_pregrowth(e, [](const json& h) { return tanh_value(h, "width_m"); }); });
+            [](const json& e) {
+                return max_over_pregrowth(e, [](const json& h) { return tanh_value(h, "width_m"); });
+            });
         add("max_tanh_limb_dip_deg", "deg", "max over significant tanh fits (pregrowth) of the model limb dip",
-            [](const json& e) { return max_over_pregrowth(e, [](const json& h) { return tanh_value(h, "limb_dip_deg"); }); });
+            [](const json& e) {
+                return max_over_pregrowth(e, [](const json& h) { return tanh_value(h, "limb_dip_deg"); });
+            });
         add("tip_height_m", "m", "fault-tip height from horizon continuity",
             [](const json& e) { return number(e, "tip_height_m"); });
         add("tip_height_envelope_m", "m", "running maximum of the tip height",
             [](const json& e) { return number(e, "tip_height_envelope_m"); });
-        add("top_pregrowth_offset", "0/1", "top pregrowth horizon offset (jumped or split, drapes included; not the breach criterion); mean = fraction of members",
+        add("top_pregrowth_offset", "0/1",
+            "top pregrowth horizon offset (jumped or split, drapes included; not the breach criterion); mean = "
+            "fraction of members",
             [](const json& e) { return number(e, "top_pregrowth_offset"); });
         add("top_pregrowth_z_m", "m", "regional height z_ref of the top pregrowth horizon", [](const json& e) {
             const json* h = top_pregrowth(e);
@@ -164,7 +177,8 @@ const std::vector<EntryMetric>& entry_table()
                          [p](const json& e) { return growth_value(e, p, "t_max_ratio"); }});
             t.push_back({{g + "expansion_index", "1", pkg + "expansion index T_HW/T_FW (> 1: thickening into the HW)"},
                          [p](const json& e) { return growth_value(e, p, "expansion_index"); }});
-            t.push_back({{g + "hw_fault_dip_deg", "deg", pkg + "median bed dip at the fault, HW side, of its horizons (+: upturn)"},
+            t.push_back({{g + "hw_fault_dip_deg", "deg",
+                          pkg + "median bed dip at the fault, HW side, of its horizons (+: upturn)"},
                          [p](const json& e) { return median_over_package(e, p, "hw_fault_dip_deg"); }});
         }
         return t;
@@ -208,7 +222,8 @@ const std::vector<SummaryMetric>& summary_table()
                 if (it == s(m).end() || !it->is_boolean() || !it->get<bool>()) return kNaN;
                 return std::isfinite(number(s(m), "bond_band_breach_slip_m")) ? 1.0 : 0.0;
             });
-        add("bond_band_breach_slip_m", "m", "cross-check breach slip: the broken-bond band reaches the top pregrowth horizon",
+        add("bond_band_breach_slip_m", "m",
+            "cross-check breach slip: the broken-bond band reaches the top pregrowth horizon",
             [s](const json& m) { return number(s(m), "bond_band_breach_slip_m"); });
         add("top_pregrowth_bonded_blocks_at_start", "1",
             "bonded blocks the top pregrowth horizon starts in (1: one piece; more: joints no bond crosses)",
@@ -220,11 +235,15 @@ const std::vector<SummaryMetric>& summary_table()
         add("max_anticline_width_after_breach_m", "m", "max FW anticline width from the breach on",
             [s](const json& m) { return number(s(m), "max_anticline_width_after_breach_m"); });
         add("noise_floor_median_limb_dip_p95_deg", "deg", "slip-0 median p95 limb dip (noise floor)",
-            [s](const json& m) { return s(m).contains("noise_floor") ? number(s(m)["noise_floor"], "median_limb_dip_p95_deg") : kNaN; });
-        add("noise_floor_max_limb_dip_p95_deg", "deg", "slip-0 max p95 limb dip (noise floor)",
-            [s](const json& m) { return s(m).contains("noise_floor") ? number(s(m)["noise_floor"], "max_limb_dip_p95_deg") : kNaN; });
-        add("noise_floor_median_width_m", "m", "slip-0 median zone width (noise floor)",
-            [s](const json& m) { return s(m).contains("noise_floor") ? number(s(m)["noise_floor"], "median_width_m") : kNaN; });
+            [s](const json& m) {
+                return s(m).contains("noise_floor") ? number(s(m)["noise_floor"], "median_limb_dip_p95_deg") : kNaN;
+            });
+        add("noise_floor_max_limb_dip_p95_deg", "deg", "slip-0 max p95 limb dip (noise floor)", [s](const json& m) {
+            return s(m).contains("noise_floor") ? number(s(m)["noise_floor"], "max_limb_dip_p95_deg") : kNaN;
+        });
+        add("noise_floor_median_width_m", "m", "slip-0 median zone width (noise floor)", [s](const json& m) {
+            return s(m).contains("noise_floor") ? number(s(m)["noise_floor"], "median_width_m") : kNaN;
+        });
         add("final_slip_m", "m", "slip of the last entry", [](const json& m) {
             const auto it = m.find("entries");
             return it != m.end() && it->is_array() && !it->empty() ? number(it->back(), "slip_m") : kNaN;
@@ -293,15 +312,15 @@ void markdown_table(std::ostringstream& os, const json& block, const std::vector
         if (st.value("n", 0) == 0) continue;
         const std::string ci = st["ci95"].is_array() ? fmt(st["ci95"][0]) + " … " + fmt(st["ci95"][1]) : "–";
         os << "| " << k.key << " | " << k.unit << " | " << st["n"].get<int>() << " | " << fmt(st["mean"]) << " | "
-           << fmt(st["sd"]) << " | " << fmt(st["min"]) << " | " << fmt(st["median"]) << " | " << fmt(st["max"])
-           << " | " << ci << " |\n";
+           << fmt(st["sd"]) << " | " << fmt(st["min"]) << " | " << fmt(st["median"]) << " | " << fmt(st["max"]) << " | "
+           << ci << " |\n";
         ++rows;
     }
     if (!rows) os << "| (no member has a value) | | | | | | | | |\n";
     os << "\n";
 }
 
-} // namespace
+}  // namespace
 
 bool log_ends_with_done(const std::string& log_file)
 {
@@ -325,10 +344,14 @@ MemberState member_state(const std::string& run_dir)
 const char* to_string(MemberState s)
 {
     switch (s) {
-    case MemberState::absent: return "absent";
-    case MemberState::incomplete: return "incomplete";
-    case MemberState::finished: return "finished";
-    case MemberState::analysed: return "analysed";
+    case MemberState::absent:
+        return "absent";
+    case MemberState::incomplete:
+        return "incomplete";
+    case MemberState::finished:
+        return "finished";
+    case MemberState::analysed:
+        return "analysed";
     }
     return "?";
 }
@@ -420,7 +443,8 @@ json aggregate_ensemble(const EnsembleDescription& d, const std::vector<Ensemble
     };
     json defs = json::object();
     for (const auto& m : entry_table()) defs[m.info.key] = {{"unit", m.info.unit}, {"description", m.info.description}};
-    for (const auto& m : summary_table()) defs[m.info.key] = {{"unit", m.info.unit}, {"description", m.info.description}};
+    for (const auto& m : summary_table())
+        defs[m.info.key] = {{"unit", m.info.unit}, {"description", m.info.description}};
     out["definitions"] = defs;
 
     json at = json::array();
@@ -472,7 +496,8 @@ std::string ensemble_markdown(const json& e)
             for (const auto& m : e["members"])
                 if (m.value("status", "") != "done")
                     os << "* seed " << m["seed"].get<std::uint64_t>() << ": " << m.value("failed_step", "?")
-                       << " exited with status " << m.value("exit_status", 0) << " (log `" << m.value("log", "") << "`)\n";
+                       << " exited with status " << m.value("exit_status", 0) << " (log `" << m.value("log", "")
+                       << "`)\n";
             os << "\n";
         }
     }
@@ -491,8 +516,9 @@ std::string ensemble_markdown(const json& e)
     }
     os << "## Definitions\n\n";
     for (const auto* list : {&ensemble_summary_metrics(), &ensemble_entry_metrics()})
-        for (const EnsembleMetricInfo& k : *list) os << "* `" << k.key << "` (" << k.unit << "): " << k.description << "\n";
+        for (const EnsembleMetricInfo& k : *list)
+            os << "* `" << k.key << "` (" << k.unit << "): " << k.description << "\n";
     return os.str();
 }
 
-} // namespace stratadem
+}  // namespace stratadem

@@ -32,24 +32,24 @@ bool log_ends_with_done(const std::string& log_file);
 //! One member as the ensemble saw it.
 struct EnsembleMember {
     std::uint64_t seed = 0;
-    std::string dir;         //!< relative to the ensemble folder, e.g. "members/seed-3"
-    bool ok = false;         //!< ran (or had run) and was analysed
-    int exit_status = 0;     //!< of the failing step when !ok: its exit status, -N killed by signal N, -1000 none
-                             //!< (could not start, or exited 0 without a finished output)
-    std::string failed_step; //!< "run" or "analyse" when !ok
-    std::string log;         //!< its stdout/stderr capture, relative to the ensemble folder
-    nlohmann::json metrics;  //!< the parsed metrics.json when ok
+    std::string dir;          //!< relative to the ensemble folder, e.g. "members/seed-3"
+    bool ok = false;          //!< ran (or had run) and was analysed
+    int exit_status = 0;      //!< of the failing step when !ok: its exit status, -N killed by signal N, -1000 none
+                              //!< (could not start, or exited 0 without a finished output)
+    std::string failed_step;  //!< "run" or "analyse" when !ok
+    std::string log;          //!< its stdout/stderr capture, relative to the ensemble folder
+    nlohmann::json metrics;   //!< the parsed metrics.json when ok
 };
 
 //! What the ensemble was.
 struct EnsembleDescription {
-    std::string scene;                   //!< the scene file, as given
+    std::string scene;  //!< the scene file, as given
     std::string scene_name;
     std::vector<std::string> overrides;  //!< --set, in order
     std::uint64_t first_seed = 1;
     int seeds = 0;
     std::vector<double> slips{250, 500, 750, 1000, 1250, 1500};  //!< m: the per-slip statistics
-    double slip_tolerance = 30.0;        //!< m: an entry within this of a target slip stands for it
+    double slip_tolerance = 30.0;  //!< m: an entry within this of a target slip stands for it
     double confidence = 0.95;
 };
 
@@ -81,4 +81,4 @@ nlohmann::json aggregate_ensemble(const EnsembleDescription& description, const 
 //! and for the final entries (metrics with n = 0 left out).
 std::string ensemble_markdown(const nlohmann::json& ensemble);
 
-} // namespace stratadem
+}  // namespace stratadem

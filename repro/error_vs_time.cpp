@@ -22,7 +22,10 @@ namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
-json num(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
+json num(double v)
+{
+    return std::isfinite(v) ? json(v) : json(nullptr);
+}
 
 double number(const json& j, const char* key)
 {
@@ -76,7 +79,10 @@ std::string fmt(double v, const char* f = "%.3g")
     return buf;
 }
 
-std::string fmt_j(const json& v, const char* f = "%.3g") { return v.is_number() ? fmt(v.get<double>(), f) : "–"; }
+std::string fmt_j(const json& v, const char* f = "%.3g")
+{
+    return v.is_number() ? fmt(v.get<double>(), f) : "–";
+}
 
 //! paper < medium < coarse (the order of core/resolution.hpp); an unknown name last.
 int resolution_rank(const std::string& r)
@@ -88,15 +94,15 @@ int resolution_rank(const std::string& r)
     }
 }
 
-} // namespace
+}  // namespace
 
 std::vector<ErrorMetric> default_error_metrics(const std::vector<double>& slips)
 {
     static const char* const entry_keys[] = {
-        "max_limb_dip_p95_deg", "top_limb_dip_p95_deg", "max_tanh_limb_dip_deg", "max_tanh_width_m",
-        "max_monocline_width_m", "tip_height_envelope_m", "top_pregrowth_throw_m", "max_syncline_width_m",
-        "max_anticline_width_m", "growth1_t_min_ratio", "growth1_t_max_ratio", "growth1_expansion_index",
-        "growth2_t_min_ratio", "growth2_t_max_ratio", "growth2_expansion_index"};
+        "max_limb_dip_p95_deg",  "top_limb_dip_p95_deg",  "max_tanh_limb_dip_deg",  "max_tanh_width_m",
+        "max_monocline_width_m", "tip_height_envelope_m", "top_pregrowth_throw_m",  "max_syncline_width_m",
+        "max_anticline_width_m", "growth1_t_min_ratio",   "growth1_t_max_ratio",    "growth1_expansion_index",
+        "growth2_t_min_ratio",   "growth2_t_max_ratio",   "growth2_expansion_index"};
     static const char* const summary_keys[] = {"breach_slip_m", "propagation_to_slip",
                                                "max_syncline_width_after_breach_m",
                                                "max_anticline_width_after_breach_m"};
@@ -117,9 +123,10 @@ ErrorMetric parse_error_metric(const std::string& text)
     for (const EnsembleMetricInfo& k : entry ? ensemble_entry_metrics() : ensemble_summary_metrics())
         known |= k.key == m.key;
     if (!known)
-        throw std::invalid_argument("--metric '" + text + "': expected KEY (a summary metric) or KEY@SLIP (an entry " +
-                                    "metric at a target slip in m) or KEY@final, with KEY one of the ensemble.json metrics " +
-                                    "(docs/ensembles.md)");
+        throw std::invalid_argument(
+            "--metric '" + text + "': expected KEY (a summary metric) or KEY@SLIP (an entry " +
+            "metric at a target slip in m) or KEY@final, with KEY one of the ensemble.json metrics " +
+            "(docs/ensembles.md)");
     if (entry) {
         const std::string s = text.substr(at + 1);
         if (s == "final") {
@@ -139,10 +146,10 @@ std::size_t default_reference_level(const std::vector<ErrorLevel>& levels)
     std::size_t best = 0;
     for (std::size_t i = 1; i < levels.size(); ++i) {
         const ErrorLevel &a = levels[i], &b = levels[best];
-        const auto key_a = std::make_tuple(resolution_rank(a.resolution), a.slip_rate, a.safety,
-                                           a.estimate == "local", -a.growth_settle_s);
-        const auto key_b = std::make_tuple(resolution_rank(b.resolution), b.slip_rate, b.safety,
-                                           b.estimate == "local", -b.growth_settle_s);
+        const auto key_a = std::make_tuple(resolution_rank(a.resolution), a.slip_rate, a.safety, a.estimate == "local",
+                                           -a.growth_settle_s);
+        const auto key_b = std::make_tuple(resolution_rank(b.resolution), b.slip_rate, b.safety, b.estimate == "local",
+                                           -b.growth_settle_s);
         if (key_a < key_b) best = i;
     }
     return best;
@@ -208,9 +215,14 @@ json compare_error_levels(const std::vector<ErrorLevel>& levels, std::size_t ref
                                         (std::isfinite(rsd) && rn > 0 ? rsd * rsd / rn : 0.0));
             const double ratio = is_scored ? std::abs(err) / allowance : kNaN;
             const bool ok = is_scored && std::isfinite(ratio) && ratio <= 1.0;
-            json e = {{"level", levels[i].name}, {"n", std::isfinite(n) ? n : 0.0}, {"mean", num(mean)},
-                      {"sd", num(sd)}, {"error", num(err)}, {"error_se", num(se)},
-                      {"error_over_allowance", num(ratio)}, {"within", ok}};
+            json e = {{"level", levels[i].name},
+                      {"n", std::isfinite(n) ? n : 0.0},
+                      {"mean", num(mean)},
+                      {"sd", num(sd)},
+                      {"error", num(err)},
+                      {"error_se", num(se)},
+                      {"error_over_allowance", num(ratio)},
+                      {"within", ok}};
             if (is_scored && i != reference) {
                 within[i] += ok;
                 ratios[i].push_back(std::isfinite(ratio) ? ratio : std::numeric_limits<double>::infinity());
@@ -271,8 +283,8 @@ json compare_error_levels(const std::vector<ErrorLevel>& levels, std::size_t ref
               std::string(c.tolerance > 0 ? " / tolerance" : "") + " (score " + fmt(number(lv[rec], "score"), "%.2f") +
               ", " + std::to_string(within[rec]) + " of " + std::to_string(ratios[rec].size()) + " rows within)" +
               (cheaper ? ", " + fmt(ref_wall / rec_wall, "%.2g") + " x faster than the reference" : "");
-    out["recommendation"] = {{"level", levels[rec].name}, {"is_reference", best < 0},
-                             {"mean_wall_s", num(rec_wall)}, {"why", why}};
+    out["recommendation"] = {
+        {"level", levels[rec].name}, {"is_reference", best < 0}, {"mean_wall_s", num(rec_wall)}, {"why", why}};
     return out;
 }
 
@@ -285,7 +297,8 @@ std::string error_vs_time_markdown(const json& c)
        << " × reference sd, " << fmt_j(c["criteria"]["tolerance"], "%g")
        << " × |reference mean|); score = median of |error| / allowance over the scored rows (RMS beside it); a "
           "level is within when its score ≤ 1.\n\n";
-    os << "| level | resolution | slip rate (m/s) | safety | estimate | growth settle (s) | members | mean wall time (s) | "
+    os << "| level | resolution | slip rate (m/s) | safety | estimate | growth settle (s) | members | mean wall time "
+          "(s) | "
           "element-steps | speed-up | score | RMS | rows within | within |\n"
        << "|---|---|---:|---:|---|---:|---:|---:|---:|---:|---:|---:|---:|---|\n";
     for (const auto& l : lv) {
@@ -293,13 +306,20 @@ std::string error_vs_time_markdown(const json& c)
         os << "| `" << l["name"].get<std::string>() << "`" << (ref ? " (reference)" : "") << " | "
            << l["resolution"].get<std::string>() << " | " << fmt_j(l["slip_rate_m_s"], "%g") << " | "
            << fmt_j(l["safety"], "%g") << " | " << l.value("estimate", std::string("global")) << " | "
-           << fmt_j(l.value("growth_settle_s", json()), "%g") << " | " << l["members"].get<int>() << " | " << fmt_j(l["mean_wall_s"], "%.0f")
-           << " | " << fmt_j(l["mean_element_steps"], "%.3g") << " | " << fmt_j(l["speedup_vs_reference"], "%.2f")
-           << " | " << (ref ? "–" : fmt_j(l["score"], "%.2f")) << " | "
-           << (ref ? "–" : l.value("missing", false) ? "∞ (missing)" : fmt_j(l["rms"], "%.2f")) << " | "
+           << fmt_j(l.value("growth_settle_s", json()), "%g") << " | " << l["members"].get<int>() << " | "
+           << fmt_j(l["mean_wall_s"], "%.0f") << " | " << fmt_j(l["mean_element_steps"], "%.3g") << " | "
+           << fmt_j(l["speedup_vs_reference"], "%.2f") << " | " << (ref ? "–" : fmt_j(l["score"], "%.2f")) << " | "
+           << (ref                         ? "–"
+               : l.value("missing", false) ? "∞ (missing)"
+                                           : fmt_j(l["rms"], "%.2f"))
+           << " | "
            << (ref ? std::string("–")
                    : std::to_string(l["rows_within"].get<int>()) + "/" + std::to_string(l["rows_scored"].get<int>()))
-           << " | " << (ref ? "–" : l.value("within", false) ? "yes" : "no") << " |\n";
+           << " | "
+           << (ref                        ? "–"
+               : l.value("within", false) ? "yes"
+                                          : "no")
+           << " |\n";
     }
     os << "\n**Recommended: `" << c["recommendation"]["level"].get<std::string>() << "`** — "
        << c["recommendation"]["why"].get<std::string>() << ".\n\n";
@@ -319,10 +339,10 @@ std::string error_vs_time_markdown(const json& c)
     for (const auto& r : c["rows"]) {
         if (number(r["reference"], "n") == 0) continue;
         const auto& slip = r["slip_m"];
-        os << "| " << r["metric"].get<std::string>() << " | " << (slip.is_string() ? slip.get<std::string>() : fmt_j(slip, "%g"))
-           << " | " << r["unit"].get<std::string>() << " | " << fmt_j(r["reference"]["mean"]) << " ± "
-           << fmt_j(r["reference"]["sd"], "%.2g") << " (" << fmt_j(r["reference"]["n"], "%g") << ")"
-           << (r.value("scored", false) ? "" : " *") << " |";
+        os << "| " << r["metric"].get<std::string>() << " | "
+           << (slip.is_string() ? slip.get<std::string>() : fmt_j(slip, "%g")) << " | " << r["unit"].get<std::string>()
+           << " | " << fmt_j(r["reference"]["mean"]) << " ± " << fmt_j(r["reference"]["sd"], "%.2g") << " ("
+           << fmt_j(r["reference"]["n"], "%g") << ")" << (r.value("scored", false) ? "" : " *") << " |";
         for (std::size_t i = 0; i < lv.size(); ++i) {
             if (i == ref_i) continue;
             const auto& e = r["levels"][i];
@@ -351,4 +371,4 @@ bool parse_done_line(const std::string& log_file, double& wall_s, double& elemen
     return true;
 }
 
-} // namespace stratadem
+}  // namespace stratadem

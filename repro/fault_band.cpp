@@ -7,7 +7,7 @@
 namespace stratadem {
 namespace {
 constexpr double kPi = 3.14159265358979323846;
-} // namespace
+}  // namespace
 
 std::vector<char> fault_band(const std::vector<double>& x, const std::vector<double>& y,
                              const std::vector<int>& members, double link, double near, const FaultTrace& fault)
@@ -31,4 +31,4 @@ std::vector<char> fault_band(const std::vector<double>& x, const std::vector<dou
     return in_band;
 }
 
-} // namespace stratadem
+}  // namespace stratadem

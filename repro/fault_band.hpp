@@ -13,4 +13,4 @@ namespace stratadem {
 std::vector<char> fault_band(const std::vector<double>& x, const std::vector<double>& y,
                              const std::vector<int>& members, double link, double near, const FaultTrace& fault);
 
-} // namespace stratadem
+}  // namespace stratadem

@@ -17,7 +17,10 @@ namespace {
 
 constexpr double kPi = 3.14159265358979323846;
 
-bool finite(double v) { return std::isfinite(v); }
+bool finite(double v)
+{
+    return std::isfinite(v);
+}
 
 void check_frame(const Frame& f)
 {
@@ -93,7 +96,7 @@ bool ends_apart(const Frame& f, const std::vector<int>& members, const std::vect
     return fw != hw;
 }
 
-} // namespace
+}  // namespace
 
 double FaultTrace::x_at(double y) const
 {
@@ -381,4 +384,4 @@ Horizon package_surface(const Frame& frame, int max_package, const FaultTrace& f
     return h;
 }
 
-} // namespace stratadem
+}  // namespace stratadem

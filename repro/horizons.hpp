@@ -26,20 +26,20 @@ inline constexpr double metrics_nan = std::numeric_limits<double>::quiet_NaN();
 struct FaultTrace {
     double tip_x = 0.0;
     double dip_deg = 70.0;
-    double slip = 0.0;  //!< current slip, m
+    double slip = 0.0;            //!< current slip, m
     double x_at(double y) const;  //!< x of the fault line at height y
 };
 
 struct HorizonOptions {
-    double bin_width = 0.0;       //!< m; <= 0: 2 x mean radius of the frame's free elements
-    double origin = 0.0;          //!< bins are [origin + k w, origin + (k+1) w) for integer k
-    int min_elements = 2;         //!< bins with fewer elements of the layer are dropped
-    double top_band = 0.0;        //!< m; <= 0: w / 2 (one mean radius): the top row of a bin
-    int smooth_bins = 5;          //!< running-median window, bins (odd)
-    double offset_threshold = 0.0;  //!< m; <= 0: 2 w (= 2 (2 R̄)): a larger jump offsets the horizon
-    double far_field = 1000.0;    //!< m from either end of the horizon: far field (regional height, dip)
-    double window_dip_deg = 45.0; //!< the fault window reaches up-dip to the line through the tip at this dip
-    int window_margin_bins = 3;   //!< ... widened by this many bins on both sides
+    double bin_width = 0.0;           //!< m; <= 0: 2 x mean radius of the frame's free elements
+    double origin = 0.0;              //!< bins are [origin + k w, origin + (k+1) w) for integer k
+    int min_elements = 2;             //!< bins with fewer elements of the layer are dropped
+    double top_band = 0.0;            //!< m; <= 0: w / 2 (one mean radius): the top row of a bin
+    int smooth_bins = 5;              //!< running-median window, bins (odd)
+    double offset_threshold = 0.0;    //!< m; <= 0: 2 w (= 2 (2 R̄)): a larger jump offsets the horizon
+    double far_field = 1000.0;        //!< m from either end of the horizon: far field (regional height, dip)
+    double window_dip_deg = 45.0;     //!< the fault window reaches up-dip to the line through the tip at this dip
+    int window_margin_bins = 3;       //!< ... widened by this many bins on both sides
     double contact_tolerance = 0.5;   //!< elements are linked when d < (1 + tol)(r_i + r_j)
     double component_fraction = 0.2;  //!< a 2nd connected component with at least this fraction of the
     int component_min = 3;            //!< layer's elements (and at least component_min) offsets it
@@ -49,22 +49,22 @@ struct HorizonOptions {
 
 //! One traced horizon (the top of one layer, or a package surface) on a regular bin grid.
 struct Horizon {
-    int layer = -1;     //!< layer id whose top this is; -1 for a package surface
+    int layer = -1;           //!< layer id whose top this is; -1 for a package surface
     std::vector<int> merged;  //!< sliver layers above it whose elements were merged into it (pregrowth only)
-    int package = 0;    //!< package of its elements (the highest package for a package surface)
+    int package = 0;          //!< package of its elements (the highest package for a package surface)
     double bin_width = 0.0;
-    std::vector<double> x;      //!< bin centres, ascending, spaced bin_width
-    std::vector<int> count;     //!< elements of the layer in each bin
-    std::vector<double> z_raw;  //!< median top-row y + r; NaN for a dropped bin
-    std::vector<double> z;      //!< smoothed; NaN where z_raw is NaN
-    double z_ref = metrics_nan; //!< regional height: median z over the footwall far field (hanging wall if empty)
+    std::vector<double> x;       //!< bin centres, ascending, spaced bin_width
+    std::vector<int> count;      //!< elements of the layer in each bin
+    std::vector<double> z_raw;   //!< median top-row y + r; NaN for a dropped bin
+    std::vector<double> z;       //!< smoothed; NaN where z_raw is NaN
+    double z_ref = metrics_nan;  //!< regional height: median z over the footwall far field (hanging wall if empty)
     // ---- fault and offset
-    int split = 0;              //!< first hanging-wall bin; bins [0, split) are footwall
+    int split = 0;                 //!< first hanging-wall bin; bins [0, split) are footwall
     double split_x = metrics_nan;  //!< x of the fault on this horizon (boundary between bins split-1 and split)
-    double jump = 0.0;          //!< largest |dz| between consecutive valid bins inside the fault window, m
+    double jump = 0.0;             //!< largest |dz| between consecutive valid bins inside the fault window, m
     double jump_x = metrics_nan;   //!< where it is
     double window_x0 = metrics_nan, window_x1 = metrics_nan;  //!< the fault window searched
-    bool jumped = false;        //!< jump > offset threshold
+    bool jumped = false;                                      //!< jump > offset threshold
     int components = 0;         //!< connected components of the layer's elements (0: not evaluated)
     bool disconnected = false;  //!< a second large component exists (see HorizonOptions)
     //! The layer no longer joins its two ends (extract_horizons only): the connected component holding
@@ -72,7 +72,7 @@ struct Horizon {
     //! within far_field of its hanging-wall-most element. Unlike `disconnected` it does not need two
     //! pieces of 20 %: a layer cut at the fault and cracked again on the crest is still apart.
     bool ends_apart = false;
-    bool offset = false;        //!< jumped || disconnected: the fault cuts this horizon
+    bool offset = false;              //!< jumped || disconnected: the fault cuts this horizon
     double z_fault_fw = metrics_nan;  //!< smoothed footwall z next to the fault (the last valid FW bin)
     double z_fault_hw = metrics_nan;  //!< smoothed hanging-wall z next to the fault (the first valid HW bin)
 
@@ -125,4 +125,4 @@ Horizon package_surface(const Frame& frame, int max_package, const FaultTrace& f
 std::vector<int> contact_labels(const std::vector<double>& x, const std::vector<double>& y,
                                 const std::vector<double>& r, const std::vector<int>& members, double tolerance);
 
-} // namespace stratadem
+}  // namespace stratadem

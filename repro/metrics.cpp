@@ -20,7 +20,10 @@ namespace {
 constexpr double kPi = 3.14159265358979323846;
 constexpr double kDeg = 180.0 / kPi;
 
-bool finite(double v) { return std::isfinite(v); }
+bool finite(double v)
+{
+    return std::isfinite(v);
+}
 
 //! Linear-interpolation percentile (as numpy's default) of the finite values; NaN if none.
 double percentile(std::vector<double> v, double q)
@@ -81,9 +84,8 @@ Zone zone_of(const Horizon& h, int first, int last)
 }
 
 //! The run on each side of the fault of an offset horizon that touches it (or {-1, -1}).
-std::pair<std::pair<int, int>, std::pair<int, int>> runs_at_fault(const Horizon& h,
-                                                                  const std::vector<std::pair<int, int>>& runs,
-                                                                  int reach)
+std::pair<std::pair<int, int>, std::pair<int, int>>
+runs_at_fault(const Horizon& h, const std::vector<std::pair<int, int>>& runs, int reach)
 {
     std::pair<int, int> fw{-1, -1}, hw{-1, -1};
     for (const auto& r : runs) {
@@ -102,7 +104,7 @@ double regional_dip(const Horizon& h, const std::vector<double>& dip, double far
     return finite(r) ? r : 0.0;  // no far-field dip: flat regional
 }
 
-} // namespace
+}  // namespace
 
 std::vector<double> horizon_dips_deg(const Horizon& hz, int half_bins)
 {
@@ -110,8 +112,7 @@ std::vector<double> horizon_dips_deg(const Horizon& hz, int half_bins)
     const int h = std::max(1, half_bins);
     std::vector<double> out(hz.size(), metrics_nan);
     for (int i = 0; i < n; ++i)
-        if (centred_ok(hz, i, h))
-            out[i] = std::atan((hz.z[i + h] - hz.z[i - h]) / (hz.x[i + h] - hz.x[i - h])) * kDeg;
+        if (centred_ok(hz, i, h)) out[i] = std::atan((hz.z[i + h] - hz.z[i - h]) / (hz.x[i + h] - hz.x[i - h])) * kDeg;
     return out;
 }
 
@@ -283,7 +284,8 @@ HorizonMetrics horizon_metrics(const Horizon& h, const MetricOptions& o)
         // syncline (HW) and anticline (FW) at the fault: bins dipping towards the hanging wall by more than
         // θ_t, contiguous with the fault, with the right mean curvature sign; measured from the fault trace
         std::vector<char> down(h.size(), 0);
-        for (int i = 0; i < n; ++i) down[i] = finite(m.dip_deg[i]) && m.dip_deg[i] - m.regional_dip_deg < -o.threshold_deg;
+        for (int i = 0; i < n; ++i)
+            down[i] = finite(m.dip_deg[i]) && m.dip_deg[i] - m.regional_dip_deg < -o.threshold_deg;
         const auto runs = runs_of(h, down, o.bridge_bins);
         const int reach = std::max(1, o.dip_half_bins) + o.bridge_bins;
         const auto [fw, hw] = runs_at_fault(h, runs, reach);
@@ -362,7 +364,8 @@ GrowthMetrics growth_metrics(int package, const Horizon& base, const Horizon& to
     g.fault_x = finite(base.split_x) ? base.split_x : top.split_x;
     // the largest jump of a package surface can be the edge of a patch of thin footwall growth, far from the
     // fault (an unbreached fold's crest collects growth only in patches): then the pregrowth's trace is used
-    if (base.offset && finite(pregrowth_fault_x) && !(std::fabs(g.fault_x - pregrowth_fault_x) <= o.growth_fault_reach)) {
+    if (base.offset && finite(pregrowth_fault_x) &&
+        !(std::fabs(g.fault_x - pregrowth_fault_x) <= o.growth_fault_reach)) {
         g.fault_x = pregrowth_fault_x;
         g.fault_from_pregrowth = true;
     }
@@ -406,7 +409,7 @@ StrainMeasures strain_measures(double e11, double e12, double e21, double e22)
     const double det_f = f11 * f22 - f12 * f21;
     s.e1 = std::sqrt(std::max(0.0, s.lambda1)) - 1;
     s.e2 = std::sqrt(std::max(0.0, s.lambda2)) - 1;
-    s.dilatation = det_f - 1;  // = (1 + e1)(1 + e2) - 1 for det F > 0
+    s.dilatation = det_f - 1;              // = (1 + e1)(1 + e2) - 1 for det F > 0
     const double prod = std::fabs(det_f);  // √(λ1 λ2) = |det F|, exact even where λ2 underflows
     s.gamma_max = prod > 0 ? (s.lambda1 - s.lambda2) / (2.0 * prod) : metrics_nan;
     s.rotation_deg = std::atan2(f21 - f12, f11 + f22) * kDeg;
@@ -577,8 +580,9 @@ FrameMetrics frame_metrics(const Frame& frame, const FaultTrace& fault, const Ho
         if (m.fit.ok && m.fit.significant) fit_heights.push_back(h.z_ref), fit_widths.push_back(m.fit.width_m);
         if (!h.offset) continue;
         if (finite(m.syncline_width_m))
-            fm.max_syncline_width_m = finite(fm.max_syncline_width_m) ? std::max(fm.max_syncline_width_m, m.syncline_width_m)
-                                                                      : m.syncline_width_m;
+            fm.max_syncline_width_m = finite(fm.max_syncline_width_m)
+                                          ? std::max(fm.max_syncline_width_m, m.syncline_width_m)
+                                          : m.syncline_width_m;
         if (finite(m.anticline_width_m))
             fm.max_anticline_width_m = finite(fm.max_anticline_width_m)
                                            ? std::max(fm.max_anticline_width_m, m.anticline_width_m)
@@ -618,4 +622,4 @@ FrameMetrics frame_metrics(const Frame& frame, const FaultTrace& fault, const Ho
     return fm;
 }
 
-} // namespace stratadem
+}  // namespace stratadem

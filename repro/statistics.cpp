@@ -67,7 +67,7 @@ double upper_tail(double t, double dof)
 double upper_quantile(double q, double dof)
 {
     if (q >= 0.5) return 0.0;
-    if (dof == 1.0) return 1.0 / std::tan(kPi * q);                     // Cauchy
+    if (dof == 1.0) return 1.0 / std::tan(kPi * q);  // Cauchy
     if (dof == 2.0) return (1.0 - 2.0 * q) / std::sqrt(2.0 * q * (1.0 - q));
     double lo = 0.0, hi = 1.0;
     while (upper_tail(hi, dof) > q) {
@@ -83,7 +83,7 @@ double upper_quantile(double q, double dof)
     return 0.5 * (lo + hi);
 }
 
-} // namespace
+}  // namespace
 
 double regularized_incomplete_beta(double x, double a, double b)
 {
@@ -103,7 +103,8 @@ double student_t_cdf(double t, double dof)
 double student_t_quantile(double p, double dof)
 {
     if (!(dof > 0.0)) throw std::invalid_argument("student_t_quantile: degrees of freedom must be > 0");
-    if (!(p > 0.0 && p < 1.0)) throw std::invalid_argument("student_t_quantile: p must be in (0, 1), got " + std::to_string(p));
+    if (!(p > 0.0 && p < 1.0))
+        throw std::invalid_argument("student_t_quantile: p must be in (0, 1), got " + std::to_string(p));
     if (p == 0.5) return 0.0;
     // the tail below ½ is exact: 1 - p has no rounding error for p in [½, 1) (Sterbenz)
     return p > 0.5 ? upper_quantile(1.0 - p, dof) : -upper_quantile(p, dof);
@@ -149,4 +150,4 @@ SampleStatistics describe_sample(const std::vector<double>& values, double confi
     return s;
 }
 
-} // namespace stratadem
+}  // namespace stratadem

@@ -42,4 +42,4 @@ double student_t_cdf(double t, double dof);
 //! Throws std::invalid_argument outside the domain.
 double student_t_quantile(double p, double dof);
 
-} // namespace stratadem
+}  // namespace stratadem

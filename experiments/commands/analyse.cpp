@@ -44,7 +44,8 @@ std::vector<fs::path> files_in(const fs::path& dir, const std::string& prefix)
     std::error_code ec;
     for (const auto& e : fs::directory_iterator(dir, ec)) {
         const std::string name = e.path().filename().string();
-        if (e.is_regular_file(ec) && name.rfind(prefix, 0) == 0 && e.path().extension() == ".h5") out.push_back(e.path());
+        if (e.is_regular_file(ec) && name.rfind(prefix, 0) == 0 && e.path().extension() == ".h5")
+            out.push_back(e.path());
     }
     std::sort(out.begin(), out.end());
     return out;
@@ -92,10 +93,14 @@ json horizon_json(const Horizon& h, const HorizonMetrics& m, const LayerBonds& b
     j["zone_m"] = m.monocline.empty() ? json(nullptr) : json::array({m.monocline.x0, m.monocline.x1});
     if (m.fit.ok) {
         const json wf = widths_by_threshold(m.fit.widths);
-        j["tanh_fit"] = json{{"x_c_m", m.fit.x_c},          {"w_m", m.fit.w},
-                             {"amplitude_m", m.fit.amplitude}, {"slope", m.fit.slope},
-                             {"rms_m", m.fit.rms},            {"limb_dip_deg", num(m.fit.limb_dip_deg)},
-                             {"width_m", num(m.fit.width_m)}, {"widths_m", wf},
+        j["tanh_fit"] = json{{"x_c_m", m.fit.x_c},
+                             {"w_m", m.fit.w},
+                             {"amplitude_m", m.fit.amplitude},
+                             {"slope", m.fit.slope},
+                             {"rms_m", m.fit.rms},
+                             {"limb_dip_deg", num(m.fit.limb_dip_deg)},
+                             {"width_m", num(m.fit.width_m)},
+                             {"widths_m", wf},
                              {"significant", m.fit.significant}};
     } else {
         j["tanh_fit"] = nullptr;
@@ -273,15 +278,15 @@ json make_summary(json& entries, const json& geometry, double bin_width, double 
                 if (h["limb_dip_p95_deg"].is_number()) p95.push_back(h["limb_dip_p95_deg"].get<double>());
                 width.push_back(h["width_m"].get<double>());
             }
-        s["noise_floor"] = json{{"slip_m", first["slip_m"]},
-                                {"median_limb_dip_p95_deg", num(median_of(p95))},
-                                {"max_limb_dip_p95_deg", p95.empty() ? json(nullptr) : json(*std::max_element(p95.begin(), p95.end()))},
-                                {"median_width_m", num(median_of(width))}};
+        s["noise_floor"] = json{
+            {"slip_m", first["slip_m"]},
+            {"median_limb_dip_p95_deg", num(median_of(p95))},
+            {"max_limb_dip_p95_deg", p95.empty() ? json(nullptr) : json(*std::max_element(p95.begin(), p95.end()))},
+            {"median_width_m", num(median_of(width))}};
         // how many bonded blocks the top pregrowth horizon starts in (1: one piece; docs/metrics.md)
         s["top_pregrowth_bonded_blocks_at_start"] = nullptr;
         for (const json& h : first["horizons"])
-            if (h["layer"] == first["top_pregrowth_layer"] && h["package"].get<int>() == 0 &&
-                h["bonds"].get<int>() > 0)
+            if (h["layer"] == first["top_pregrowth_layer"] && h["package"].get<int>() == 0 && h["bonds"].get<int>() > 0)
                 s["top_pregrowth_bonded_blocks_at_start"] = h["bonded_blocks"];
     }
     s["at_250m"] = dip_profile_at(entries, 250.0);
@@ -334,7 +339,7 @@ json make_summary(json& entries, const json& geometry, double bin_width, double 
     return s;
 }
 
-} // namespace
+}  // namespace
 
 ExitStatus analyse_run_directory(const AnalyseOptions& options)
 {
@@ -382,8 +387,11 @@ ExitStatus analyse_run_directory(const AnalyseOptions& options)
     FaultTrace fault;
     fault.tip_x = hw_right ? tip_actual : ff.width - tip_actual;  // canonical frame: hanging wall on the right
     fault.dip_deg = ff.dip;
-    json geometry{{"width_m", ff.width},     {"height_m", ff.height}, {"tip_x_m", tip_actual},
-                  {"dip_deg", ff.dip},       {"hanging_wall", hw_right ? "right" : "left"},
+    json geometry{{"width_m", ff.width},
+                  {"height_m", ff.height},
+                  {"tip_x_m", tip_actual},
+                  {"dip_deg", ff.dip},
+                  {"hanging_wall", hw_right ? "right" : "left"},
                   {"canonical_tip_x_m", fault.tip_x},
                   {"x_frame", hw_right ? "as in the run" : "mirrored: x' = width - x (hanging wall on the right)"}};
 
@@ -460,12 +468,9 @@ ExitStatus analyse_run_directory(const AnalyseOptions& options)
                                      {"widens_upward", fm.widening_fit.widens_upward}};
             e["max_syncline_width_m"] = num(fm.max_syncline_width_m);
             e["max_anticline_width_m"] = num(fm.max_anticline_width_m);
-            e["bond_band"] = json{{"available", fm.bond_band.available},
-                                  {"broken", fm.bond_band.broken},
-                                  {"band_size", fm.bond_band.band_size},
-                                  {"x_m", num(fm.bond_band.x)},
-                                  {"y_m", num(fm.bond_band.y)},
-                                  {"top_depth_m", num(fm.bond_band.top_depth)},
+            e["bond_band"] = json{{"available", fm.bond_band.available}, {"broken", fm.bond_band.broken},
+                                  {"band_size", fm.bond_band.band_size}, {"x_m", num(fm.bond_band.x)},
+                                  {"y_m", num(fm.bond_band.y)},          {"top_depth_m", num(fm.bond_band.top_depth)},
                                   {"at_top", fm.bond_band.at_top}};
             json hs = json::array();
             for (std::size_t k = 0; k < fm.horizons.size(); ++k)
@@ -480,18 +485,16 @@ ExitStatus analyse_run_directory(const AnalyseOptions& options)
             for (const Source& h : history) {
                 const double ds = cur.frame.slip - h.frame.slip;
                 if (ds >= 0.5 * strain_window - 1e-6 && ds <= 1.5 * strain_window + 1e-6 &&
-                    (!base || std::fabs(ds - strain_window) < std::fabs(cur.frame.slip - base->frame.slip - strain_window)))
+                    (!base ||
+                     std::fabs(ds - strain_window) < std::fabs(cur.frame.slip - base->frame.slip - strain_window)))
                     base = &h;
             }
             if (base) {
                 const StrainField sf = particle_strain(base->frame, cur.frame, StrainOptions{});
                 const StrainTip tip = strain_fault_tip(sf, fault);
-                e["strain_tip"] = json{{"found", tip.found},
-                                       {"x_m", num(tip.x)},
-                                       {"y_m", num(tip.y)},
-                                       {"threshold", num(tip.threshold)},
-                                       {"band_size", tip.band_size},
-                                       {"from_slip_m", base->frame.slip}};
+                e["strain_tip"] = json{{"found", tip.found},         {"x_m", num(tip.x)},
+                                       {"y_m", num(tip.y)},          {"threshold", num(tip.threshold)},
+                                       {"band_size", tip.band_size}, {"from_slip_m", base->frame.slip}};
             }
 
             // strain map between consecutive snapshots
@@ -571,4 +574,4 @@ ExitStatus analyse_run_directory(const AnalyseOptions& options)
     return ExitStatus::done;
 }
 
-} // namespace stratadem
+}  // namespace stratadem

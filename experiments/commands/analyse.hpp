@@ -10,9 +10,9 @@ namespace stratadem {
 
 struct AnalyseOptions {
     std::string run_dir;
-    double threshold_deg = 3.0;  //!< θ_t of the monocline and fold-zone widths
-    int breach_persist = 2;      //!< a breach must persist in this many following entries (frames, 25 m apart)
-    double breach_min_offset_m = -1;  //!< m: least step of a breach; < 0: half the layer thickness
+    double threshold_deg = 3.0;        //!< θ_t of the monocline and fold-zone widths
+    int breach_persist = 2;            //!< a breach must persist in this many following entries (frames, 25 m apart)
+    double breach_min_offset_m = -1;   //!< m: least step of a breach; < 0: half the layer thickness
     double breach_torn_depth_m = 200;  //!< m of cover below the top pregrowth horizon a breach must have torn
 };
 
@@ -26,4 +26,4 @@ struct AnalyseOptions {
 //! failed (1) an output could not be written. Errors go to stderr.
 ExitStatus analyse_run_directory(const AnalyseOptions& options);
 
-} // namespace stratadem
+}  // namespace stratadem

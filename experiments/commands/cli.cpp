@@ -53,7 +53,8 @@ ExitStatus parse_and_run(int argc, char** argv)
     render_cmd->add_option("--width", render.width_px, "Figure width in pixels (default 1600)");
 
     AnalyseOptions analyse;
-    auto* analyse_cmd = app.add_subcommand("analyse", "Structural metrics of a fault-fold run (metrics.json, strain maps)");
+    auto* analyse_cmd =
+        app.add_subcommand("analyse", "Structural metrics of a fault-fold run (metrics.json, strain maps)");
     analyse_cmd->add_option("run_dir", analyse.run_dir, "Run directory (holds frames/ and snapshots/)")->required();
     analyse_cmd->add_option("--threshold", analyse.threshold_deg, "Monocline dip threshold, degrees (default 3)");
     analyse_cmd->add_option("--breach-persist", analyse.breach_persist,
@@ -65,7 +66,8 @@ ExitStatus parse_and_run(int argc, char** argv)
                             "pregrowth horizon, m (default 200)");
 
     EnsembleOptions ensemble;
-    auto* ensemble_cmd = app.add_subcommand("ensemble", "Run N seeds of a fault-fold scene, analyse them, and write ensemble statistics");
+    auto* ensemble_cmd = app.add_subcommand(
+        "ensemble", "Run N seeds of a fault-fold scene, analyse them, and write ensemble statistics");
     ensemble_cmd->add_option("scene", ensemble.scene_file, "Scene file (TOML, with [fault_fold])")->required();
     ensemble_cmd->add_option("--seeds", ensemble.seeds, "Number of members N (seeds S .. S+N-1)")->required();
     ensemble_cmd->add_option("--first-seed", ensemble.first_seed, "First seed S (default 1)");
@@ -73,7 +75,8 @@ ExitStatus parse_and_run(int argc, char** argv)
     ensemble_cmd->add_option("--set", ensemble.overrides, "Override a key for every member (repeatable)")
         ->expected(1)
         ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
-    ensemble_cmd->add_option("--out", ensemble.out, "Ensemble directory (default runs/<name>-ensemble); reused to resume");
+    ensemble_cmd->add_option("--out", ensemble.out,
+                             "Ensemble directory (default runs/<name>-ensemble); reused to resume");
     ensemble_cmd->add_option("--wait-timeout", ensemble.wait_timeout_s,
                              "Under mpirun: seconds rank 0 waits for the other ranks (default 172800)");
     ensemble_cmd->add_flag("--quiet", ensemble.quiet, "No progress lines");
@@ -81,7 +84,8 @@ ExitStatus parse_and_run(int argc, char** argv)
     LabOptions lab;
     lab.command_line = command_line;
     std::uint64_t lab_seed = 0;
-    auto* lab_cmd = app.add_subcommand("lab", "Virtual rock laboratory: tests of a material and calibration (docs/calibration.md)");
+    auto* lab_cmd =
+        app.add_subcommand("lab", "Virtual rock laboratory: tests of a material and calibration (docs/calibration.md)");
     lab_cmd->require_subcommand(1);
     std::vector<CLI::Option*> lab_seed_opts;
     auto lab_test = [&](const char* name, const char* help) {
@@ -102,11 +106,15 @@ ExitStatus parse_and_run(int argc, char** argv)
     lab_test("repose", "Angle of repose of a collapsed column of the unbonded material");
     auto* cal_cmd = lab_test("calibrate", "Search micro-parameters to hit bulk targets (mean over seeds; NLopt)");
     cal_cmd->add_option("--material", lab.material, "Material to calibrate (default lab.material)");
-    cal_cmd->add_option("--target", lab.targets, "Bulk target key=value: E (Pa), ucs (Pa), phi (degrees), c (Pa); repeatable")
+    cal_cmd
+        ->add_option("--target", lab.targets,
+                     "Bulk target key=value: E (Pa), ucs (Pa), phi (degrees), c (Pa); repeatable")
         ->required()
         ->expected(1)
         ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
-    cal_cmd->add_option("--vary", lab.vary, "Micro-parameter to search (kn, ks, eps_b, mu, c0; repeatable; default one per target)")
+    cal_cmd
+        ->add_option("--vary", lab.vary,
+                     "Micro-parameter to search (kn, ks, eps_b, mu, c0; repeatable; default one per target)")
         ->expected(1)
         ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
     cal_cmd->add_option("--tolerance", lab.tolerance, "Relative error every target must reach (default 0.03)");
@@ -115,37 +123,56 @@ ExitStatus parse_and_run(int argc, char** argv)
     StudyStabilityOptions stability;
     auto* study_cmd = app.add_subcommand("study", "Studies of the engine itself (docs/stability.md)");
     study_cmd->require_subcommand(1);
-    auto* stability_cmd = study_cmd->add_subcommand("stability", "Stiff and extreme cases, each checked against its expected outcome");
-    stability_cmd->add_option("--out", stability.out, "Output folder: stability.md, .json, .csv, cases/ (default runs/stability-study)");
-    stability_cmd->add_option("--doc", stability.doc, "Also write the table into this Markdown file, between its marker lines");
-    stability_cmd->add_option("--scenes", stability.scenes, "Folder of the case scenes (default experiments/stability)");
-    stability_cmd->add_option("--only", stability.only, "Run only these cases (repeatable)")->expected(1)->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
+    auto* stability_cmd =
+        study_cmd->add_subcommand("stability", "Stiff and extreme cases, each checked against its expected outcome");
+    stability_cmd->add_option("--out", stability.out,
+                              "Output folder: stability.md, .json, .csv, cases/ (default runs/stability-study)");
+    stability_cmd->add_option("--doc", stability.doc,
+                              "Also write the table into this Markdown file, between its marker lines");
+    stability_cmd->add_option("--scenes", stability.scenes,
+                              "Folder of the case scenes (default experiments/stability)");
+    stability_cmd->add_option("--only", stability.only, "Run only these cases (repeatable)")
+        ->expected(1)
+        ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
     stability_cmd->add_flag("--list", stability.list, "List the cases and their expected outcomes");
-    stability_cmd->add_option("--time-scale", stability.time_scale, "Multiply every case's wall-time limit (default 1)");
+    stability_cmd->add_option("--time-scale", stability.time_scale,
+                              "Multiply every case's wall-time limit (default 1)");
     stability_cmd->add_option("--run-case", stability.run_case, "(internal) run one case in this process")->group("");
     stability_cmd->add_option("--case-dir", stability.case_dir, "(internal) folder of that case")->group("");
     StudyErrorTimeOptions error_time;
-    auto* error_time_cmd = study_cmd->add_subcommand(
-        "error-vs-time", "Error of each resolution x slip rate x safety level against the finest, slowest, per wall time (docs/error-vs-time.md)");
+    auto* error_time_cmd =
+        study_cmd->add_subcommand("error-vs-time", "Error of each resolution x slip rate x safety level against the "
+                                                   "finest, slowest, per wall time (docs/error-vs-time.md)");
     error_time_cmd->add_option("scene", error_time.scene_file, "Scene file (TOML, with [fault_fold])")->required();
-    error_time_cmd->add_option("--levels", error_time.levels, "Levels RES:RATE[:SAFETY[:ESTIMATE[:SETTLE]]]: coarse|medium|paper, slip rate m/s, time-step safety, time.estimate global|local, growth settle s (each default the scene's)")
+    error_time_cmd
+        ->add_option("--levels", error_time.levels,
+                     "Levels RES:RATE[:SAFETY[:ESTIMATE[:SETTLE]]]: coarse|medium|paper, slip rate m/s, time-step "
+                     "safety, time.estimate global|local, growth settle s (each default the scene's)")
         ->required()
         ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
-    error_time_cmd->add_option("--reference", error_time.reference, "Reference level (default: finest, slowest, smallest safety)");
+    error_time_cmd->add_option("--reference", error_time.reference,
+                               "Reference level (default: finest, slowest, smallest safety)");
     error_time_cmd->add_option("--seeds", error_time.seeds, "Members per level (default 3)");
     error_time_cmd->add_option("--first-seed", error_time.first_seed, "First seed (default 1)");
     error_time_cmd->add_option("-j,--jobs", error_time.jobs, "Members run at a time (default 1)");
-    error_time_cmd->add_option("--set", error_time.overrides, "Override a key for every member, e.g. fault_fold.slip=500 (m; repeatable)")
+    error_time_cmd
+        ->add_option("--set", error_time.overrides,
+                     "Override a key for every member, e.g. fault_fold.slip=500 (m; repeatable)")
         ->expected(1)
         ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
-    error_time_cmd->add_option("--metric", error_time.metrics, "Compare only these: KEY (summary) or KEY@SLIP (m; repeatable)")
+    error_time_cmd
+        ->add_option("--metric", error_time.metrics, "Compare only these: KEY (summary) or KEY@SLIP (m; repeatable)")
         ->expected(1)
         ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
-    error_time_cmd->add_option("--tolerance", error_time.tolerance, "Also allow this fraction of |reference mean| (default 0: noise floor only)");
+    error_time_cmd->add_option("--tolerance", error_time.tolerance,
+                               "Also allow this fraction of |reference mean| (default 0: noise floor only)");
     error_time_cmd->add_option("--noise-factor", error_time.noise_factor, "Allowance in reference sds (default 1)");
-    error_time_cmd->add_option("--out", error_time.out, "Study folder (default runs/<name>-error-vs-time); reused to resume");
-    error_time_cmd->add_option("--doc", error_time.doc, "Also write the tables into this Markdown file, between its marker lines");
-    error_time_cmd->add_flag("--report-only", error_time.report_only, "Run nothing: compare the ensembles already in --out");
+    error_time_cmd->add_option("--out", error_time.out,
+                               "Study folder (default runs/<name>-error-vs-time); reused to resume");
+    error_time_cmd->add_option("--doc", error_time.doc,
+                               "Also write the tables into this Markdown file, between its marker lines");
+    error_time_cmd->add_flag("--report-only", error_time.report_only,
+                             "Run nothing: compare the ensembles already in --out");
     error_time_cmd->add_flag("--quiet", error_time.quiet, "No progress lines");
 
     try {
@@ -177,7 +204,7 @@ ExitStatus parse_and_run(int argc, char** argv)
     return ExitStatus::bad_input;
 }
 
-} // namespace
+}  // namespace
 
 int cli_main(int argc, char** argv)
 {
@@ -185,4 +212,4 @@ int cli_main(int argc, char** argv)
     return exit_code(parse_and_run(argc, argv));
 }
 
-} // namespace stratadem
+}  // namespace stratadem

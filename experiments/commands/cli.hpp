@@ -3,4 +3,4 @@
 namespace stratadem {
 //! Parses the subcommand and runs it; returns the process exit status.
 int cli_main(int argc, char** argv);
-} // namespace stratadem
+}  // namespace stratadem

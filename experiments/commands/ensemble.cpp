@@ -24,4 +24,4 @@ ExitStatus ensemble_command(const EnsembleOptions& o)
     return run_ensemble(o);
 }
 
-} // namespace stratadem
+}  // namespace stratadem

@@ -14,4 +14,4 @@ using EnsembleOptions = EnsembleRequest;
 //! 2^64; else runs the ensemble (run_ensemble).
 ExitStatus ensemble_command(const EnsembleOptions& options);
 
-} // namespace stratadem
+}  // namespace stratadem

@@ -23,8 +23,13 @@ using nlohmann::json;
 json stats_json(const std::vector<double>& xs)
 {
     const SampleStatistics s = describe_sample(xs);
-    return {{"n", s.n}, {"mean", s.mean}, {"sd", s.sd}, {"min", s.min}, {"max", s.max},
-            {"ci95_low", s.ci_low}, {"ci95_high", s.ci_high}};
+    return {{"n", s.n},
+            {"mean", s.mean},
+            {"sd", s.sd},
+            {"min", s.min},
+            {"max", s.max},
+            {"ci95_low", s.ci_low},
+            {"ci95_high", s.ci_high}};
 }
 
 //! Runs the tests of one kind on every seed and writes their files; returns the results JSON.
@@ -144,7 +149,7 @@ private:
     RunDirectory& dir_;
 };
 
-} // namespace
+}  // namespace
 
 namespace {
 
@@ -160,7 +165,7 @@ CalibrationRequest calibration_request(const LabOptions& o)
     return r;
 }
 
-} // namespace
+}  // namespace
 
 ExitStatus lab_command(const LabOptions& o)
 {
@@ -193,10 +198,14 @@ ExitStatus lab_command(const LabOptions& o)
     ExitStatus status = ExitStatus::done;
     json results;
     try {
-        if (o.test == "ucs") results = run.ucs();
-        else if (o.test == "biaxial") results = run.biaxial();
-        else if (o.test == "repose") results = repose_json(spec, run.progress());
-        else status = run_calibration(spec, calibration_request(o), *dir, run.progress(), results);
+        if (o.test == "ucs")
+            results = run.ucs();
+        else if (o.test == "biaxial")
+            results = run.biaxial();
+        else if (o.test == "repose")
+            results = repose_json(spec, run.progress());
+        else
+            status = run_calibration(spec, calibration_request(o), *dir, run.progress(), results);
         results["provenance"] = {{"revision", prov.git_revision}, {"command_line", o.command_line}};
         dir->write_file("results.json", results.dump(2) + "\n");
     } catch (const std::exception& err) {
@@ -212,4 +221,4 @@ ExitStatus lab_command(const LabOptions& o)
     return status;
 }
 
-} // namespace stratadem
+}  // namespace stratadem

@@ -22,22 +22,22 @@
 namespace stratadem {
 
 struct LabOptions {
-    std::string test;                    //!< ucs | biaxial | repose | calibrate
+    std::string test;  //!< ucs | biaxial | repose | calibrate
     std::string scene_file;
     std::vector<std::string> overrides;
     std::optional<std::uint64_t> seed;
-    int seeds = 0;                       //!< 0 = 1 for tests, 3 for calibrate
+    int seeds = 0;  //!< 0 = 1 for tests, 3 for calibrate
     std::string out;
     bool quiet = false;
     std::string command_line;
     // calibrate
-    std::string material;                //!< "" = lab.material
-    std::vector<std::string> targets;    //!< "E=1.15e9" (Pa), "ucs=23e6" (Pa), "phi=35" (degrees), "c=2.8e6" (Pa)
-    std::vector<std::string> vary;       //!< micro-parameters to search; "" = one per target (E:kn, ucs:eps_b, phi:mu, c:c0)
-    double tolerance = 0.03;             //!< relative error every target must reach
-    int max_evals = 20;                  //!< evaluations of the optimiser at most
+    std::string material;              //!< "" = lab.material
+    std::vector<std::string> targets;  //!< "E=1.15e9" (Pa), "ucs=23e6" (Pa), "phi=35" (degrees), "c=2.8e6" (Pa)
+    std::vector<std::string> vary;  //!< micro-parameters to search; "" = one per target (E:kn, ucs:eps_b, phi:mu, c:c0)
+    double tolerance = 0.03;        //!< relative error every target must reach
+    int max_evals = 20;             //!< evaluations of the optimiser at most
 };
 
 ExitStatus lab_command(const LabOptions& o);
 
-} // namespace stratadem
+}  // namespace stratadem

@@ -49,7 +49,7 @@ void extend_window(RenderOptions& o, const Frame& f)
     }
 }
 
-} // namespace
+}  // namespace
 
 ExitStatus render_run_directory(const RenderCommandOptions& options)
 {
@@ -105,4 +105,4 @@ ExitStatus render_run_directory(const RenderCommandOptions& options)
     return ExitStatus::done;
 }
 
-} // namespace stratadem
+}  // namespace stratadem

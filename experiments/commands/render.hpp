@@ -22,4 +22,4 @@ struct RenderCommandOptions {
 //! for an unreadable snapshot; failed (1) a figure could not be written. Errors go to stderr.
 ExitStatus render_run_directory(const RenderCommandOptions& options);
 
-} // namespace stratadem
+}  // namespace stratadem

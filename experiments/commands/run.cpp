@@ -3,6 +3,9 @@
 
 namespace stratadem {
 
-ExitStatus run_command(const RunOptions& options) { return run_scene(options); }
+ExitStatus run_command(const RunOptions& options)
+{
+    return run_scene(options);
+}
 
-} // namespace stratadem
+}  // namespace stratadem

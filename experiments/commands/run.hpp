@@ -10,4 +10,4 @@ using RunOptions = SceneRunRequest;
 
 ExitStatus run_command(const RunOptions& options);
 
-} // namespace stratadem
+}  // namespace stratadem

@@ -46,8 +46,8 @@ struct LevelSpec {
     std::string name, slug;  //!< "coarse:0.25:0.35", "coarse_0.25_0.35"; ":local:5", "_local_5" when set
     std::string resolution;
     double slip_rate = 0, safety = 0;
-    std::string estimate;          //!< time.estimate: "global" | "local"
-    double growth_settle_s = 0;    //!< fault_fold.deposit_settle_time, s of model time
+    std::string estimate;           //!< time.estimate: "global" | "local"
+    double growth_settle_s = 0;     //!< fault_fold.deposit_settle_time, s of model time
     std::vector<std::string> sets;  //!< the --set arguments that make the level
 };
 
@@ -106,8 +106,8 @@ LevelSpec parse_level(const std::string& text, const LevelDefaults& scene)
     if (l.estimate != "global" && l.estimate != "local")
         throw std::invalid_argument("level '" + text + "': time-step estimate '" + l.estimate +
                                     "' must be global or local");
-    l.growth_settle_s = parts.size() >= 5 ? parse_non_negative(parts[4], text, "growth settle (s)")
-                                          : scene.growth_settle_s;
+    l.growth_settle_s =
+        parts.size() >= 5 ? parse_non_negative(parts[4], text, "growth settle (s)") : scene.growth_settle_s;
     l.name = l.resolution + ":" + g(l.slip_rate) + ":" + g(l.safety);
     l.slug = l.resolution + "_" + g(l.slip_rate) + "_" + g(l.safety);
     l.sets = {"fault_fold.resolution=" + l.resolution, "fault_fold.slip_rate=" + g(l.slip_rate),
@@ -134,7 +134,7 @@ void splice(const std::string& doc, const std::string& table)
     write_file_atomically(doc, text);
 }
 
-} // namespace
+}  // namespace
 
 ExitStatus study_error_time_command(const StudyErrorTimeOptions& o)
 {
@@ -153,8 +153,9 @@ ExitStatus study_error_time_command(const StudyErrorTimeOptions& o)
     for (const std::string& s : o.overrides)
         for (const char* k : kLevelKeys)
             if (s.rfind(std::string(k) + "=", 0) == 0)
-                return fail(ExitStatus::bad_input, "--set " + s + ": " + k +
-                                   " is set by each level (--levels RES:RATE[:SAFETY[:ESTIMATE[:SETTLE]]])");
+                return fail(ExitStatus::bad_input,
+                            "--set " + s + ": " + k +
+                                " is set by each level (--levels RES:RATE[:SAFETY[:ESTIMATE[:SETTLE]]])");
     std::string scene_name;
     double slip_end = 0;
     LevelDefaults scene_defaults;
@@ -220,8 +221,15 @@ ExitStatus study_error_time_command(const StudyErrorTimeOptions& o)
     const auto t0 = std::chrono::steady_clock::now();
     for (std::size_t i = 0; i < specs.size() && !o.report_only; ++i) {
         const LevelSpec& l = specs[i];
-        std::vector<std::string> args{binary, "ensemble", o.scene_file, "--seeds", std::to_string(o.seeds),
-                                      "--first-seed", std::to_string(o.first_seed), "-j", std::to_string(o.jobs)};
+        std::vector<std::string> args{binary,
+                                      "ensemble",
+                                      o.scene_file,
+                                      "--seeds",
+                                      std::to_string(o.seeds),
+                                      "--first-seed",
+                                      std::to_string(o.first_seed),
+                                      "-j",
+                                      std::to_string(o.jobs)};
         for (const auto* list : {&o.overrides, &l.sets})
             for (const std::string& s : *list) args.insert(args.end(), {"--set", s});
         args.insert(args.end(), {"--out", (dir / "levels" / l.slug).string(), "--quiet"});
@@ -268,7 +276,8 @@ ExitStatus study_error_time_command(const StudyErrorTimeOptions& o)
         }
         for (int k = 0; k < o.seeds; ++k) {
             double w = 0, steps = 0;
-            const fs::path run = ld / "members" / ("seed-" + std::to_string(o.first_seed + static_cast<std::uint64_t>(k)));
+            const fs::path run =
+                ld / "members" / ("seed-" + std::to_string(o.first_seed + static_cast<std::uint64_t>(k)));
             if (parse_done_line((run / "log.txt").string(), w, steps)) {
                 e.wall_s.push_back(w);
                 e.element_steps.push_back(steps);
@@ -290,13 +299,14 @@ ExitStatus study_error_time_command(const StudyErrorTimeOptions& o)
     std::ostringstream md;
     md << "Scene `" << o.scene_file << "`";
     for (const auto& s : o.overrides) md << " `--set " << s << "`";
-    md << "; " << o.seeds << " seeds (" << o.first_seed << " … " << o.first_seed + static_cast<std::uint64_t>(o.seeds - 1)
-       << ") per level.\n\n"
+    md << "; " << o.seeds << " seeds (" << o.first_seed << " … "
+       << o.first_seed + static_cast<std::uint64_t>(o.seeds - 1) << ") per level.\n\n"
        << error_vs_time_markdown(cmp);
     const std::string png = (dir / "figures" / "error_vs_time.png").string();
     try {
         write_file_atomically((dir / "error-vs-time.json").string(), cmp.dump(1) + "\n");
-        write_file_atomically((dir / "error-vs-time.md").string(), "# Error against wall time: " + scene_name + "\n\n" + md.str());
+        write_file_atomically((dir / "error-vs-time.md").string(),
+                              "# Error against wall time: " + scene_name + "\n\n" + md.str());
         if (!o.doc.empty()) splice(o.doc, md.str());
     } catch (const std::exception& e) {
         return fail(ExitStatus::failed, e.what());
@@ -310,4 +320,4 @@ ExitStatus study_error_time_command(const StudyErrorTimeOptions& o)
     return status;
 }
 
-} // namespace stratadem
+}  // namespace stratadem

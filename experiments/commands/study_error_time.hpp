@@ -1,8 +1,8 @@
 #pragma once
-//! \file study_error_time.hpp  `stratadem study error-vs-time SCENE.toml --levels RES:RATE[:SAFETY[:ESTIMATE[:SETTLE]]]...`:
-//! runs a fault-fold scene at every level (resolution x slip rate x time-step safety) as a seeded
-//! ensemble (`stratadem ensemble` as a child process: resumable, members already finished are reused),
-//! reads each member's wall time, and compares every level's ensemble means against the reference level
+//! \file study_error_time.hpp  `stratadem study error-vs-time SCENE.toml --levels
+//! RES:RATE[:SAFETY[:ESTIMATE[:SETTLE]]]...`: runs a fault-fold scene at every level (resolution x slip rate x
+//! time-step safety) as a seeded ensemble (`stratadem ensemble` as a child process: resumable, members already finished
+//! are reused), reads each member's wall time, and compares every level's ensemble means against the reference level
 //! (repro/error_vs_time.hpp); writes error-vs-time.json / .md and a log-log plot of error against wall
 //! time (scripts/plot_error_time.py), and prints the recommended level. docs/error-vs-time.md.
 //!
@@ -20,7 +20,8 @@ namespace stratadem {
 
 struct StudyErrorTimeOptions {
     std::string scene_file;
-    std::vector<std::string> levels;     //!< "RES:RATE[:SAFETY[:ESTIMATE[:SETTLE]]]": coarse|medium|paper, m/s, (0, 1], global|local, s >= 0 (default: the scene's)
+    std::vector<std::string> levels;     //!< "RES:RATE[:SAFETY[:ESTIMATE[:SETTLE]]]": coarse|medium|paper, m/s, (0, 1],
+                                         //!< global|local, s >= 0 (default: the scene's)
     std::string reference;               //!< a level as in `levels`; "" = finest, slowest, smallest safety
     int seeds = 3;                       //!< members per level (seeds S .. S+N-1)
     std::uint64_t first_seed = 1;        //!< S
@@ -33,7 +34,7 @@ struct StudyErrorTimeOptions {
     std::string doc;                     //!< "" = none; else the Markdown file whose marked block gets the table
     bool report_only = false;            //!< run nothing: compare the ensembles already in OUT
     bool quiet = false;
-    std::string binary;                  //!< the stratadem binary for the ensembles ("" = /proc/self/exe)
+    std::string binary;  //!< the stratadem binary for the ensembles ("" = /proc/self/exe)
 };
 
 //! Exit status: done (0) every level complete and the report written; failed (1) a level's ensemble failed
@@ -41,7 +42,8 @@ struct StudyErrorTimeOptions {
 //! bad_input (2: scene, level, reference, metric, option, or an ensemble refusing its folder).
 ExitStatus study_error_time_command(const StudyErrorTimeOptions& options);
 
-inline const char* const kErrorTimeTableBegin = "<!-- error-vs-time:begin (written by stratadem study error-vs-time) -->";
+inline const char* const kErrorTimeTableBegin =
+    "<!-- error-vs-time:begin (written by stratadem study error-vs-time) -->";
 inline const char* const kErrorTimeTableEnd = "<!-- error-vs-time:end -->";
 
-} // namespace stratadem
+}  // namespace stratadem

@@ -24,15 +24,38 @@ json to_json(const CaseResult& r)
     json margin = json::array();
     for (const FactorRun& f : r.margin)
         margin.push_back({{"factor", f.factor}, {"outcome", f.outcome}, {"message", f.message}, {"steps", f.steps}});
-    return {{"dt_local_s", r.dt_local}, {"dt_global_s", r.dt_global}, {"dt_power_s", r.dt_power}, {"margin", margin},
-            {"name", r.name}, {"outcome", r.outcome}, {"message", r.message}, {"exit_status", r.exit_status},
-            {"run_directory_left", r.run_directory_left}, {"steps", r.steps}, {"model_time_s", r.model_time},
-            {"dt_s", r.dt}, {"dt_critical_s", r.dt_critical}, {"particles", r.particles}, {"energy", r.energy},
-            {"e0_J", r.e0}, {"e_end_J", r.e_end}, {"e_max_J", r.e_max}, {"e_scale_J", r.e_scale},
-            {"energy_growth", r.growth()}, {"energy_drift", r.drift()}, {"bonds", r.bonds}, {"broken", r.broken},
-            {"first_break_step", r.first_break_step}, {"all_broken_step", r.all_broken_step},
-            {"max_speed_m_s", r.max_speed}, {"onset_stable", r.onset_stable}, {"onset_unstable", r.onset_unstable},
-            {"offset_error_m", r.offset_error}, {"wall_s", r.wall_s}, {"pass", r.pass}, {"verdict", r.verdict}};
+    return {{"dt_local_s", r.dt_local},
+            {"dt_global_s", r.dt_global},
+            {"dt_power_s", r.dt_power},
+            {"margin", margin},
+            {"name", r.name},
+            {"outcome", r.outcome},
+            {"message", r.message},
+            {"exit_status", r.exit_status},
+            {"run_directory_left", r.run_directory_left},
+            {"steps", r.steps},
+            {"model_time_s", r.model_time},
+            {"dt_s", r.dt},
+            {"dt_critical_s", r.dt_critical},
+            {"particles", r.particles},
+            {"energy", r.energy},
+            {"e0_J", r.e0},
+            {"e_end_J", r.e_end},
+            {"e_max_J", r.e_max},
+            {"e_scale_J", r.e_scale},
+            {"energy_growth", r.growth()},
+            {"energy_drift", r.drift()},
+            {"bonds", r.bonds},
+            {"broken", r.broken},
+            {"first_break_step", r.first_break_step},
+            {"all_broken_step", r.all_broken_step},
+            {"max_speed_m_s", r.max_speed},
+            {"onset_stable", r.onset_stable},
+            {"onset_unstable", r.onset_unstable},
+            {"offset_error_m", r.offset_error},
+            {"wall_s", r.wall_s},
+            {"pass", r.pass},
+            {"verdict", r.verdict}};
 }
 
 //! Non-finite numbers are written as null by nlohmann::json; read them back as NaN.
@@ -73,7 +96,8 @@ CaseResult from_json(const json& j)
     r.dt_power = number(j, "dt_power_s");
     if (j.contains("margin"))
         for (const json& f : j["margin"])
-            r.margin.push_back({number(f, "factor"), f.value("outcome", ""), f.value("message", ""), f.value("steps", 0L)});
+            r.margin.push_back(
+                {number(f, "factor"), f.value("outcome", ""), f.value("message", ""), f.value("steps", 0L)});
     return r;
 }
 
@@ -121,7 +145,8 @@ std::string measured(const StabilityCase& c, const CaseResult& r)
             fmt("%.3g", r.e_scale) + " J moved, " + std::to_string(r.steps) + " steps, dt " + fmt("%.4g", r.dt) +
             " s = " + fmt("%.3g", r.dt / r.dt_critical) + " x estimate)";
     if (!r.message.empty()) s += (s.empty() ? "" : "; ") + r.message;
-    if (r.bonds > 0 && r.outcome == "stable") s += "; " + std::to_string(r.broken) + "/" + std::to_string(r.bonds) + " bonds broken";
+    if (r.bonds > 0 && r.outcome == "stable")
+        s += "; " + std::to_string(r.broken) + "/" + std::to_string(r.bonds) + " bonds broken";
     return s;
 }
 
@@ -137,8 +162,8 @@ std::string markdown(const std::vector<StabilityCase>& cs, const std::vector<Cas
         const auto& r = rs[k];
         const bool scan = c.mode == CaseMode::onset || c.mode == CaseMode::margin;
         const std::string outcome = scan && r.outcome == "stable" ? "scanned" : outcome_word(r.outcome);
-        m << "| `" << c.name << "` | " << cell(c.setting) << " | " << cell(c.expected) << " | " << outcome
-          << " | " << cell(measured(c, r)) << " | " << (r.pass ? "**pass**" : "**FAIL**") << ": " << cell(r.verdict) << " | "
+        m << "| `" << c.name << "` | " << cell(c.setting) << " | " << cell(c.expected) << " | " << outcome << " | "
+          << cell(measured(c, r)) << " | " << (r.pass ? "**pass**" : "**FAIL**") << ": " << cell(r.verdict) << " | "
           << fmt("%.2f s", r.wall_s) << " |\n";
     }
     m << "\n" << passed << " of " << rs.size() << " cases pass.\n";
@@ -153,7 +178,8 @@ void write_csv(const std::string& path, const std::vector<StabilityCase>& cs, co
         for (char ch : s) o += ch == '"' ? std::string("\"\"") : std::string(1, ch);
         return o + "\"";
     };
-    f << "case,setting,expected,outcome,energy_drift,energy_growth,onset_stable,onset_unstable,offset_error_m,message,pass,"
+    f << "case,setting,expected,outcome,energy_drift,energy_growth,onset_stable,onset_unstable,offset_error_m,message,"
+         "pass,"
          "wall_s\n";
     f.precision(10);
     for (std::size_t k = 0; k < rs.size(); ++k) {
@@ -201,14 +227,15 @@ ExitStatus run_child_side(const StudyStabilityOptions& o, const std::vector<Stab
     return ExitStatus::bad_input;
 }
 
-} // namespace
+}  // namespace
 
 ExitStatus study_stability_command(const StudyStabilityOptions& o)
 {
     const std::vector<StabilityCase> all = stability_cases();
     if (!o.run_case.empty()) return run_child_side(o, all);
     if (o.list) {
-        for (const auto& c : all) std::printf("%-32s %s -> %s\n", c.name.c_str(), c.setting.c_str(), c.expected.c_str());
+        for (const auto& c : all)
+            std::printf("%-32s %s -> %s\n", c.name.c_str(), c.setting.c_str(), c.expected.c_str());
         return ExitStatus::done;
     }
     std::vector<StabilityCase> cs;
@@ -216,7 +243,8 @@ ExitStatus study_stability_command(const StudyStabilityOptions& o)
         bool found = false;
         for (const auto& c : all) found = found || c.name == name;
         if (!found) {
-            std::fprintf(stderr, "stratadem study stability: error: --only '%s': no such case (see --list)\n", name.c_str());
+            std::fprintf(stderr, "stratadem study stability: error: --only '%s': no such case (see --list)\n",
+                         name.c_str());
             return ExitStatus::bad_input;
         }
     }
@@ -230,7 +258,8 @@ ExitStatus study_stability_command(const StudyStabilityOptions& o)
     std::error_code ec;
     fs::create_directories(fs::path(o.out) / "cases", ec);
     if (ec) {
-        std::fprintf(stderr, "stratadem study stability: error: cannot create '%s': %s\n", o.out.c_str(), ec.message().c_str());
+        std::fprintf(stderr, "stratadem study stability: error: cannot create '%s': %s\n", o.out.c_str(),
+                     ec.message().c_str());
         return ExitStatus::bad_input;
     }
     const std::string self = current_executable();
@@ -242,9 +271,9 @@ ExitStatus study_stability_command(const StudyStabilityOptions& o)
         fs::remove_all(dir, ec);
         fs::create_directories(dir, ec);
         const double limit = c.wall_limit_s * o.time_scale;
-        const ChildOutcome ch = run_child({self, "study", "stability", "--run-case", c.name, "--scenes", scenes, "--case-dir",
-                                           dir.string()},
-                                          (dir / "child.log").string(), limit);
+        const ChildOutcome ch = run_child(
+            {self, "study", "stability", "--run-case", c.name, "--scenes", scenes, "--case-dir", dir.string()},
+            (dir / "child.log").string(), limit);
         CaseResult r;
         std::ifstream in(dir / "result.json");
         if (ch.timed_out) {
@@ -252,9 +281,8 @@ ExitStatus study_stability_command(const StudyStabilityOptions& o)
             r.message = "killed after the wall-time limit of " + fmt("%.0f", limit) + " s (a hang)";
         } else if (!in) {
             r.outcome = "crashed";
-            r.message = "the case ended without a result (" +
-                        describe_status(ch.status) +
-                        "); see " + (dir / "child.log").string();
+            r.message = "the case ended without a result (" + describe_status(ch.status) + "); see " +
+                        (dir / "child.log").string();
         } else {
             try {
                 r = from_json(json::parse(in));
@@ -283,4 +311,4 @@ ExitStatus study_stability_command(const StudyStabilityOptions& o)
     return failed == 0 ? ExitStatus::done : ExitStatus::failed;
 }
 
-} // namespace stratadem
+}  // namespace stratadem

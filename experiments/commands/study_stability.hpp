@@ -12,11 +12,11 @@ namespace stratadem {
 
 struct StudyStabilityOptions {
     std::string out = "runs/stability-study";  //!< output folder (reused: each case's files are replaced)
-    std::string doc;                          //!< "" = none; else the Markdown file that gets the table
-    std::string scenes;                       //!< "" = experiments/stability (here, else the source tree)
-    std::vector<std::string> only;            //!< case names; empty = all
-    bool list = false;                        //!< print the cases and exit
-    double time_scale = 1.0;                  //!< multiplies every case's wall-time limit
+    std::string doc;                           //!< "" = none; else the Markdown file that gets the table
+    std::string scenes;                        //!< "" = experiments/stability (here, else the source tree)
+    std::vector<std::string> only;             //!< case names; empty = all
+    bool list = false;                         //!< print the cases and exit
+    double time_scale = 1.0;                   //!< multiplies every case's wall-time limit
     // the child side (hidden): run one case in this process and write its result
     std::string run_case;
     std::string case_dir;
@@ -29,4 +29,4 @@ ExitStatus study_stability_command(const StudyStabilityOptions& options);
 inline const char* const kStabilityTableBegin = "<!-- stability-table:begin (written by stratadem study stability) -->";
 inline const char* const kStabilityTableEnd = "<!-- stability-table:end -->";
 
-} // namespace stratadem
+}  // namespace stratadem

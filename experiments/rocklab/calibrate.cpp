@@ -63,7 +63,8 @@ std::vector<std::string> params_of(const CalibrationRequest& o, const std::vecto
     for (const std::string& k : p) {
         if (std::find(kParamKeys.begin(), kParamKeys.end(), k) == kParamKeys.end())
             throw ConfigError("command line", "--vary", k, "one of kn, ks, eps_b, mu, c0");
-        if (std::count(p.begin(), p.end(), k) > 1) throw ConfigError("command line", "--vary", k, "each parameter once");
+        if (std::count(p.begin(), p.end(), k) > 1)
+            throw ConfigError("command line", "--vary", k, "each parameter once");
     }
     return p;
 }
@@ -97,7 +98,7 @@ struct Evaluation {
     std::vector<std::vector<double>> values;  //!< per target, per seed
     std::vector<double> mean, sd;
     double objective = 0;
-    double worst = 0;          //!< largest relative error
+    double worst = 0;  //!< largest relative error
     bool quasi_static = true;
 };
 
@@ -145,7 +146,10 @@ public:
             ev.quasi_static = ev.quasi_static && b.quasi_static;
             for (std::size_t t = 0; t < targets_.size(); ++t) {
                 const std::string& key = targets_[t].key;
-                ev.values[t].push_back(key == "E" ? b.young : key == "ucs" ? b.ucs : key == "phi" ? b.phi_deg : b.cohesion);
+                ev.values[t].push_back(key == "E"     ? b.young
+                                       : key == "ucs" ? b.ucs
+                                       : key == "phi" ? b.phi_deg
+                                                      : b.cohesion);
             }
         }
         for (std::size_t t = 0; t < targets_.size(); ++t) {
@@ -257,7 +261,7 @@ std::string material_toml(const MaterialSpec& m, const std::string& header)
     return os.str();
 }
 
-} // namespace
+}  // namespace
 
 void check_calibration_request(const SceneSpec& spec, const CalibrationRequest& o)
 {
@@ -340,9 +344,15 @@ ExitStatus run_calibration(const SceneSpec& spec, const CalibrationRequest& o, R
          << "% (worst " << g(100 * best.worst) << "%). Include it from a scene: include = [\"this-file.toml\"]\n";
     dir.write_file("calibrated.toml", material_toml(m, head.str()));
 
-    results = {{"format", "stratadem-lab-1"}, {"test", "calibrate"}, {"scene", spec.name},
-               {"resolution", to_string(spec.lab.resolution)}, {"first_seed", spec.seed}, {"seeds", cal.seeds()},
-               {"tolerance", o.tolerance}, {"reached", reached}, {"stop", stop}};
+    results = {{"format", "stratadem-lab-1"},
+               {"test", "calibrate"},
+               {"scene", spec.name},
+               {"resolution", to_string(spec.lab.resolution)},
+               {"first_seed", spec.seed},
+               {"seeds", cal.seeds()},
+               {"tolerance", o.tolerance},
+               {"reached", reached},
+               {"stop", stop}};
     for (const Target& t : cal.targets()) results["targets"][t.key] = t.value;
     results["vary"] = cal.params();
     for (const Evaluation& ev : cal.history()) results["history"].push_back(evaluation_json(cal, ev));
@@ -354,4 +364,4 @@ ExitStatus run_calibration(const SceneSpec& spec, const CalibrationRequest& o, R
     return reached ? ExitStatus::done : ExitStatus::not_reached;
 }
 
-} // namespace stratadem
+}  // namespace stratadem

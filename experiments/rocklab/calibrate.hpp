@@ -25,11 +25,12 @@ class RunDirectory;
 //! What to calibrate (`stratadem lab calibrate`'s options, without the CLI).
 struct CalibrationRequest {
     std::vector<std::string> targets;  //!< "E=1.15e9" (Pa), "ucs=23e6" (Pa), "phi=35" (degrees), "c=2.8e6" (Pa)
-    std::vector<std::string> vary;     //!< micro-parameters to search; empty = one per target (E:kn, ucs:eps_b, phi:mu, c:c0)
-    double tolerance = 0.03;           //!< relative error every target must reach
-    int max_evals = 20;                //!< evaluations of the optimiser at most
-    int seeds = 3;                     //!< packing seeds each evaluation averages over
-    std::string command_line;          //!< written into calibrated.toml's header
+    std::vector<std::string>
+        vary;                  //!< micro-parameters to search; empty = one per target (E:kn, ucs:eps_b, phi:mu, c:c0)
+    double tolerance = 0.03;   //!< relative error every target must reach
+    int max_evals = 20;        //!< evaluations of the optimiser at most
+    int seeds = 3;             //!< packing seeds each evaluation averages over
+    std::string command_line;  //!< written into calibrated.toml's header
 };
 
 //! Refuses (ConfigError) malformed --target / --vary values, unknown keys, or a parameter the
@@ -41,4 +42,4 @@ void check_calibration_request(const SceneSpec& spec, const CalibrationRequest& 
 ExitStatus run_calibration(const SceneSpec& spec, const CalibrationRequest& o, RunDirectory& dir,
                            const LabProgress& progress, nlohmann::json& results);
 
-} // namespace stratadem
+}  // namespace stratadem

@@ -36,4 +36,4 @@ double GaugeParticles::length(const State& s) const
     return top / std::max(1, n_top_) - bottom / std::max(1, n_bottom_);
 }
 
-} // namespace stratadem
+}  // namespace stratadem

@@ -18,4 +18,4 @@ private:
     int n_bottom_ = 0, n_top_ = 0;
 };
 
-} // namespace stratadem
+}  // namespace stratadem

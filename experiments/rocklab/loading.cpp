@@ -72,10 +72,12 @@ LoadTest run_load_test(LabSample& sample, const LabSpec& lab, double confining,
             const double rise = peak - confining;
             // a drop below stop_fraction counts 0.1% of strain past the peak (not noise); under
             // confinement only once it has lasted 0.5% of strain (stick-slip drops recover)
-            const bool low = rise > 0 && r.sigma1 - confining < lab.stop_fraction * rise &&
-                             r.axial_strain > peak_strain + 1e-3;
-            if (!low) low_since = -1.0;
-            else if (low_since < 0) low_since = r.axial_strain;
+            const bool low =
+                rise > 0 && r.sigma1 - confining < lab.stop_fraction * rise && r.axial_strain > peak_strain + 1e-3;
+            if (!low)
+                low_since = -1.0;
+            else if (low_since < 0)
+                low_since = r.axial_strain;
             if (r.axial_strain >= lab.max_strain) {
                 t.stop_reason = "axial strain reached lab.max_strain";
             } else if (low && (!confined || r.axial_strain >= low_since + 0.005)) {
@@ -115,4 +117,4 @@ LoadTest run_load_test(LabSample& sample, const LabSpec& lab, double confining,
     return t;
 }
 
-} // namespace stratadem
+}  // namespace stratadem

@@ -25,20 +25,20 @@ struct LoadRow {
 };
 
 struct LoadTest {
-    double confining = 0;         //!< target sigma_3, Pa (0: free sides)
+    double confining = 0;  //!< target sigma_3, Pa (0: free sides)
     std::vector<LoadRow> rows;
-    Peak peak;                    //!< of sigma1
-    double young = 0;             //!< Pa, slope between 10% and 50% of the peak's rise
-    double ke_ratio_at_peak = 0;  //!< kinetic / elastic energy at the peak (the onset of failure)
-    double ke_ratio_max = 0;      //!< largest kinetic / elastic energy while loading: after the ramp, from
-                                  //!< 10% of the peak's rise up to the row before the peak
-    bool quasi_static = false;    //!< ke_ratio_max below lab.ke_ratio_max
-    double servo_error_max = 0;   //!< largest |sigma3 - target| / target from the ramp's end to the peak
-    long consolidation_steps = 0; //!< steps to bring all four walls to the confining stress
+    Peak peak;                     //!< of sigma1
+    double young = 0;              //!< Pa, slope between 10% and 50% of the peak's rise
+    double ke_ratio_at_peak = 0;   //!< kinetic / elastic energy at the peak (the onset of failure)
+    double ke_ratio_max = 0;       //!< largest kinetic / elastic energy while loading: after the ramp, from
+                                   //!< 10% of the peak's rise up to the row before the peak
+    bool quasi_static = false;     //!< ke_ratio_max below lab.ke_ratio_max
+    double servo_error_max = 0;    //!< largest |sigma3 - target| / target from the ramp's end to the peak
+    long consolidation_steps = 0;  //!< steps to bring all four walls to the confining stress
     std::string stop_reason;
-    long steps = 0;               //!< axial loading steps
-    double dt = 0;                //!< s
-    double strain_rate = 0;       //!< 1/s at full speed
+    long steps = 0;          //!< axial loading steps
+    double dt = 0;           //!< s
+    double strain_rate = 0;  //!< 1/s at full speed
     int particles = 0, bonds = 0;
 };
 
@@ -47,4 +47,4 @@ struct LoadTest {
 LoadTest run_load_test(LabSample& sample, const LabSpec& lab, double confining,
                        const std::function<void(double, double)>& progress);
 
-} // namespace stratadem
+}  // namespace stratadem

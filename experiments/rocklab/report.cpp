@@ -7,7 +7,8 @@ namespace stratadem {
 
 std::string curve_csv(const LoadTest& t)
 {
-    std::string out = "step,axial_strain,platen_strain,lateral_strain,sigma1_Pa,sigma3_Pa,broken_fraction,kinetic_J_per_m,elastic_J_per_m\n";
+    std::string out = "step,axial_strain,platen_strain,lateral_strain,sigma1_Pa,sigma3_Pa,broken_fraction,kinetic_J_"
+                      "per_m,elastic_J_per_m\n";
     char line[320];
     for (const LoadRow& r : t.rows) {
         std::snprintf(line, sizeof line, "%ld,%.9g,%.9g,%.9g,%.9g,%.9g,%.6g,%.6g,%.6g\n", r.step, r.axial_strain,
@@ -42,14 +43,19 @@ nlohmann::json load_test_json(const LoadTest& t, double ke_ratio_bound)
 
 nlohmann::json mohr_coulomb_json(const MohrCoulombFit& f)
 {
-    return {{"valid", f.valid}, {"friction_angle_deg", f.phi_deg}, {"cohesion_Pa", f.c},
-            {"intercept_ucs_Pa", f.ucs}, {"slope_q", f.q}, {"r2", f.r2}, {"rms_residual_Pa", f.rms_residual}};
+    return {{"valid", f.valid},
+            {"friction_angle_deg", f.phi_deg},
+            {"cohesion_Pa", f.c},
+            {"intercept_ucs_Pa", f.ucs},
+            {"slope_q", f.q},
+            {"r2", f.r2},
+            {"rms_residual_Pa", f.rms_residual}};
 }
 
 nlohmann::json material_json(const MaterialSpec& m)
 {
-    return {{"name", m.name}, {"density", m.density}, {"kn", m.kn}, {"ks", m.ks}, {"mu", m.mu},
-            {"c0", m.c0},     {"eps_b", m.eps_b},     {"bond", bond_rule_name(m.bond)}};
+    return {{"name", m.name}, {"density", m.density}, {"kn", m.kn},       {"ks", m.ks},
+            {"mu", m.mu},     {"c0", m.c0},           {"eps_b", m.eps_b}, {"bond", bond_rule_name(m.bond)}};
 }
 
-} // namespace stratadem
+}  // namespace stratadem

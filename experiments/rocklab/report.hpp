@@ -18,4 +18,4 @@ nlohmann::json mohr_coulomb_json(const MohrCoulombFit& f);
 //! The material block as the scene files write it (name, density, kn, ks, mu, c0, eps_b, bond).
 nlohmann::json material_json(const MaterialSpec& m);
 
-} // namespace stratadem
+}  // namespace stratadem

@@ -123,8 +123,9 @@ nlohmann::json repose_json(const SceneSpec& spec, const LabProgress& progress)
     const ReposeResult r = lab_repose(spec, progress);
     if (progress) {
         char line[200];
-        std::snprintf(line, sizeof line, "repose: angle %.2f deg (R^2 %.3f, %d columns), height %.0f m, run-out %.0f m, %s",
-                      r.angle_deg, r.fit_r2, r.fit_points, r.pile_height, r.runout,
+        std::snprintf(line, sizeof line,
+                      "repose: angle %.2f deg (R^2 %.3f, %d columns), height %.0f m, run-out %.0f m, %s", r.angle_deg,
+                      r.fit_r2, r.fit_points, r.pile_height, r.runout,
                       r.at_rest ? "at rest" : "NOT at rest by lab.repose_time");
         progress(line);
     }
@@ -148,4 +149,4 @@ nlohmann::json repose_json(const SceneSpec& spec, const LabProgress& progress)
             {"surface_y_m", r.surface_y}};
 }
 
-} // namespace stratadem
+}  // namespace stratadem

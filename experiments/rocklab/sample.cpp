@@ -80,7 +80,7 @@ void place_walls(LabSample& sample, bool lateral_walls, long steps)
     for (int w = 0; w < 4; ++w) e.set_body_velocity(w, 0, 0);
 }
 
-} // namespace
+}  // namespace
 
 LabSample make_lab_sample(const SceneSpec& spec, bool lateral_walls)
 {
@@ -161,4 +161,4 @@ LabSample make_lab_sample(const SceneSpec& spec, bool lateral_walls)
     return out;
 }
 
-} // namespace stratadem
+}  // namespace stratadem

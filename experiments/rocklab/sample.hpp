@@ -38,7 +38,7 @@ struct LabSample {
     int material = 0;
     int bonds = 0;
     double x0 = 0, x1 = 0, y0 = 0, y1 = 0;  //!< wall positions at the start, m (the sample's faces)
-    double width_for_stress = 0;  //!< m: face-to-face width; for a hex block the lattice's (2 r per column)
+    double width_for_stress = 0;            //!< m: face-to-face width; for a hex block the lattice's (2 r per column)
     double width() const { return x1 - x0; }
     double height() const { return y1 - y0; }
 };
@@ -47,4 +47,4 @@ struct LabSample {
 //! and right walls touch the sample (biaxial test); otherwise they stand far off (free sides).
 LabSample make_lab_sample(const SceneSpec& spec, bool lateral_walls);
 
-} // namespace stratadem
+}  // namespace stratadem

@@ -22,9 +22,12 @@ LoadTest one_test(const SceneSpec& spec, double confining, const LabProgress& pr
     });
 }
 
-} // namespace
+}  // namespace
 
-LoadTest lab_ucs(const SceneSpec& spec, const LabProgress& progress) { return one_test(spec, 0.0, progress); }
+LoadTest lab_ucs(const SceneSpec& spec, const LabProgress& progress)
+{
+    return one_test(spec, 0.0, progress);
+}
 
 BiaxialSeries lab_biaxial(const SceneSpec& spec, const LabProgress& progress)
 {
@@ -66,4 +69,4 @@ BulkProperties measure_bulk(const SceneSpec& spec, bool need_ucs_test, bool need
     return b;
 }
 
-} // namespace stratadem
+}  // namespace stratadem

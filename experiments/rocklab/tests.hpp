@@ -26,12 +26,12 @@ BiaxialSeries lab_biaxial(const SceneSpec& spec, const LabProgress& progress);
 //! Bulk properties measured on one seed; `has_*` says which tests ran.
 struct BulkProperties {
     bool has_ucs_test = false, has_biaxial = false;
-    double young = 0, ucs = 0;        //!< Pa, from the unconfined test
-    double phi_deg = 0, cohesion = 0; //!< degrees, Pa, from the biaxial series
+    double young = 0, ucs = 0;         //!< Pa, from the unconfined test
+    double phi_deg = 0, cohesion = 0;  //!< degrees, Pa, from the biaxial series
     double fit_r2 = 0;
-    bool quasi_static = true;         //!< every test below lab.ke_ratio_max at its peak
+    bool quasi_static = true;  //!< every test below lab.ke_ratio_max at its peak
 };
 //! Runs what the wanted properties need: E or ucs -> UCS test; phi or c -> biaxial series.
 BulkProperties measure_bulk(const SceneSpec& spec, bool need_ucs_test, bool need_biaxial, const LabProgress& progress);
 
-} // namespace stratadem
+}  // namespace stratadem

@@ -14,10 +14,22 @@ LabWalls::LabWalls(LabSample& s, const LabSpec& lab)
 {
 }
 
-double LabWalls::y_bottom() const { return s_.y0 + e_.bodies()[bottom_platen].dy; }
-double LabWalls::y_top() const { return s_.y1 + e_.bodies()[top_platen].dy; }
-double LabWalls::x_left() const { return s_.x0 + e_.bodies()[left_wall].dx; }
-double LabWalls::x_right() const { return s_.x1 + e_.bodies()[right_wall].dx; }
+double LabWalls::y_bottom() const
+{
+    return s_.y0 + e_.bodies()[bottom_platen].dy;
+}
+double LabWalls::y_top() const
+{
+    return s_.y1 + e_.bodies()[top_platen].dy;
+}
+double LabWalls::x_left() const
+{
+    return s_.x0 + e_.bodies()[left_wall].dx;
+}
+double LabWalls::x_right() const
+{
+    return s_.x1 + e_.bodies()[right_wall].dx;
+}
 
 double LabWalls::stress(int w, double face) const
 {
@@ -75,4 +87,4 @@ long consolidate(LabSample& s, const LabSpec& lab, double target, double toleran
     return steps;
 }
 
-} // namespace stratadem
+}  // namespace stratadem

@@ -39,4 +39,4 @@ private:
 //! (Pa) for 500 steps; returns the steps taken. Throws std::runtime_error after 2e6 steps.
 long consolidate(LabSample& s, const LabSpec& lab, double target, double tolerance);
 
-} // namespace stratadem
+}  // namespace stratadem

@@ -61,7 +61,7 @@ int decode(int st)
     return kNoChildStatus;
 }
 
-} // namespace
+}  // namespace
 
 pid_t start_child(const std::vector<std::string>& args, const SpawnOptions& o)
 {
@@ -95,7 +95,8 @@ int wait_child(pid_t pid)
 {
     int st = 0;
     pid_t r;
-    while ((r = ::waitpid(pid, &st, 0)) < 0 && errno == EINTR) {}
+    while ((r = ::waitpid(pid, &st, 0)) < 0 && errno == EINTR) {
+    }
     return r < 0 ? kNoChildStatus : decode(st);
 }
 
@@ -150,4 +151,4 @@ void die_with_parent_if_asked()
     if (::getppid() != parent && ::kill(parent, 0) != 0 && errno == ESRCH) ::_exit(127);
 }
 
-} // namespace stratadem
+}  // namespace stratadem

@@ -64,4 +64,4 @@ std::string current_executable();
 //! exits (127) if the parent is already gone. Does nothing otherwise. Call it first, before any thread.
 void die_with_parent_if_asked();
 
-} // namespace stratadem
+}  // namespace stratadem

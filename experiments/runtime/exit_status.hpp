@@ -14,9 +14,15 @@ enum class ExitStatus {
 };
 
 //! The process exit status of `s`.
-constexpr int exit_code(ExitStatus s) { return static_cast<int>(s); }
+constexpr int exit_code(ExitStatus s)
+{
+    return static_cast<int>(s);
+}
 
 //! Whether a child process's status (exit status, or -N when ended by signal N) is `s`.
-constexpr bool status_is(int child_status, ExitStatus s) { return child_status == exit_code(s); }
+constexpr bool status_is(int child_status, ExitStatus s)
+{
+    return child_status == exit_code(s);
+}
 
-} // namespace stratadem
+}  // namespace stratadem

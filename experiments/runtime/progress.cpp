@@ -46,4 +46,4 @@ void Progress::update(const std::string& stage, double done, double total, const
     std::fflush(out_);
 }
 
-} // namespace stratadem
+}  // namespace stratadem

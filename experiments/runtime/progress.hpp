@@ -34,4 +34,4 @@ private:
     long steps_at_start_ = -1;
 };
 
-} // namespace stratadem
+}  // namespace stratadem

@@ -23,7 +23,7 @@ std::string self_binary()
     }
 }
 
-} // namespace
+}  // namespace
 
 std::string find_script(const std::string& binary, const std::string& name)
 {
@@ -47,8 +47,8 @@ bool run_python_script(const std::string& who, const std::string& script_name, c
                        const std::string& log, const std::string& python)
 {
     if (::access(python.c_str(), X_OK) != 0) {
-        std::fprintf(stderr, "%s: note: %s not found: no figures (scripts/%s draws them)\n", who.c_str(), python.c_str(),
-                     script_name.c_str());
+        std::fprintf(stderr, "%s: note: %s not found: no figures (scripts/%s draws them)\n", who.c_str(),
+                     python.c_str(), script_name.c_str());
         return false;
     }
     const std::string script = find_script(self_binary(), script_name);
@@ -64,8 +64,9 @@ bool run_python_script(const std::string& who, const std::string& script_name, c
     } catch (const std::exception&) {  // reported below as a failed script
     }
     const bool ok = status_is(status, ExitStatus::done);
-    if (!ok) std::fprintf(stderr, "%s: warning: %s failed: no figures; see %s\n", who.c_str(), script.c_str(), log.c_str());
+    if (!ok)
+        std::fprintf(stderr, "%s: warning: %s failed: no figures; see %s\n", who.c_str(), script.c_str(), log.c_str());
     return ok;
 }
 
-} // namespace stratadem
+}  // namespace stratadem

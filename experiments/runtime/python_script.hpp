@@ -16,4 +16,4 @@ std::string find_script(const std::string& binary, const std::string& name);
 bool run_python_script(const std::string& who, const std::string& script_name, const std::vector<std::string>& args,
                        const std::string& log, const std::string& python = "/usr/bin/python3");
 
-} // namespace stratadem
+}  // namespace stratadem

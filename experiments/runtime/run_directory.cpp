@@ -23,8 +23,8 @@ RunDirectory::RunDirectory(const std::string& path, const std::string& resolved_
     fs::create_directories(parent, ec);
     if (ec) throw std::runtime_error("cannot create the parent of output directory '" + path + "': " + ec.message());
     if (::access(parent.c_str(), W_OK) != 0)
-        throw std::runtime_error("output directory parent '" + parent.string() + "' is not writable: " +
-                                 std::strerror(errno));
+        throw std::runtime_error("output directory parent '" + parent.string() +
+                                 "' is not writable: " + std::strerror(errno));
     // build under a temporary name, then rename: a failure here leaves no run directory
     const std::string staging = path + ".partial." + std::to_string(::getpid());
     fs::create_directories(fs::path(staging) / "snapshots", ec);
@@ -171,4 +171,4 @@ void RunDirectory::write_file(const std::string& name, const std::string& text)
     write_file_atomically((fs::path(path_) / name).string(), text);
 }
 
-} // namespace stratadem
+}  // namespace stratadem

@@ -57,4 +57,4 @@ private:
 //! The checkpoints in `run_dir`/checkpoints as (index, path), newest first.
 std::vector<std::pair<int, std::string>> checkpoint_files(const std::string& run_dir);
 
-} // namespace stratadem
+}  // namespace stratadem

@@ -34,4 +34,4 @@ std::string StageClock::summary() const
     return os.str();
 }
 
-} // namespace stratadem
+}  // namespace stratadem

@@ -17,8 +17,7 @@ public:
 
     //! Times one stretch of work: on destruction, adds to `stage` the wall time and steps since
     //! construction, less those of the scopes opened inside it (each stage counts only its own time).
-    template <class StepCount>
-    class Scope {
+    template <class StepCount> class Scope {
     public:
         Scope(StageClock& clock, std::string stage, StepCount steps_now)
             : clock_(clock), stage_(std::move(stage)), steps_now_(steps_now), steps0_(steps_now()),
@@ -66,4 +65,4 @@ StageClock::Scope<StepCount> time_stage(StageClock& clock, std::string stage, St
     return StageClock::Scope<StepCount>(clock, std::move(stage), steps_now);
 }
 
-} // namespace stratadem
+}  // namespace stratadem

@@ -44,7 +44,7 @@ std::string rows_up_to(const std::string& path, long step, const std::string& he
     return kept;
 }
 
-} // namespace
+}  // namespace
 
 ThermoLog::ThermoLog(const std::string& run_dir, long every, bool with_slip, long resume_step)
     : every_(every), with_slip_(with_slip), path_((std::filesystem::path(run_dir) / "thermo.csv").string())
@@ -52,7 +52,8 @@ ThermoLog::ThermoLog(const std::string& run_dir, long every, bool with_slip, lon
     if (every_ <= 0) return;
     const long from = resume_step < 0 ? 0 : resume_step;
     next_ = resume_step < 0 ? 0 : (from / every_ + 1) * every_;
-    write_file_atomically(path_, resume_step < 0 ? header(with_slip_) + "\n" : rows_up_to(path_, from, header(with_slip_)));
+    write_file_atomically(path_,
+                          resume_step < 0 ? header(with_slip_) + "\n" : rows_up_to(path_, from, header(with_slip_)));
     file_ = std::fopen(path_.c_str(), "a");
     if (!file_) throw std::runtime_error("cannot append to '" + path_ + "': " + std::strerror(errno));
 }
@@ -79,4 +80,4 @@ void ThermoLog::maybe_write(const Engine& e, const char* stage, double slip_m)
     std::fflush(file_);
 }
 
-} // namespace stratadem
+}  // namespace stratadem

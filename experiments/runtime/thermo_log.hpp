@@ -38,4 +38,4 @@ private:
     std::string path_;
 };
 
-} // namespace stratadem
+}  // namespace stratadem

@@ -42,7 +42,7 @@ std::string num(double v)
     return os.str();
 }
 
-} // namespace
+}  // namespace
 
 FaultFoldGeometry fault_fold_geometry(const SceneSpec& spec)
 {
@@ -79,10 +79,10 @@ Scene build_fault_fold(const SceneSpec& spec)
     const double c = std::cos(dip), sn = std::sin(dip);
     const double reach = f.slip + 4 * g.rmax;
     std::vector<Disc> footwall, hanging;
-    add_row(footwall, -4 * g.rmax, -rb, xt - rb, -rb, rb);                         // footwall top
-    add_row(footwall, xt - rb * sn + rb * c, -rb * c - rb * sn,                    // footwall fault face,
-            xt + reach * c - rb * sn, -reach * sn - rb * c, rb);                   // offset into the footwall
-    add_row(hanging, xt + rb, -rb, f.width + f.slip * c + 4 * g.rmax, -rb, rb);    // hanging-wall top
+    add_row(footwall, -4 * g.rmax, -rb, xt - rb, -rb, rb);                       // footwall top
+    add_row(footwall, xt - rb * sn + rb * c, -rb * c - rb * sn,                  // footwall fault face,
+            xt + reach * c - rb * sn, -reach * sn - rb * c, rb);                 // offset into the footwall
+    add_row(hanging, xt + rb, -rb, f.width + f.slip * c + 4 * g.rmax, -rb, rb);  // hanging-wall top
     auto mirror = [&](std::vector<Disc>& v) {
         if (!f.hanging_wall_right)
             for (auto& d : v) d.x = f.width - d.x;
@@ -103,8 +103,9 @@ Scene build_fault_fold(const SceneSpec& spec)
     std::vector<Disc> cover = deposit(basement, lim, draw.sizes(), [&] { return draw.next(rng); });
     if (cover.empty()) {  // no element fits: refuse rather than fault a section without a cover
         const bool narrow = f.width < 2 * g.rmin;
-        throw ConfigError(spec.source_file, narrow ? "fault_fold.width" : "fault_fold.height", num(narrow ? f.width : f.height),
-                          "room for at least one cover element (diameter " + num(2 * g.rmin) + " m at this resolution)");
+        throw ConfigError(
+            spec.source_file, narrow ? "fault_fold.width" : "fault_fold.height", num(narrow ? f.width : f.height),
+            "room for at least one cover element (diameter " + num(2 * g.rmin) + " m at this resolution)");
     }
 
     std::vector<Disc> all = cover;
@@ -208,10 +209,9 @@ public:
         // before the "done:" line: the last line of a finished run's log is "done: ..." (resume, ensembles)
         note(stages_.summary() + (resume ? " (since the resume)" : ""));
         note("done: slip " + num(slip()) + " m, " + std::to_string(count_free()) + " elements, " +
-             std::to_string(count_broken(e_.bonds())) + " of " + std::to_string(e_.bonds().count) +
-             " bonds broken, " + std::to_string(e_.step_count()) + " steps, wall time " +
-             Progress::clock(progress_.elapsed()) + ", " + std::to_string(e_.rebuild_count()) +
-             " neighbour-list rebuilds (one every " +
+             std::to_string(count_broken(e_.bonds())) + " of " + std::to_string(e_.bonds().count) + " bonds broken, " +
+             std::to_string(e_.step_count()) + " steps, wall time " + Progress::clock(progress_.elapsed()) + ", " +
+             std::to_string(e_.rebuild_count()) + " neighbour-list rebuilds (one every " +
              std::to_string(e_.step_count() / std::max(1L, static_cast<long>(e_.rebuild_count()))) + " steps)");
     }
 
@@ -477,19 +477,19 @@ private:
     int next_layer_ = 0;
     // the schedule (saved in checkpoints)
     enum class Phase { settle = 0, fault = 1 } phase_ = Phase::settle;
-    long settle_done_ = 0;  //!< steps of the first settling done
-    double settle_t0_ = 0;  //!< model time it began, s
+    long settle_done_ = 0;                                     //!< steps of the first settling done
+    double settle_t0_ = 0;                                     //!< model time it began, s
     double next_snap_ = 0, next_frame_ = 0, next_growth_ = 0;  //!< m of slip
     CheckpointClock clock_;
     StageClock stages_;  //!< wall time by stage, for the last log line
     ThermoLog thermo_;
 };
 
-} // namespace
+}  // namespace
 
 void run_fault_fold(Scene& scene, RunDirectory& dir, const Provenance& prov, bool quiet, const Checkpoint* resume)
 {
     FaultFoldRunner(scene, dir, prov, quiet, resume != nullptr).run(resume);
 }
 
-} // namespace stratadem
+}  // namespace stratadem

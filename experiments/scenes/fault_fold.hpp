@@ -20,9 +20,9 @@ struct Provenance;
 struct FaultFoldGeometry {
     double rmin = 0, rmax = 0, layer_thickness = 0, bond_tolerance = 0, growth_interval = 0;
     double tip_x = 0;
-    double slip_dx = 0, slip_dy = 0;  //!< unit slip vector of the hanging wall
+    double slip_dx = 0, slip_dy = 0;     //!< unit slip vector of the hanging wall
     int footwall = 0, hanging_wall = 1;  //!< body indices
-    int basement_material = 0;          //!< index of the implicit "basement" material
+    int basement_material = 0;           //!< index of the implicit "basement" material
 };
 
 FaultFoldGeometry fault_fold_geometry(const SceneSpec& spec);
@@ -37,4 +37,4 @@ Scene build_fault_fold(const SceneSpec& spec);
 void run_fault_fold(Scene& scene, RunDirectory& dir, const Provenance& prov, bool quiet,
                     const Checkpoint* resume = nullptr);
 
-} // namespace stratadem
+}  // namespace stratadem

@@ -19,8 +19,7 @@ namespace {
 class SceneRunner {
 public:
     SceneRunner(Scene& scene, RunDirectory& dir, Provenance prov, bool quiet, bool resumed)
-        : scene_(scene), dir_(dir), prov_(std::move(prov)),
-          progress_(quiet ? 0.0 : scene.spec.output.progress_every),
+        : scene_(scene), dir_(dir), prov_(std::move(prov)), progress_(quiet ? 0.0 : scene.spec.output.progress_every),
           clock_(scene.spec.output.checkpoint_every_time, scene.spec.output.checkpoint_every_wall),
           thermo_(dir.path(), scene.spec.output.thermo_every, false, resumed ? scene.engine->step_count() : -1)
     {
@@ -109,7 +108,8 @@ private:
 
     void restore_schedule(const Checkpoint& c)
     {
-        if (c.str("run.kind") != "scene") throw std::runtime_error("checkpoint '" + c.source + "' is not of a generic scene");
+        if (c.str("run.kind") != "scene")
+            throw std::runtime_error("checkpoint '" + c.source + "' is not of a generic scene");
         phase_ = c.int32("run.phase");
         stage_done_ = static_cast<long>(c.int64("run.stage_done"));
         stage_t0_ = c.real("run.stage_t0");
@@ -168,18 +168,18 @@ private:
     long last_snapshot_step_ = -1;
     double next_snapshot_ = 0;
     // the schedule (saved in checkpoints)
-    int phase_ = 0;          //!< 0 settle stage (or before it), 1 run stage
-    long stage_done_ = 0;    //!< steps of the current stage done
-    double stage_t0_ = 0;    //!< model time the stage began, s
+    int phase_ = 0;        //!< 0 settle stage (or before it), 1 run stage
+    long stage_done_ = 0;  //!< steps of the current stage done
+    double stage_t0_ = 0;  //!< model time the stage began, s
     CheckpointClock clock_;
     ThermoLog thermo_;
 };
 
-} // namespace
+}  // namespace
 
 void run_generic_scene(Scene& scene, RunDirectory& dir, const Provenance& prov, bool quiet, const Checkpoint* resume)
 {
     SceneRunner(scene, dir, prov, quiet, resume != nullptr).run(resume);
 }
 
-} // namespace stratadem
+}  // namespace stratadem

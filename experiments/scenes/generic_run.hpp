@@ -15,4 +15,4 @@ struct Provenance;
 void run_generic_scene(Scene& scene, RunDirectory& dir, const Provenance& prov, bool quiet,
                        const Checkpoint* resume = nullptr);
 
-} // namespace stratadem
+}  // namespace stratadem

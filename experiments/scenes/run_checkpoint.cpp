@@ -53,7 +53,8 @@ void restore_run(Scene& scene, RunDirectory& dir, const Checkpoint& c)
     k.dt = cr[0], k.k_max = cr[1], k.m_min = cr[2], k.coordination = cz[0], k.measured = cz[1];
     if (c.has("scene.critical.local")) {  // written since time.estimate exists
         const auto& l = c.i64s("scene.critical.local");
-        if (l.size() != 3 || l[0] < 0 || l[0] > 1) throw std::runtime_error("checkpoint '" + c.source + "': bad scene.critical.local");
+        if (l.size() != 3 || l[0] < 0 || l[0] > 1)
+            throw std::runtime_error("checkpoint '" + c.source + "': bad scene.critical.local");
         k.estimate = static_cast<StepEstimate>(l[0]);
         k.id = l[1];
         k.partners = static_cast<int>(l[2]);
@@ -79,10 +80,11 @@ LoadedCheckpoint load_newest_checkpoint(const std::string& run_dir, const std::s
         }
     }
     if (files.empty())
-        throw std::runtime_error("no checkpoint in '" + run_dir + "/checkpoints': the run stopped before its first one " +
+        throw std::runtime_error("no checkpoint in '" + run_dir +
+                                 "/checkpoints': the run stopped before its first one " +
                                  "(see output.checkpoint_every_* in docs/scenes.md); start it again");
     throw std::runtime_error("no usable checkpoint in '" + run_dir + "/checkpoints' (" + std::to_string(files.size()) +
                              " found, every one damaged)");
 }
 
-} // namespace stratadem
+}  // namespace stratadem

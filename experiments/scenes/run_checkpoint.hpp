@@ -48,4 +48,4 @@ struct LoadedCheckpoint {
 LoadedCheckpoint load_newest_checkpoint(const std::string& run_dir, const std::string& resolved_config,
                                         std::vector<std::string>& rejected);
 
-} // namespace stratadem
+}  // namespace stratadem

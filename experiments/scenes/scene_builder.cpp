@@ -20,7 +20,10 @@ int body_index(const SceneSpec& spec, const std::string& name)
     throw ConfigError(spec.source_file, "body", "\"" + name + "\"", "the name of a [[body]]");
 }
 
-int bond_code(BondRule r) { return r == BondRule::none ? 0 : (r == BondRule::all ? 1 : 2); }
+int bond_code(BondRule r)
+{
+    return r == BondRule::none ? 0 : (r == BondRule::all ? 1 : 2);
+}
 
 //! Discs, material and layer of every initial particle.
 struct InitialParticles {
@@ -40,7 +43,8 @@ InitialParticles initial_particles(const SceneSpec& spec)
         p.material.assign(p.discs.size(), material_index(spec, k.material));
         // layers by height (again after settling), so bonds made at the start respect them too
         for (const Disc& d : p.discs)
-            p.layer.push_back(k.layer_thickness > 0 ? static_cast<int>(std::max(0.0, d.y - k.y0) / k.layer_thickness) : 0);
+            p.layer.push_back(k.layer_thickness > 0 ? static_cast<int>(std::max(0.0, d.y - k.y0) / k.layer_thickness)
+                                                    : 0);
         break;
     }
     case ParticleSource::hex: {
@@ -60,12 +64,13 @@ InitialParticles initial_particles(const SceneSpec& spec)
         break;
     }
     }
-    if (p.discs.empty()) throw ConfigError(spec.source_file, "particles.source", "(no particles)", "at least one particle");
+    if (p.discs.empty())
+        throw ConfigError(spec.source_file, "particles.source", "(no particles)", "at least one particle");
     if (p.layer.empty()) p.layer.assign(p.discs.size(), 0);
     return p;
 }
 
-} // namespace
+}  // namespace
 
 int material_index(const SceneSpec& spec, const std::string& name, const std::string& key)
 {
@@ -101,8 +106,8 @@ std::vector<PairRule> pair_rule_table(const SceneSpec& spec)
             if (a == b) {
                 r = {ma.kn, ma.ks, ma.mu, ma.c0, ma.eps_b, bond_code(ma.bond)};
             } else {  // default between different materials: unbonded, the weaker of the two
-                r = {std::min(ma.kn, mb.kn), std::min(ma.ks, mb.ks), std::min(ma.mu, mb.mu), std::min(ma.c0, mb.c0),
-                     std::min(ma.eps_b, mb.eps_b), 0};
+                r = {std::min(ma.kn, mb.kn), std::min(ma.ks, mb.ks),       std::min(ma.mu, mb.mu),
+                     std::min(ma.c0, mb.c0), std::min(ma.eps_b, mb.eps_b), 0};
             }
             table[static_cast<std::size_t>(a) * nm + b] = r;
         }
@@ -141,7 +146,8 @@ Scene build_scene(const SceneSpec& spec)
     std::vector<Body> bodies;
     for (const BodySpec& b : spec.bodies) bodies.push_back({b.velocity.x, b.velocity.y, 0, 0});
 
-    scene.engine = std::make_unique<Engine>(engine_params(spec), h, rules, static_cast<int>(spec.materials.size()), walls, bodies);
+    scene.engine =
+        std::make_unique<Engine>(engine_params(spec), h, rules, static_cast<int>(spec.materials.size()), walls, bodies);
     if (spec.stages.bond_at == "start") scene.engine->create_bonds(spec.stages.bond_tolerance);
     choose_time_step(scene, "start");
     return scene;
@@ -234,4 +240,4 @@ Frame frame_of(const Scene& scene, const std::string& label)
     return f;
 }
 
-} // namespace stratadem
+}  // namespace stratadem

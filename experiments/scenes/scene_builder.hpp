@@ -15,8 +15,8 @@ struct Scene {
     SceneSpec spec;
     std::unique_ptr<Engine> engine;
     std::vector<std::string> material_names;
-    CriticalStep critical;  //!< estimate used for the time step
-    double dt = 0;          //!< s
+    CriticalStep critical;     //!< estimate used for the time step
+    double dt = 0;             //!< s
     double build_seconds = 0;  //!< wall time the build took (a fault-fold pack's deposition), s
 };
 
@@ -46,4 +46,4 @@ void assign_layers_by_height(Engine& engine, double y0, double thickness);
 //! Host frame of the current engine state, for snapshots.
 Frame frame_of(const Scene& scene, const std::string& label);
 
-} // namespace stratadem
+}  // namespace stratadem

@@ -25,7 +25,7 @@ namespace {
 //! Runs the scene in `dir` (from the start, or from `resume`) and turns what stops it into the exit
 //! status. A fresh run refused by a later time-step check with nothing finished leaves no directory.
 ExitStatus execute(Scene& scene, std::unique_ptr<RunDirectory>& dir, const Provenance& prov, bool quiet,
-            const Checkpoint* resume)
+                   const Checkpoint* resume)
 {
     const std::string out = dir->path();
     try {
@@ -88,7 +88,8 @@ ExitStatus resume_run(const SceneRunRequest& o)
     if (!o.scene_file.empty() || !o.overrides.empty() || o.seed || !o.out.empty())
         return resume_error(ExitStatus::bad_input,
                             "error: --resume RUN_DIR takes no scene file, --set, --seed or --out (the run continues "
-                            "with its own recorded configuration, " + path + "/config.resolved.toml)");
+                            "with its own recorded configuration, " +
+                                path + "/config.resolved.toml)");
     std::error_code ec;
     const fs::path config = fs::path(path) / "config.resolved.toml";
     if (!fs::is_directory(path, ec))
@@ -98,17 +99,19 @@ ExitStatus resume_run(const SceneRunRequest& o)
                             "error: '" + path + "' is not a run directory (no config.resolved.toml)");
     const std::string last = last_line((fs::path(path) / "log.txt").string());
     if (last.rfind("done:", 0) == 0) {
-        if (!o.quiet) std::fprintf(stderr, "stratadem run --resume: '%s' is finished (%s): nothing to resume\n",
-                                   path.c_str(), last.c_str());
+        if (!o.quiet)
+            std::fprintf(stderr, "stratadem run --resume: '%s' is finished (%s): nothing to resume\n", path.c_str(),
+                         last.c_str());
         return ExitStatus::done;
     }
     if (last.rfind("stopped: stability guard", 0) == 0)
-        return resume_error(ExitStatus::guard, "'" + path +
-                                                   "' was stopped by the stability guard; resuming would stop it again (" +
-                                                   last + ")");
+        return resume_error(ExitStatus::guard,
+                            "'" + path + "' was stopped by the stability guard; resuming would stop it again (" + last +
+                                ")");
     if (last.rfind("stopped:", 0) == 0)
-        return resume_error(ExitStatus::bad_input,
-                            "error: '" + path + "' was stopped by bad input; resuming would stop it again (" + last + ")");
+        return resume_error(ExitStatus::bad_input, "error: '" + path +
+                                                       "' was stopped by bad input; resuming would stop it again (" +
+                                                       last + ")");
 
     Scene scene;
     std::string recorded;
@@ -155,7 +158,7 @@ ExitStatus resume_run(const SceneRunRequest& o)
     return execute(scene, dir, prov, o.quiet, &ckpt.data);
 }
 
-} // namespace
+}  // namespace
 
 ExitStatus run_scene(const SceneRunRequest& o)
 {
@@ -183,4 +186,4 @@ ExitStatus run_scene(const SceneRunRequest& o)
     return execute(scene, dir, prov, o.quiet, nullptr);
 }
 
-} // namespace stratadem
+}  // namespace stratadem

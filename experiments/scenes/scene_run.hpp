@@ -16,10 +16,10 @@ struct SceneRunRequest {
     std::string scene_file;
     std::vector<std::string> overrides;  //!< "key=value"
     std::optional<std::uint64_t> seed;
-    std::string out;                     //!< "" = runs/<scene name>-seed<seed>
+    std::string out;  //!< "" = runs/<scene name>-seed<seed>
     std::string command_line;
     bool quiet = false;
-    std::string resume;                  //!< "" = a new run; else the run directory to continue (--resume)
+    std::string resume;  //!< "" = a new run; else the run directory to continue (--resume)
 };
 
 //! Runs a scene: settle, bond, load; snapshots and log in the run directory. Exit status: done (0),
@@ -33,4 +33,4 @@ struct SceneRunRequest {
 //! (its files are left as they are), guard when the guard had stopped it (resuming would repeat that).
 ExitStatus run_scene(const SceneRunRequest& request);
 
-} // namespace stratadem
+}  // namespace stratadem

@@ -56,13 +56,13 @@ bool read_marker(const std::filesystem::path& dir, const EnsembleRank& rank, int
     return true;
 }
 
-} // namespace
+}  // namespace
 
 EnsembleRank detect_rank()
 {
     EnsembleRank r;
-    for (const auto& [size_var, rank_var] : {std::pair{"OMPI_COMM_WORLD_SIZE", "OMPI_COMM_WORLD_RANK"},
-                                             std::pair{"PMI_SIZE", "PMI_RANK"}}) {
+    for (const auto& [size_var, rank_var] :
+         {std::pair{"OMPI_COMM_WORLD_SIZE", "OMPI_COMM_WORLD_RANK"}, std::pair{"PMI_SIZE", "PMI_RANK"}}) {
         const auto s = env_int(size_var), k = env_int(rank_var);
         if (s && k && *s >= 1 && *k < *s) {
             r.size = static_cast<int>(*s);
@@ -71,7 +71,8 @@ EnsembleRank detect_rank()
             break;
         }
     }
-    for (const char* name : {"PMIX_NAMESPACE", "OMPI_MCA_ess_base_jobid", "OMPI_MCA_orte_ess_jobid", "OMPI_MCA_orte_hnp_uri"}) {
+    for (const char* name :
+         {"PMIX_NAMESPACE", "OMPI_MCA_ess_base_jobid", "OMPI_MCA_orte_ess_jobid", "OMPI_MCA_orte_hnp_uri"}) {
         const char* v = std::getenv(name);
         if (v && *v) {
             r.token = std::string(name) + "=" + v;
@@ -126,10 +127,10 @@ bool wait_for_ranks(const std::filesystem::path& dir, const EnsembleRank& rank, 
             std::string missing;
             for (int r = 1; r < rank.size; ++r)
                 if (!seen[static_cast<std::size_t>(r)]) missing += " " + std::to_string(r);
-            ensemble_error(ExitStatus::failed,
-                           "timed out after " + Progress::clock(timeout_s) + " waiting for ranks" + missing +
-                               " (their markers " + (dir / "ranks").string() + "/rank-R.json); the finished " +
-                               "members are kept: run the ensemble again to aggregate");
+            ensemble_error(ExitStatus::failed, "timed out after " + Progress::clock(timeout_s) + " waiting for ranks" +
+                                                   missing + " (their markers " + (dir / "ranks").string() +
+                                                   "/rank-R.json); the finished " +
+                                                   "members are kept: run the ensemble again to aggregate");
             return false;
         }
         std::this_thread::sleep_for(std::chrono::seconds(2));
@@ -137,4 +138,4 @@ bool wait_for_ranks(const std::filesystem::path& dir, const EnsembleRank& rank, 
     return true;
 }
 
-} // namespace stratadem
+}  // namespace stratadem

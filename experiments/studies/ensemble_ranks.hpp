@@ -13,8 +13,8 @@ namespace stratadem {
 
 struct EnsembleRank {
     int rank = 0, size = 1;
-    std::string token;  //!< identifies this mpirun job ("" when unknown)
-    std::string source; //!< which variables
+    std::string token;   //!< identifies this mpirun job ("" when unknown)
+    std::string source;  //!< which variables
 };
 
 //! The MPI rank from the launcher's environment (no MPI library).
@@ -35,4 +35,4 @@ void write_rank_marker(const std::filesystem::path& dir, const EnsembleRank& ran
 bool wait_for_ranks(const std::filesystem::path& dir, const EnsembleRank& rank, std::time_t started_unix,
                     double timeout_s, bool quiet, EnsembleFailures& failures);
 
-} // namespace stratadem
+}  // namespace stratadem

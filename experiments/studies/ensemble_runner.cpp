@@ -148,7 +148,8 @@ std::optional<ExitStatus> open_folder(Ensemble& e)
                                   "cannot create '" + (dir / "ranks").string() + "': " + ec.message());
     }
     try {
-        e.lock = std::make_unique<DirLock>((dir / (e.mpi ? ".lock-rank-" + std::to_string(e.rank.rank) : ".lock")).string());
+        e.lock =
+            std::make_unique<DirLock>((dir / (e.mpi ? ".lock-rank-" + std::to_string(e.rank.rank) : ".lock")).string());
     } catch (const std::exception& err) {
         return ensemble_error(ExitStatus::bad_input, err.what());
     }
@@ -188,10 +189,10 @@ std::optional<ExitStatus> plan_members(const Ensemble& e, std::vector<Job>& jobs
                                           "(config.resolved.toml differs from this scene and --set, comment lines " +
                                           "aside): use another --out");
         }
-        j.step = state == MemberState::analysed   ? Job::done
-                 : state == MemberState::finished ? Job::analyse
+        j.step = state == MemberState::analysed                                         ? Job::done
+                 : state == MemberState::finished                                       ? Job::analyse
                  : state == MemberState::incomplete && !checkpoint_files(j.dir).empty() ? Job::resume
-                                                                              : Job::run;
+                                                                                        : Job::run;
         reused += j.step == Job::done;
         jobs.push_back(j);
     }
@@ -207,8 +208,9 @@ std::optional<ExitStatus> clean_up(const Ensemble& e, const std::vector<Job>& jo
             std::fprintf(stderr, "ensemble: seed %llu: resuming the unfinished run %s from its newest checkpoint\n",
                          static_cast<unsigned long long>(j.seed), j.dir.c_str());
         if (j.step == Job::run && fs::exists(fs::symlink_status(j.dir, ec))) {
-            if (!e.o.quiet) std::fprintf(stderr, "ensemble: seed %llu: removing the unfinished run directory %s\n",
-                                         static_cast<unsigned long long>(j.seed), j.dir.c_str());
+            if (!e.o.quiet)
+                std::fprintf(stderr, "ensemble: seed %llu: removing the unfinished run directory %s\n",
+                             static_cast<unsigned long long>(j.seed), j.dir.c_str());
             fs::remove_all(j.dir, ec);
             if (ec) return ensemble_error(ExitStatus::failed, "cannot remove '" + j.dir + "': " + ec.message());
         }
@@ -228,8 +230,9 @@ void print_plan(const Ensemble& e, const std::vector<Job>& jobs, int reused)
     const std::string ranks = e.mpi ? "rank " + std::to_string(e.rank.rank) + " of " + std::to_string(e.rank.size) +
                                           " (" + e.rank.source + "): " + std::to_string(jobs.size()) + " of "
                                     : "";
-    std::fprintf(stderr, "ensemble: %s%d members (seeds %llu..%llu) in %s: %d done already, %d to analyse, %d to run, "
-                         "%d at a time\n",
+    std::fprintf(stderr,
+                 "ensemble: %s%d members (seeds %llu..%llu) in %s: %d done already, %d to analyse, %d to run, "
+                 "%d at a time\n",
                  ranks.c_str(), o.seeds, static_cast<unsigned long long>(o.first_seed),
                  static_cast<unsigned long long>(o.first_seed + static_cast<std::uint64_t>(o.seeds - 1)), e.dir.c_str(),
                  reused, to_analyse, to_run, o.jobs);
@@ -283,7 +286,8 @@ void run_plot(const Ensemble& e)
     const EnsembleRequest& o = e.o;
     std::error_code ec;
     if (::access(o.python.c_str(), X_OK) != 0) {
-        std::fprintf(stderr, "stratadem ensemble: note: %s not found: no box plots (scripts/plot_ensemble.py draws them)\n",
+        std::fprintf(stderr,
+                     "stratadem ensemble: note: %s not found: no box plots (scripts/plot_ensemble.py draws them)\n",
                      o.python.c_str());
         return;
     }
@@ -335,15 +339,16 @@ ExitStatus aggregate(const Ensemble& e, const EnsembleFailures& failures)
     }
     run_plot(e);
     if (failed) {
-        std::fprintf(stderr, "stratadem ensemble: %d of %d members failed (see above and %s); statistics of the %d "
-                             "finished members written; run the command again to retry the failed ones\n",
+        std::fprintf(stderr,
+                     "stratadem ensemble: %d of %d members failed (see above and %s); statistics of the %d "
+                     "finished members written; run the command again to retry the failed ones\n",
                      failed, o.seeds, (e.dir / "ensemble.md").c_str(), o.seeds - failed);
         return ExitStatus::failed;
     }
     return ExitStatus::done;
 }
 
-} // namespace
+}  // namespace
 
 ExitStatus ensemble_error(ExitStatus status, const std::string& message)
 {
@@ -385,4 +390,4 @@ ExitStatus run_ensemble(const EnsembleRequest& o)
     return aggregate(e, failures);
 }
 
-} // namespace stratadem
+}  // namespace stratadem

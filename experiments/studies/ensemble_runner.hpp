@@ -48,14 +48,14 @@ namespace stratadem {
 
 struct EnsembleRequest {
     std::string scene_file;
-    int seeds = 0;                       //!< N >= 1
-    std::uint64_t first_seed = 1;        //!< S
-    int jobs = 1;                        //!< J >= 1: members at a time (per rank under MPI)
-    std::vector<std::string> overrides;  //!< "key=value", passed to every member's run
-    std::string out;                     //!< "" = runs/<scene name>-ensemble
-    double wait_timeout_s = 48 * 3600.0; //!< MPI rank 0: longest wait for the other ranks
-    bool quiet = false;                  //!< no progress lines on stderr
-    std::string binary;                  //!< the stratadem binary for members ("" = /proc/self/exe)
+    int seeds = 0;                            //!< N >= 1
+    std::uint64_t first_seed = 1;             //!< S
+    int jobs = 1;                             //!< J >= 1: members at a time (per rank under MPI)
+    std::vector<std::string> overrides;       //!< "key=value", passed to every member's run
+    std::string out;                          //!< "" = runs/<scene name>-ensemble
+    double wait_timeout_s = 48 * 3600.0;      //!< MPI rank 0: longest wait for the other ranks
+    bool quiet = false;                       //!< no progress lines on stderr
+    std::string binary;                       //!< the stratadem binary for members ("" = /proc/self/exe)
     std::string python = "/usr/bin/python3";  //!< for scripts/plot_ensemble.py
 };
 
@@ -69,4 +69,4 @@ ExitStatus run_ensemble(const EnsembleRequest& request);
 //! Prints "stratadem ensemble: error: MESSAGE" on stderr; returns `status`.
 ExitStatus ensemble_error(ExitStatus status, const std::string& message);
 
-} // namespace stratadem
+}  // namespace stratadem

@@ -19,7 +19,10 @@ namespace stratadem {
 namespace fs = std::filesystem;
 using Job = EnsembleJob;
 
-double EnsembleScheduler::Durations::mean() const { return n > 0 ? sum / n : NAN; }
+double EnsembleScheduler::Durations::mean() const
+{
+    return n > 0 ? sum / n : NAN;
+}
 
 EnsembleScheduler::EnsembleScheduler(const EnsembleRequest& o, std::string binary, int own_total, int reused)
     : o_(o), binary_(std::move(binary)), own_total_(own_total), reused_(reused), start_(Clock::now()),
@@ -90,7 +93,8 @@ void EnsembleScheduler::run_ended(Job& j, int status, double secs)
         queue_.push_front(&j);
     } else if (resumed && status_is(status, ExitStatus::bad_input)) {
         // no usable checkpoint (every one refused): start the member again from the beginning
-        note("seed " + std::to_string(j.seed) + ": resume refused (exit 2: no usable checkpoint); rerunning from the start");
+        note("seed " + std::to_string(j.seed) +
+             ": resume refused (exit 2: no usable checkpoint); rerunning from the start");
         std::error_code ec;
         fs::remove_all(j.dir, ec);
         j.step = Job::run;
@@ -182,8 +186,8 @@ void EnsembleScheduler::status_line(const std::string& what)
     for (const Job* r : running_) ages.push_back(std::chrono::duration<double>(last_line_ - r->first_started).count());
     const double mean = fresh_.n > 0 ? fresh_.mean() : partial_.mean();
     // a queued analysis takes seconds: only queued runs count
-    const int queued_runs =
-        static_cast<int>(std::count_if(queue_.begin(), queue_.end(), [](const Job* q) { return q->step != Job::analyse; }));
+    const int queued_runs = static_cast<int>(
+        std::count_if(queue_.begin(), queue_.end(), [](const Job* q) { return q->step != Job::analyse; }));
     const double eta = eta_of_equal_jobs(mean, ages, queued_runs, o_.jobs);
     std::fprintf(stderr, "ensemble: %s%s%d/%d members done (%d reused), %d to go, elapsed %s, ETA %s\n", what.c_str(),
                  what.empty() ? "" : "; ", reused_ + done_now_, own_total_, reused_, left, Progress::clock(el).c_str(),
@@ -198,4 +202,4 @@ void EnsembleScheduler::note(const std::string& line)
     std::fflush(stderr);
 }
 
-} // namespace stratadem
+}  // namespace stratadem

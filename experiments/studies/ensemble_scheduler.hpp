@@ -17,7 +17,7 @@ struct EnsembleJob {
     using Clock = std::chrono::steady_clock;
     int index = 0;
     std::uint64_t seed = 0;
-    std::string dir, log;  //!< paths (under DIR)
+    std::string dir, log;                                         //!< paths (under DIR)
     enum Step { run, resume, analyse, done, failed } step = run;  //!< resume: `run --resume` from a checkpoint
     pid_t pid = -1;
     Clock::time_point started;        //!< of the current step
@@ -67,4 +67,4 @@ private:
     Clock::time_point start_, last_line_;
 };
 
-} // namespace stratadem
+}  // namespace stratadem

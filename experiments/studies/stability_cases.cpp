@@ -44,7 +44,7 @@ std::string fmt(const char* f, double v)
     return b;
 }
 
-} // namespace
+}  // namespace
 
 std::vector<StabilityCase> stability_cases()
 {
@@ -54,11 +54,11 @@ std::vector<StabilityCase> stability_cases()
     for (double f : {0.5, 0.9, 1.0})
         cs.push_back(stable_case("dt_" + fmt("%.1f", f), hex, {"time.safety=" + fmt("%.1f", f)},
                                  "dt = " + fmt("%.1f", f) + " x critical estimate (time.safety)"));
-    cs.push_back(stopped_case("dt_1.2_safety", hex, {"time.safety=1.2"}, "time.safety = 1.2", Expect::refused,
-                              "time.safety"));
+    cs.push_back(
+        stopped_case("dt_1.2_safety", hex, {"time.safety=1.2"}, "time.safety = 1.2", Expect::refused, "time.safety"));
     {
-        StabilityCase c = stopped_case("dt_1.2_explicit", hex, {}, "time.dt = 1.2 x critical estimate", Expect::refused,
-                                       "time.dt");
+        StabilityCase c =
+            stopped_case("dt_1.2_explicit", hex, {}, "time.dt = 1.2 x critical estimate", Expect::refused, "time.dt");
         c.dt_explicit_factor = 1.2;
         cs.push_back(c);
     }
@@ -71,11 +71,12 @@ std::vector<StabilityCase> stability_cases()
     }
     {
         StabilityCase c = stopped_case("dt_1.2_forced_chain", "chain_free.toml", {},
-                                       "dt = 1.2 x estimate forced past the build check (study only), chain", Expect::guard,
-                                       "runaway");
+                                       "dt = 1.2 x estimate forced past the build check (study only), chain",
+                                       Expect::guard, "runaway");
         c.mode = CaseMode::engine;
         c.dt_factor = 1.2;
-        c.expected = "stopped by the guard naming step, particle id and the runaway (the estimate is exact for a chain)";
+        c.expected =
+            "stopped by the guard naming step, particle id and the runaway (the estimate is exact for a chain)";
         cs.push_back(c);
     }
     {
@@ -101,7 +102,8 @@ std::vector<StabilityCase> stability_cases()
     for (const auto& [name, scene, what] : margin_scenes) {
         StabilityCase c = stable_case("local_" + name, scene, {"time.estimate=local"},
                                       "time.estimate = \"local\": dt scanned upward, then 0.9 x for 1e5 steps and 1.1, "
-                                      "1.25, 1.5, 2 x for 3e4 steps with the guard on; " + what);
+                                      "1.25, 1.5, 2 x for 3e4 steps with the guard on; " +
+                                          what);
         c.mode = CaseMode::margin;
         c.margin_factors = {0.9, 1.1, 1.25, 1.5, 2.0};
         c.expected = "onset at or above the local estimate; 0.9 x bounded for 1e5 steps; each factor above the "
@@ -121,7 +123,8 @@ std::vector<StabilityCase> stability_cases()
     cs.push_back(stable_case("radius_ratio_10", "pack_radius_ratio.toml", {}, "pack of radii 1 m and 10 m"));
     cs.push_back(stable_case("radius_ratio_100", "pack_radius_ratio.toml", {"particles.pack.radius_min=0.1"},
                              "pack of radii 0.1 m and 10 m"));
-    cs.push_back(stable_case("overlap_50pct", "overlap_cluster.toml", {}, "initial overlaps of 50% of the smaller radius"));
+    cs.push_back(
+        stable_case("overlap_50pct", "overlap_cluster.toml", {}, "initial overlaps of 50% of the smaller radius"));
     {
         StabilityCase c = stable_case("bond_cascade", "compressed_block.toml", {},
                                       "bonded block released from 5% compression, eps_b = 0.001");
@@ -133,9 +136,9 @@ std::vector<StabilityCase> stability_cases()
     cs.push_back(stopped_case("leave_domain", "escape.toml", {}, "no floor, guard.domain 200 m x 200 m", Expect::guard,
                               "left the domain"));
     {
-        StabilityCase c = stable_case("slip_rate_x100", "fault_fold_small.toml",
-                                      {"fault_fold.slip_rate=25", "guard.max_speed=250"},
-                                      "slip rate 25 m/s (x100), coarse section, 100 m of slip");
+        StabilityCase c =
+            stable_case("slip_rate_x100", "fault_fold_small.toml", {"fault_fold.slip_rate=25", "guard.max_speed=250"},
+                        "slip rate 25 m/s (x100), coarse section, 100 m of slip");
         c.mode = CaseMode::command;
         c.expected = "runs to the end, no free speed above 10 x the slip rate (guard.max_speed = 250 m/s)";
         cs.push_back(c);
@@ -173,10 +176,13 @@ void judge(const StabilityCase& c, CaseResult& r)
     r.pass = true;
     if (r.outcome == "timeout" || r.outcome == "crashed" || r.outcome == "failed")
         return fail(r.outcome + ": " + r.message);
-    const std::string want = c.expect == Expect::stable ? "stable" : (c.expect == Expect::refused ? "refused" : "guard");
-    if (r.outcome != want) return fail("expected " + want + ", got " + r.outcome + (r.message.empty() ? "" : ": " + r.message));
+    const std::string want =
+        c.expect == Expect::stable ? "stable" : (c.expect == Expect::refused ? "refused" : "guard");
+    if (r.outcome != want)
+        return fail("expected " + want + ", got " + r.outcome + (r.message.empty() ? "" : ": " + r.message));
     if (c.expect == Expect::refused) {
-        if (r.message.find(c.must_mention) == std::string::npos) return fail("the message does not name " + c.must_mention);
+        if (r.message.find(c.must_mention) == std::string::npos)
+            return fail("the message does not name " + c.must_mention);
         if (c.mode == CaseMode::command && !status_is(r.exit_status, ExitStatus::bad_input))
             return fail("exit status " + std::to_string(r.exit_status) + ", not 2");
         if (r.run_directory_left) return fail("a run directory was left behind");
@@ -184,9 +190,12 @@ void judge(const StabilityCase& c, CaseResult& r)
         return;
     }
     if (c.expect == Expect::guard) {
-        if (!std::regex_search(r.message, std::regex("at step [0-9]+"))) return fail("the message does not name the step");
-        if (!std::regex_search(r.message, std::regex("particle id [0-9]+"))) return fail("the message does not name the particle");
-        if (r.message.find(c.must_mention) == std::string::npos) return fail("the message does not name " + c.must_mention);
+        if (!std::regex_search(r.message, std::regex("at step [0-9]+")))
+            return fail("the message does not name the step");
+        if (!std::regex_search(r.message, std::regex("particle id [0-9]+")))
+            return fail("the message does not name the particle");
+        if (r.message.find(c.must_mention) == std::string::npos)
+            return fail("the message does not name " + c.must_mention);
         if (c.mode == CaseMode::command && !status_is(r.exit_status, ExitStatus::guard))
             return fail("exit status " + std::to_string(r.exit_status) + ", not 3");
         r.verdict = "stopped by the guard: step, particle, " + c.must_mention;
@@ -201,14 +210,17 @@ void judge(const StabilityCase& c, CaseResult& r)
         if (!(std::fabs(err) <= c.onset_tolerance))
             return fail("onset at " + fmt("%.4f", f) + " x estimate, " + fmt("%+.1f%%", 100 * err) + " from " +
                         c.onset_reference_text);
-        if (!(r.onset_unstable >= 1.0)) return fail("unstable below the estimate (" + fmt("%.4f", r.onset_unstable) + ")");
-        why = "onset " + fmt("%.4f", f) + " x estimate, " + fmt("%+.2f%%", 100 * err) + " from " + c.onset_reference_text;
+        if (!(r.onset_unstable >= 1.0))
+            return fail("unstable below the estimate (" + fmt("%.4f", r.onset_unstable) + ")");
+        why =
+            "onset " + fmt("%.4f", f) + " x estimate, " + fmt("%+.2f%%", 100 * err) + " from " + c.onset_reference_text;
     }
     if (c.mode == CaseMode::margin) {
         if (!(r.onset_stable >= 1.0)) return fail("unstable below the estimate (" + fmt("%.4f", r.onset_stable) + ")");
         if (r.margin.size() != c.margin_factors.size()) return fail("the runs at factors of the estimate are missing");
         const double onset = 0.5 * (r.onset_stable + r.onset_unstable);
-        why = "onset " + fmt("%.4f", onset) + " x local estimate = " + fmt("%.4f", onset * r.dt_critical / r.dt_global) +
+        why = "onset " + fmt("%.4f", onset) +
+              " x local estimate = " + fmt("%.4f", onset * r.dt_critical / r.dt_global) +
               " x global = " + fmt("%.4f", onset * r.dt_critical / r.dt_power) + " x power iteration";
         for (std::size_t k = 0; k < r.margin.size(); ++k) {
             const FactorRun& f = r.margin[k];
@@ -219,7 +231,9 @@ void judge(const StabilityCase& c, CaseResult& r)
                 if (f.outcome != "stable") return fail(at + " (below the onset) " + f.outcome + ": " + f.message);
                 why += "; " + at + " bounded for " + std::to_string(f.steps) + " steps";
             } else if (f.factor > r.onset_unstable) {
-                if (!caught) return fail(at + " (above the onset) not stopped by the guard naming step and particle: " + f.outcome);
+                if (!caught)
+                    return fail(at +
+                                " (above the onset) not stopped by the guard naming step and particle: " + f.outcome);
                 why += "; " + at + " stopped by the guard at step " + std::to_string(f.steps);
             }
         }
@@ -236,15 +250,17 @@ void judge(const StabilityCase& c, CaseResult& r)
         const double frac = r.bonds > 0 ? double(r.broken) / r.bonds : 0.0;
         if (!(frac >= c.min_broken_fraction))
             return fail(std::to_string(r.broken) + " of " + std::to_string(r.bonds) + " bonds broken");
-        why += std::string(why.empty() ? "" : "; ") + "all " + std::to_string(r.bonds) + " bonds broken between steps " + std::to_string(r.first_break_step) +
-               " and " + std::to_string(r.all_broken_step);
+        why += std::string(why.empty() ? "" : "; ") + "all " + std::to_string(r.bonds) +
+               " bonds broken between steps " + std::to_string(r.first_break_step) + " and " +
+               std::to_string(r.all_broken_step);
     }
     if (c.mode == CaseMode::offset) {
         if (!(r.offset_error >= 0 && r.offset_error <= c.max_offset_error))
             return fail("positions differ from the reference by " + fmt("%.3g", r.offset_error) + " m");
-        why += std::string(why.empty() ? "" : "; ") + "largest difference from the scene at the origin " + fmt("%.2g", r.offset_error) + " m";
+        why += std::string(why.empty() ? "" : "; ") + "largest difference from the scene at the origin " +
+               fmt("%.2g", r.offset_error) + " m";
     }
     r.verdict = why.empty() ? "ran to the end" : why;
 }
 
-} // namespace stratadem
+}  // namespace stratadem

@@ -17,7 +17,8 @@ enum class Expect {
 //! How the case is run.
 enum class CaseMode {
     engine,   //!< in process over the Engine, energy sampled (generic scenes)
-    command,  //!< through `stratadem run` (run_scene, experiments/scenes/scene_run.hpp): exit status, run directory, log
+    command,  //!< through `stratadem run` (run_scene, experiments/scenes/scene_run.hpp): exit status, run directory,
+              //!< log
     onset,    //!< scan dt upward for the onset of instability
     margin,   //!< the onset, then runs at factors of the estimate (0.9 long, then above 1) with the guard on
     offset    //!< the scene and its reference (same scene at the origin) compared particle by particle
@@ -30,13 +31,13 @@ struct StabilityCase {
     std::string setting;                 //!< the setting in words, for the table
     CaseMode mode = CaseMode::engine;
     Expect expect = Expect::stable;
-    std::string expected;                //!< the expected outcome in words
-    std::string must_mention;            //!< refused / guard: text the message must contain
-    double dt_factor = 0;                //!< > 0: after the build dt = factor x estimate (study-only, bypasses the refusal)
-    double dt_explicit_factor = 0;       //!< > 0: time.dt set to factor x the estimate of the scene (checked at build)
-    int sample_every = 100;              //!< steps between energy samples
-    double max_growth = 0.02;            //!< stable: (E_max - E_0) / E_scale at most; < 0: not checked
-    double max_drift = -1;               //!< >= 0: |E_end - E_0| / E_scale at most
+    std::string expected;           //!< the expected outcome in words
+    std::string must_mention;       //!< refused / guard: text the message must contain
+    double dt_factor = 0;           //!< > 0: after the build dt = factor x estimate (study-only, bypasses the refusal)
+    double dt_explicit_factor = 0;  //!< > 0: time.dt set to factor x the estimate of the scene (checked at build)
+    int sample_every = 100;         //!< steps between energy samples
+    double max_growth = 0.02;       //!< stable: (E_max - E_0) / E_scale at most; < 0: not checked
+    double max_drift = -1;          //!< >= 0: |E_end - E_0| / E_scale at most
     double min_broken_fraction = -1;     //!< >= 0: broken bonds / bonds at the end at least
     std::string reference;               //!< offset: the reference scene (at the origin)
     double offset = 0;                   //!< offset: m in x and y between the scene and the reference
@@ -62,26 +63,26 @@ struct FactorRun {
 //! What a case measured (written by the child as JSON, judged by the parent).
 struct CaseResult {
     std::string name;
-    std::string outcome;      //!< "stable", "refused", "guard", "failed", "timeout", "crashed"
-    std::string message;      //!< the error or guard message, or a note
-    int exit_status = 0;      //!< command mode: the status of `stratadem run` (exit_code of run_scene)
+    std::string outcome;              //!< "stable", "refused", "guard", "failed", "timeout", "crashed"
+    std::string message;              //!< the error or guard message, or a note
+    int exit_status = 0;              //!< command mode: the status of `stratadem run` (exit_code of run_scene)
     bool run_directory_left = false;  //!< command mode: the run directory exists afterwards
     long steps = 0;
-    double model_time = 0;    //!< s
+    double model_time = 0;           //!< s
     double dt = 0, dt_critical = 0;  //!< s
     int particles = 0;
     double e0 = 0, e_end = 0, e_max = 0, e_scale = 0;  //!< J
-    bool energy = false;      //!< energies were measured
+    bool energy = false;                               //!< energies were measured
     int bonds = 0, broken = 0;
     long first_break_step = -1, all_broken_step = -1;
-    double max_speed = 0;     //!< m/s, largest sampled free speed
-    double onset_stable = 0, onset_unstable = 0;  //!< onset: dt / estimate
-    double offset_error = -1; //!< offset: m
+    double max_speed = 0;                              //!< m/s, largest sampled free speed
+    double onset_stable = 0, onset_unstable = 0;       //!< onset: dt / estimate
+    double offset_error = -1;                          //!< offset: m
     double dt_local = 0, dt_global = 0, dt_power = 0;  //!< onset, margin: the estimates of the start state, s
-    std::vector<FactorRun> margin;  //!< margin: in the case's order
+    std::vector<FactorRun> margin;                     //!< margin: in the case's order
     double wall_s = 0;
     bool pass = false;
-    std::string verdict;      //!< why it passed or failed
+    std::string verdict;  //!< why it passed or failed
 
     double growth() const { return e_scale > 0 ? (e_max - e0) / e_scale : 0.0; }
     double drift() const { return e_scale > 0 ? (e_end - e0) / e_scale : 0.0; }
@@ -93,4 +94,4 @@ std::vector<StabilityCase> stability_cases();
 //! Sets r.pass and r.verdict from the case's expectation.
 void judge(const StabilityCase& c, CaseResult& r);
 
-} // namespace stratadem
+}  // namespace stratadem

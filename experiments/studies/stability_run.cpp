@@ -22,7 +22,10 @@ namespace fs = std::filesystem;
 namespace stratadem {
 namespace {
 
-std::string scene_path(const std::string& dir, const std::string& file) { return (fs::path(dir) / file).string(); }
+std::string scene_path(const std::string& dir, const std::string& file)
+{
+    return (fs::path(dir) / file).string();
+}
 
 //! Runs the stages of a generic scene (settle, bonds after settling, run) and samples energy, bonds
 //! and speeds every `sample_every` steps.
@@ -150,8 +153,7 @@ Scene run_engine(const StabilityCase& c, const std::string& file, CaseResult& r)
 }
 
 //! Runs fn with this process's stderr sent to `file`; returns what was written.
-template <class Fn>
-std::string with_stderr_to(const std::string& file, Fn&& fn)
+template <class Fn> std::string with_stderr_to(const std::string& file, Fn&& fn)
 {
     std::fflush(stderr);
     const int saved = ::dup(2);
@@ -207,8 +209,8 @@ void run_command_case(const StabilityCase& c, const std::string& file, const std
         }
     }
     for (const auto& s : o.overrides) o.command_line += " --set " + s;
-    const std::string err = with_stderr_to((fs::path(case_dir) / "stderr.txt").string(),
-                                           [&] { r.exit_status = exit_code(run_scene(o)); });
+    const std::string err =
+        with_stderr_to((fs::path(case_dir) / "stderr.txt").string(), [&] { r.exit_status = exit_code(run_scene(o)); });
     r.run_directory_left = fs::exists(o.out, ec);
     const bool done = status_is(r.exit_status, ExitStatus::done);
     const bool refused = status_is(r.exit_status, ExitStatus::bad_input);
@@ -243,8 +245,10 @@ void run_command_case(const StabilityCase& c, const std::string& file, const std
     }
     std::ostringstream m;
     m << "slip done; final max free speed " << r.max_speed << " m/s";
-    if (ndep > 0) m << "; " << ndep << " non-empty depositions, elements " << deposits;
-    else if (c.name.find("deposit") != std::string::npos) m << "; every deposition found no room (0 elements)";
+    if (ndep > 0)
+        m << "; " << ndep << " non-empty depositions, elements " << deposits;
+    else if (c.name.find("deposit") != std::string::npos)
+        m << "; every deposition found no room (0 elements)";
     r.message = m.str();
 }
 
@@ -272,14 +276,15 @@ void run_offset_case(const StabilityCase& c, const std::string& dir, CaseResult&
     r.offset_error = worst;
     std::ostringstream m;
     m.precision(3);
-    const double speed = far.spec.bodies.empty() ? 0.0 : std::hypot(far.spec.bodies[0].velocity.x, far.spec.bodies[0].velocity.y);
+    const double speed =
+        far.spec.bodies.empty() ? 0.0 : std::hypot(far.spec.bodies[0].velocity.x, far.spec.bodies[0].velocity.y);
     const double ulp = std::nextafter(c.offset, 2 * c.offset) - c.offset;
     m << "slip increment " << speed * r.dt << " m per step = " << speed * r.dt / ulp << " x the spacing of doubles at "
       << c.offset << " m (" << ulp << " m)";
     r.message = m.str();
 }
 
-} // namespace
+}  // namespace
 
 TrialStart::TrialStart(const SceneSpec& spec) : spec_(spec)
 {
@@ -397,8 +402,8 @@ std::string estimates_text(const OnsetScan& s)
 {
     std::ostringstream m;
     m.precision(5);
-    m << "estimate " << s.estimate << " s (local " << s.local << " s = " << s.local / s.global << " x global " << s.global
-      << " s; power iteration " << s.power << " s = " << s.power / s.estimate << " x estimate)";
+    m << "estimate " << s.estimate << " s (local " << s.local << " s = " << s.local / s.global << " x global "
+      << s.global << " s; power iteration " << s.power << " s = " << s.power / s.estimate << " x estimate)";
     return m.str();
 }
 
@@ -429,13 +434,14 @@ void run_margin_case(const StabilityCase& c, const SceneSpec& spec, CaseResult& 
         // the first (below the estimate) must stay bounded; the others run until the guard stops them
         const FactorRun f = k == 0 ? run_at(start, c.margin_factors[k], c.margin_first_steps)
                                    : run_at(start, c.margin_factors[k], c.margin_steps, false);
-        m << "; " << f.factor << " x: " << (f.outcome == "guard" ? f.message : f.outcome + " for " + std::to_string(f.steps) + " steps");
+        m << "; " << f.factor
+          << " x: " << (f.outcome == "guard" ? f.message : f.outcome + " for " + std::to_string(f.steps) + " steps");
         r.margin.push_back(f);
     }
     r.message = m.str();
 }
 
-} // namespace
+}  // namespace
 
 CaseResult run_stability_case(const StabilityCase& c, const std::string& dir, const std::string& case_dir)
 {
@@ -455,7 +461,8 @@ CaseResult run_stability_case(const StabilityCase& c, const std::string& dir, co
             run_offset_case(c, dir, r);
             break;
         case CaseMode::onset:
-            record_scan(c, scan_onset(read_scene(scene_path(dir, c.scene), c.overrides, std::nullopt), c.onset_steps), r);
+            record_scan(c, scan_onset(read_scene(scene_path(dir, c.scene), c.overrides, std::nullopt), c.onset_steps),
+                        r);
             break;
         case CaseMode::margin:
             run_margin_case(c, read_scene(scene_path(dir, c.scene), c.overrides, std::nullopt), r);
@@ -468,4 +475,4 @@ CaseResult run_stability_case(const StabilityCase& c, const std::string& dir, co
     return r;
 }
 
-} // namespace stratadem
+}  // namespace stratadem

@@ -56,4 +56,4 @@ bool bounded_at(const SceneSpec& spec, double factor, long steps);
 //! goes on past the criterion (marked "unbounded") until the guard stops it or `steps` are done.
 FactorRun run_at(const TrialStart& start, double factor, long steps, bool criterion = true);
 
-} // namespace stratadem
+}  // namespace stratadem

@@ -9,7 +9,8 @@
 #include <string>
 #include <vector>
 
-extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size)
+{
     const std::vector<std::string> names{"sand", "shale", "0"};
     // the last byte chooses whether a default material is given (then the material column is optional)
     const int default_material = size > 0 && (data[size - 1] & 1) ? 1 : -1;

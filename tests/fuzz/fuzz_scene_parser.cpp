@@ -7,7 +7,8 @@
 #include <cstdlib>
 #include <string>
 
-extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size)
+{
     const std::string text(reinterpret_cast<const char*>(data), size);
     // a folder that does not exist: relative particle and include paths resolve to nothing
     const std::string name = "/nonexistent-stratadem-fuzz/scene.toml";

@@ -14,9 +14,13 @@ namespace fs = std::filesystem;
 namespace {
 
 // hex packing: seed-independent and quick, so that the test is about the calibration loop itself
-const char* kLab = "[lab]\nmaterial = \"rock\"\npacking = \"hex\"\npreload = 0.0\nmax_strain = 0.003\nstrain_per_step = 2e-7\n";
+const char* kLab =
+    "[lab]\nmaterial = \"rock\"\npacking = \"hex\"\npreload = 0.0\nmax_strain = 0.003\nstrain_per_step = 2e-7\n";
 
-void write(const std::string& path, const std::string& text) { std::ofstream(path) << text; }
+void write(const std::string& path, const std::string& text)
+{
+    std::ofstream(path) << text;
+}
 
 nlohmann::json read_json(const std::string& path)
 {
@@ -24,7 +28,7 @@ nlohmann::json read_json(const std::string& path)
     return nlohmann::json::parse(in);
 }
 
-} // namespace
+}  // namespace
 
 TEST(LabCli, CalibratedMaterialIncludedAndRemeasuredHitsItsTarget)
 {
@@ -32,8 +36,8 @@ TEST(LabCli, CalibratedMaterialIncludedAndRemeasuredHitsItsTarget)
     write(tmp / "scene.toml", std::string("[scene]\nname = \"cal\"\ngravity = [0.0, 0.0]\n"
                                           "[[material]]\nname = \"rock\"\nkn = 1.0e9\neps_b = 0.02\nbond = \"all\"\n") +
                                   kLab);
-    ASSERT_EQ(run_stratadem({"lab", "calibrate", tmp / "scene.toml", "--target", "E=1.5e9", "--seeds", "1", "--tolerance",
-                             "0.01", "--out", tmp / "cal", "--quiet"},
+    ASSERT_EQ(run_stratadem({"lab", "calibrate", tmp / "scene.toml", "--target", "E=1.5e9", "--seeds", "1",
+                             "--tolerance", "0.01", "--out", tmp / "cal", "--quiet"},
                             tmp / "cal.log"),
               0);
     const auto res = read_json(tmp / "cal/results.json");
@@ -42,9 +46,10 @@ TEST(LabCli, CalibratedMaterialIncludedAndRemeasuredHitsItsTarget)
     ASSERT_TRUE(fs::exists(tmp / "cal/calibrated.toml"));
 
     // a scene that includes the block (and nothing else for the material) measures the same modulus
-    write(tmp / "check.toml", "include = [\"cal/calibrated.toml\"]\n[scene]\nname = \"check\"\ngravity = [0.0, 0.0]\n" +
-                                  std::string(kLab));
-    ASSERT_EQ(run_stratadem({"lab", "ucs", tmp / "check.toml", "--out", tmp / "check", "--quiet"}, tmp / "check.log"), 0);
+    write(tmp / "check.toml",
+          "include = [\"cal/calibrated.toml\"]\n[scene]\nname = \"check\"\ngravity = [0.0, 0.0]\n" + std::string(kLab));
+    ASSERT_EQ(run_stratadem({"lab", "ucs", tmp / "check.toml", "--out", tmp / "check", "--quiet"}, tmp / "check.log"),
+              0);
     const auto ucs = read_json(tmp / "check/results.json");
     EXPECT_NEAR(ucs["young_modulus_Pa"]["mean"].get<double>(), 1.5e9, 0.01 * 1.5e9);
     EXPECT_TRUE(fs::exists(tmp / "check/curves/ucs_seed1.csv"));
@@ -53,9 +58,11 @@ TEST(LabCli, CalibratedMaterialIncludedAndRemeasuredHitsItsTarget)
 TEST(LabCli, BadRequestsExitTwoAndLeaveNoDirectory)
 {
     TempDir tmp("stratadem-lab");
-    write(tmp / "scene.toml", std::string("[scene]\nname = \"bad\"\n[[material]]\nname = \"rock\"\nbond = \"all\"\n") + kLab);
-    write(tmp / "nolab.toml", "[scene]\nname = \"nolab\"\n[[material]]\nname = \"rock\"\n[particles]\nsource = \"hex\"\n"
-                              "[particles.hex]\nrows = 2\ncols = 2\nradius = 1.0\nmaterial = \"rock\"\n");
+    write(tmp / "scene.toml",
+          std::string("[scene]\nname = \"bad\"\n[[material]]\nname = \"rock\"\nbond = \"all\"\n") + kLab);
+    write(tmp / "nolab.toml",
+          "[scene]\nname = \"nolab\"\n[[material]]\nname = \"rock\"\n[particles]\nsource = \"hex\"\n"
+          "[particles.hex]\nrows = 2\ncols = 2\nradius = 1.0\nmaterial = \"rock\"\n");
     write(tmp / "unbonded.toml", std::string("[scene]\nname = \"u\"\n[[material]]\nname = \"rock\"\n") + kLab);
     const std::vector<std::vector<std::string>> bad{
         {"lab", "calibrate", tmp / "scene.toml", "--target", "E=-1"},

@@ -24,7 +24,8 @@ TEST(LabFit, MohrCoulombRecoversKnownFrictionAngleAndCohesion)
         }
     // SCIENCE.md §6: (35 deg, 2.8 MPa) gives q = 3.69 and UCS = 10.8 MPa
     const std::vector<double> s3{0.0, 10e6};
-    const MohrCoulombFit f = fit_mohr_coulomb(s3, {mohr_coulomb_peak(35, 2.8e6, 0), mohr_coulomb_peak(35, 2.8e6, 10e6)});
+    const MohrCoulombFit f =
+        fit_mohr_coulomb(s3, {mohr_coulomb_peak(35, 2.8e6, 0), mohr_coulomb_peak(35, 2.8e6, 10e6)});
     EXPECT_NEAR(f.q, 3.69, 0.005);
     EXPECT_NEAR(f.ucs, 10.75e6, 0.01e6);
 }

@@ -25,5 +25,5 @@ TEST(LabGauge, KinematicParticleWithALargerIdIsInNeitherSet)
     EXPECT_DOUBLE_EQ(gauge.length(s), 9.5 - 0.5);
 }
 
-} // namespace
-} // namespace stratadem
+}  // namespace
+}  // namespace stratadem

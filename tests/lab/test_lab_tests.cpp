@@ -14,7 +14,8 @@ using namespace stratadem;
 
 namespace {
 
-SceneSpec lab_scene(const std::string& lab_keys, const std::string& material = "kn = 2.0e9\neps_b = 0.01\nbond = \"all\"\n")
+SceneSpec lab_scene(const std::string& lab_keys,
+                    const std::string& material = "kn = 2.0e9\neps_b = 0.01\nbond = \"all\"\n")
 {
     const std::string text = "[scene]\nname = \"lab-test\"\nseed = 3\ngravity = [0.0, 0.0]\ndamping = 0.5\n"
                              "[[material]]\nname = \"rock\"\ndensity = 2500.0\n" +
@@ -22,7 +23,7 @@ SceneSpec lab_scene(const std::string& lab_keys, const std::string& material = "
     return parse_scene(text, "lab-test.toml");
 }
 
-} // namespace
+}  // namespace
 
 TEST(LabTests, UcsModulusOfAHexagonalBondedBlockIsTheLatticeModulus)
 {
@@ -37,8 +38,8 @@ TEST(LabTests, UcsModulusOfAHexagonalBondedBlockIsTheLatticeModulus)
 
 TEST(LabTests, BiaxialServoHoldsTheConfiningStressWithinTwoPercent)
 {
-    const SceneSpec spec =
-        lab_scene("resolution = \"coarse\"\nconfining = [5.0e6]\nmax_strain = 0.004\n", "kn = 2.0e9\neps_b = 0.01\nbond = \"all\"\n");
+    const SceneSpec spec = lab_scene("resolution = \"coarse\"\nconfining = [5.0e6]\nmax_strain = 0.004\n",
+                                     "kn = 2.0e9\neps_b = 0.01\nbond = \"all\"\n");
     const BiaxialSeries b = lab_biaxial(spec, {});
     ASSERT_EQ(b.tests.size(), 1u);
     const LoadTest& t = b.tests[0];
@@ -58,7 +59,8 @@ TEST(LabTests, BiaxialServoHoldsTheConfiningStressWithinTwoPercent)
 TEST(LabTests, SampleSizeIsInElementDiametersAtEveryResolution)
 {
     for (const char* res : {"paper", "medium", "coarse"}) {
-        const SceneSpec spec = lab_scene(std::string("resolution = \"") + res + "\"\npreload = 0.0\nrelax_time = 1.0\n");
+        const SceneSpec spec =
+            lab_scene(std::string("resolution = \"") + res + "\"\npreload = 0.0\nrelax_time = 1.0\n");
         const LabGeometry g = lab_geometry(spec);
         const LabSample s = make_lab_sample(spec, false);
         EXPECT_NEAR(g.width / (2 * g.mean_radius), 16.0, 1e-9) << res;

@@ -46,7 +46,8 @@ TEST(BondedPair, PullApartBreaksAtR0ThenRepulsionOnly)
             ASSERT_TRUE(found) << "an intact bond must stay listed, step " << e.step_count();
             ASSERT_NEAR(pv.r, r, 1e-12);
             if (r < r0) {
-                ASSERT_EQ(state, 0) << "bond broke early at r = " << r << " < r0 = " << r0 << ", step " << e.step_count();
+                ASSERT_EQ(state, 0) << "bond broke early at r = " << r << " < r0 = " << r0 << ", step "
+                                    << e.step_count();
                 ASSERT_NEAR(pv.fn, kn * (R - r), ftol) << "bond force at step " << e.step_count() << ", r = " << r;
                 if (r > R) {
                     ASSERT_LT(pv.fn, 0.0) << "bond must be in tension";

@@ -30,7 +30,7 @@ double velocity_x(const Engine& e, std::int64_t id)
     return NAN;
 }
 
-} // namespace
+}  // namespace
 
 // Relative change of kinetic energy over one head-on collision at dt = fraction of critical.
 double collision_energy_error(double fraction)
@@ -42,7 +42,7 @@ double collision_energy_error(double fraction)
     EXPECT_NEAR(e.critical_step(1).dt, dt_crit, 1e-12 * dt_crit);
     const double ke0 = kinetic_energy(e.state());
     e.run(static_cast<long>(4.0 / (fraction * dt_crit)));  // contact lasts pi/omega: long apart again by then
-    EXPECT_LT(velocity_x(e, 0), 0.0);                       // they bounced
+    EXPECT_LT(velocity_x(e, 0), 0.0);                      // they bounced
     EXPECT_GT(velocity_x(e, 1), 0.0);
     return (kinetic_energy(e.state()) - ke0) / ke0;
 }

@@ -20,17 +20,17 @@ namespace {
 
 constexpr double kKn = 1.0e4, kKs = 1.0e4, kMu = 0.5, kC0 = 2.0;
 constexpr double kRadius = 1.0;
-constexpr double kOverlap = 1.0e-3;      // A-B and A-wall overlaps: N = kn * overlap = 10 N
+constexpr double kOverlap = 1.0e-3;  // A-B and A-wall overlaps: N = kn * overlap = 10 N
 constexpr double kN = kKn * kOverlap;
-constexpr double kAlpha = 140.0;         // ~0.7 of critical for the tangential mode (omega = 100)
+constexpr double kAlpha = 140.0;  // ~0.7 of critical for the tangential mode (omega = 100)
 constexpr double kDt = 5.0e-4;
-constexpr int kStickSteps = 2000;        // 1 s: transients decay as exp(-70 t)
-constexpr int kSlideSteps = 600;         // 0.3 s: the contact normal has turned by only ~2e-3 rad
+constexpr int kStickSteps = 2000;  // 1 s: transients decay as exp(-70 t)
+constexpr int kSlideSteps = 600;   // 0.3 s: the contact normal has turned by only ~2e-3 rad
 
 struct Outcome {
     double max_excess = -1e300;  //!< max over steps of |Fs| - cap(fn)
     double fs_end = 0, fn_end = 0, history_end = 0;
-    double drop = 0;             //!< downward displacement of A at the end, m
+    double drop = 0;  //!< downward displacement of A at the end, m
     double vy_end = 0;
     bool always_listed = true;
     int steps_at_cap = 0, steps = 0;
@@ -40,7 +40,7 @@ struct Outcome {
 Outcome shear(double applied, bool cohesion_in_cap, int nsteps)
 {
     const double density = 1.0 / (M_PI * kRadius * kRadius);  // m = 1 kg
-    const double xa = kRadius - kOverlap;                      // wall at x = 0
+    const double xa = kRadius - kOverlap;                     // wall at x = 0
     const double xb = xa + 2 * kRadius - kOverlap;
     HostState h = make_particles({{xa, 0.0, kRadius}, {xb, 0.0, kRadius}}, {density});
     h.body(1) = 0;
@@ -85,7 +85,7 @@ Outcome shear(double applied, bool cohesion_in_cap, int nsteps)
     return o;
 }
 
-} // namespace
+}  // namespace
 
 TEST(Coulomb, CohesionInCapSticksBelowThreshold)
 {

@@ -29,9 +29,9 @@ struct RunResult {
 };
 
 struct RunOptions {
-    double nudge = 0;         //!< m, added to one particle's x
-    bool portable = false;    //!< EngineParams::portable_forces
-    bool kinematic = false;   //!< the bottom discs and the right wall ride a body moving right and down
+    double nudge = 0;        //!< m, added to one particle's x
+    bool portable = false;   //!< EngineParams::portable_forces
+    bool kinematic = false;  //!< the bottom discs and the right wall ride a body moving right and down
 };
 
 RunResult run_pack(const RunOptions& o)
@@ -79,7 +79,7 @@ RunResult run_pack(const RunOptions& o)
     return r;
 }
 
-} // namespace
+}  // namespace
 
 TEST(Determinism, SameSetUpGivesBitIdenticalState)
 {

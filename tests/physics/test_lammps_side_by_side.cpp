@@ -50,7 +50,8 @@ std::vector<DumpAtom> read_dump(const std::string& path)
 {
     std::ifstream in(path);
     std::string line;
-    while (std::getline(in, line) && line.rfind("ITEM: ATOMS id mass radius x y vx vy", 0) != 0) {}
+    while (std::getline(in, line) && line.rfind("ITEM: ATOMS id mass radius x y vx vy", 0) != 0) {
+    }
     std::vector<DumpAtom> atoms;
     for (DumpAtom a; in >> a.id >> a.mass >> a.radius >> a.x >> a.y >> a.vx >> a.vy;) atoms.push_back(a);
     return atoms;
@@ -147,12 +148,12 @@ TEST(LammpsSideBySide, FrictionlessPackAgreesWithLammpsFor200Steps)
     EXPECT_GT(max_moved, 1e-3) << "nothing moved: the comparison would be empty";
     EXPECT_LT(max_dx, 1e-6) << "largest position difference to LAMMPS after " << kSteps << " steps, m";
     EXPECT_GT(ke_ours, 0.0);
-    EXPECT_LT(std::fabs(ke_ours - ke_theirs), 1e-8 * ke_ours) << "kinetic energy " << ke_ours << " J, LAMMPS "
-                                                               << ke_theirs << " J";
+    EXPECT_LT(std::fabs(ke_ours - ke_theirs), 1e-8 * ke_ours)
+        << "kinetic energy " << ke_ours << " J, LAMMPS " << ke_theirs << " J";
     std::printf("LAMMPS side by side: %d discs, %d contacts, %ld steps: largest position difference %.3g m, "
                 "kinetic energy %.10g J (relative difference to LAMMPS %.3g), largest displacement %.3g m\n",
                 start.n, contacts, kSteps, max_dx, ke_ours, std::fabs(ke_ours - ke_theirs) / ke_ours, max_moved);
 }
 
-} // namespace
-} // namespace stratadem
+}  // namespace
+}  // namespace stratadem

@@ -22,14 +22,18 @@ namespace {
 constexpr double kKn = 1.0e6;  // N/m
 
 //! Discs of unit mass (density 1 / (pi r^2)) for radius r.
-double unit_density(double r) { return 1.0 / (M_PI * r * r); }
+double unit_density(double r)
+{
+    return 1.0 / (M_PI * r * r);
+}
 
 Engine engine_of(const std::vector<Disc>& discs, double density, const std::vector<PairRule>& rules,
                  const std::vector<WallSegment>& walls = {}, const std::vector<int>& kinematic = {})
 {
     HostState h = make_particles(discs, {density});
     for (int i : kinematic) h.body(i) = 0;
-    return Engine(quiet_params(1e-6), h, rules, 1, walls, kinematic.empty() ? std::vector<Body>{} : std::vector<Body>{{}});
+    return Engine(quiet_params(1e-6), h, rules, 1, walls,
+                  kinematic.empty() ? std::vector<Body>{} : std::vector<Body>{{}});
 }
 
 std::vector<Disc> chain(int n, double r, double stretch = 0)
@@ -39,7 +43,7 @@ std::vector<Disc> chain(int n, double r, double stretch = 0)
     return d;
 }
 
-} // namespace
+}  // namespace
 
 TEST(LocalTimeStep, TwoEqualDiscsOnOneSpringIsExact)
 {
@@ -114,8 +118,15 @@ TEST(LocalTimeStep, WallAddsItsStiffnessToTheDiagonal)
     EXPECT_NEAR(end.critical_step(6, StepEstimate::local).lambda, kw, 1e-9 * kw);
     // a wall farther than r + skin carries nothing: no partner at all, so the engine falls back to the global estimate
     Engine far = engine_of({{0.0, 1.5, 1.0}}, unit_density(1.0), one_rule(kKn), {floor});
-    EXPECT_EQ(local_critical_step({far.state(), far.neighbours(), far.pair_bond(), far.bonds().broken, {}, 1,
-                                   far.wall_view(), 1, far.neighbours().skin})
+    EXPECT_EQ(local_critical_step({far.state(),
+                                   far.neighbours(),
+                                   far.pair_bond(),
+                                   far.bonds().broken,
+                                   {},
+                                   1,
+                                   far.wall_view(),
+                                   1,
+                                   far.neighbours().skin})
                   .lambda,
               0.0);
     EXPECT_EQ(far.critical_step(6, StepEstimate::local).estimate, StepEstimate::global);
@@ -156,8 +167,8 @@ TEST(LocalTimeStep, RandomPackWithWallsNeverExceedsTheTrueCriticalStep)
     const CriticalStep local = e.critical_step(6, StepEstimate::local);
     const CriticalStep global = e.critical_step(6);
     const double power = e.stiffness_eigenvalue(2000);
-    std::printf("pack of %d, %d bonds: local dt %.4e s, global %.4e s, power-iteration dt %.4e s\n", e.state().n,
-                bonds, local.dt, global.dt, 2.0 / std::sqrt(power));
+    std::printf("pack of %d, %d bonds: local dt %.4e s, global %.4e s, power-iteration dt %.4e s\n", e.state().n, bonds,
+                local.dt, global.dt, 2.0 / std::sqrt(power));
     ASSERT_GT(power, 0);
     EXPECT_GE(local.lambda, power) << "the local bound must be above the largest eigenvalue";
     EXPECT_LE(local.dt, 2.0 / std::sqrt(power));

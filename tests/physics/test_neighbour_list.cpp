@@ -97,9 +97,9 @@ struct Case {
     const char* name;
     double rmin, rmax;
     int classes;
-    double eps_b;     // > 0: a bonding rule, so the list cutoff scale is 1 + eps_b
-    double skin;      // 0: engine default (0.2 rmin)
-    int count;        // discs
+    double eps_b;  // > 0: a bonding rule, so the list cutoff scale is 1 + eps_b
+    double skin;   // 0: engine default (0.2 rmin)
+    int count;     // discs
     std::uint64_t seed;
     double width = 24.0, height = 18.0;  // m, the box of the pack
     int steps = 800;                     // steps checked against the brute force
@@ -153,7 +153,8 @@ void run_case(const Case& c)
             << missing(contacts, listed).size() << " touching pairs not listed at step " << e.step_count();
         if (scale > 1.0) {
             const auto in_range = brute_force_pairs(now, scale, 0.0);
-            ASSERT_TRUE(missing(in_range, listed).empty()) << "pairs within bond range not listed at step " << e.step_count();
+            ASSERT_TRUE(missing(in_range, listed).empty())
+                << "pairs within bond range not listed at step " << e.step_count();
         }
         ++steps_checked;
         if (e.rebuild_count() != last_rebuild) {
@@ -163,14 +164,17 @@ void run_case(const Case& c)
             ++rebuilds_checked;
         }
     }
-    std::printf("neighbour list %s: %d particles, %d steps, %d rebuilds (cutoff scale %.3f, skin %.3f m)\n", c.name, h.n,
-                steps_checked, rebuilds_checked, scale, skin);
+    std::printf("neighbour list %s: %d particles, %d steps, %d rebuilds (cutoff scale %.3f, skin %.3f m)\n", c.name,
+                h.n, steps_checked, rebuilds_checked, scale, skin);
     EXPECT_GE(rebuilds_checked, 20) << "too few rebuilds to exercise the list";
 }
 
-} // namespace
+}  // namespace
 
-TEST(NeighbourList, UniformRadiiStaticAndMoving) { run_case({"uniform 0.5-1.5", 0.5, 1.5, 0, 0.0, 0.0, 100, 11}); }
+TEST(NeighbourList, UniformRadiiStaticAndMoving)
+{
+    run_case({"uniform 0.5-1.5", 0.5, 1.5, 0, 0.0, 0.0, 100, 11});
+}
 
 TEST(NeighbourList, FourSizeClassesWithBondRangeStaticAndMoving)
 {
@@ -189,4 +193,7 @@ TEST(NeighbourList, WideStripOrderedInBandsStaticAndMoving)
     run_case(c);
 }
 
-TEST(NeighbourList, LargeSkinStaticAndMoving) { run_case({"uniform 0.4-0.6, skin 0.5", 0.4, 0.6, 0, 0.02, 0.5, 320, 13}); }
+TEST(NeighbourList, LargeSkinStaticAndMoving)
+{
+    run_case({"uniform 0.4-0.6, skin 0.5", 0.4, 0.6, 0, 0.02, 0.5, 320, 13});
+}

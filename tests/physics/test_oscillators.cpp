@@ -52,8 +52,9 @@ TEST(Oscillators, DampedSpringMassDecayAndFrequency)
     for (std::size_t q = 0; q < t.size(); ++q) index.push_back(static_cast<double>(q));
     const double period = fit_line(index, t).second;
     const double omega = 2 * M_PI / period;
-    std::printf("damped oscillator: decay %.6f (alpha/2 = %.6f), omega %.6f (omega_d = %.6f, omega_0 = %.6f), %zu peaks\n",
-                decay, 0.5 * alpha, omega, omega_d, omega0, peaks.size());
+    std::printf(
+        "damped oscillator: decay %.6f (alpha/2 = %.6f), omega %.6f (omega_d = %.6f, omega_0 = %.6f), %zu peaks\n",
+        decay, 0.5 * alpha, omega, omega_d, omega0, peaks.size());
     EXPECT_NEAR(decay / (0.5 * alpha), 1.0, 0.01);
     EXPECT_NEAR(omega / omega_d, 1.0, 0.01);
 }

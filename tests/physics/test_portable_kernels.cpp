@@ -16,8 +16,7 @@ using namespace stratadem;
 
 namespace {
 
-template <class V>
-std::vector<typename V::non_const_value_type> flat(const V& v)
+template <class V> std::vector<typename V::non_const_value_type> flat(const V& v)
 {
     auto h = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), v);
     return {h.data(), h.data() + h.span()};
@@ -34,10 +33,11 @@ State pack_state(int nx, double shift)
 
 double sum_of(const View1<double>& v)
 {
-    return deterministic_sum("test::sum", static_cast<int>(v.extent(0)), KOKKOS_LAMBDA(int i) { return v(i); });
+    return deterministic_sum(
+        "test::sum", static_cast<int>(v.extent(0)), KOKKOS_LAMBDA(int i) { return v(i); });
 }
 
-} // namespace
+}  // namespace
 
 TEST(PortableKernels, MaxLowestSlotJoinKeepsTheLowestSlotOfATie)
 {

@@ -35,7 +35,7 @@ TEST(SettledColumn, BaseReactionEqualsWeight)
         w.kn = kn;
         return w;
     };
-    const std::vector<WallSegment> walls = {wall(-1.0, 0.0, width + 1.0, 0.0),       // base
+    const std::vector<WallSegment> walls = {wall(-1.0, 0.0, width + 1.0, 0.0),      // base
                                             wall(0.0, -1.0, 0.0, top + 10.0),       // left
                                             wall(width, -1.0, width, top + 10.0)};  // right
     const double m_min = density * M_PI * rmin * rmin;
@@ -66,9 +66,10 @@ TEST(SettledColumn, BaseReactionEqualsWeight)
     wall_reaction(e.state(), e.wall_view(), 0, fx, fy);
     wall_reaction(e.state(), e.wall_view(), 1, lx, ly);
     wall_reaction(e.state(), e.wall_view(), 2, rx, ry);
-    std::printf("settled column: %d discs, %ld steps, base Fy %.9e N, weight %.9e N, ratio %.9f, side walls Fx %.4e %.4e "
-                "N, vmax %.2e m/s\n",
-                h.n, steps, -fy, weight, -fy / weight, lx, rx, vmax);
+    std::printf(
+        "settled column: %d discs, %ld steps, base Fy %.9e N, weight %.9e N, ratio %.9f, side walls Fx %.4e %.4e "
+        "N, vmax %.2e m/s\n",
+        h.n, steps, -fy, weight, -fy / weight, lx, rx, vmax);
     EXPECT_NEAR(-fy / weight, 1.0, 1e-3) << "base reaction " << -fy << " N, weight " << weight << " N";
     EXPECT_NEAR(fx, 0.0, 1e-9 * weight) << "a frictionless base takes no shear";
     EXPECT_NEAR(ly, 0.0, 1e-9 * weight) << "a frictionless side wall takes no vertical load";

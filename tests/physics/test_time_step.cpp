@@ -42,7 +42,7 @@ Engine bonded_pair(double dt_fraction, double& dt_crit)
     return e;
 }
 
-} // namespace
+}  // namespace
 
 TEST(TimeStep, CriticalStepOfTwoBodySpringIsExact)
 {
@@ -94,7 +94,7 @@ TEST(TimeStep, HundredTenPercentOfCriticalTripsTheGuard)
     EXPECT_EQ(bond_state(e.bonds(), 0, 1), 0);
     const std::string step = "step " + std::to_string(e.step_count());
     EXPECT_NE(message.find(step), std::string::npos) << "message must name the step: " << message;
-    EXPECT_TRUE(std::regex_search(message, std::regex("particle id [01]\\b"))) << "message must name the particle: "
-                                                                                << message;
+    EXPECT_TRUE(std::regex_search(message, std::regex("particle id [01]\\b")))
+        << "message must name the particle: " << message;
     EXPECT_NE(message.find("100"), std::string::npos) << "message should give the speed limit";
 }

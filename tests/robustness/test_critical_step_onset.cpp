@@ -25,7 +25,7 @@ SceneSpec stability_scene(const std::string& name)
 
 constexpr long kSteps = 3000;
 
-} // namespace
+}  // namespace
 
 TEST(CriticalStepOnset, ChainBlowsUpWithinTenPercentOfTheEstimate)
 {

@@ -38,7 +38,7 @@ std::string guard_message(Engine& e, long steps)
     return "";
 }
 
-} // namespace
+}  // namespace
 
 TEST(GuardMessages, LeavingTheDomainNamesStepParticleAndPosition)
 {
@@ -106,7 +106,7 @@ cols = 1
 radius = 1.0
 material = "m"
 )";
-} // namespace
+}  // namespace
 
 TEST(GuardMessages, DomainKeyReadsRoundTripsAndRefusesBadValues)
 {

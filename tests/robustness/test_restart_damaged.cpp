@@ -26,7 +26,8 @@ namespace fs = std::filesystem;
 using testing::TempDir;
 
 // the restart tests' bonded block: a snapshot every 0.5 s and a checkpoint every 1 s of model time
-const std::vector<std::string> kOutput{"--set", "output.snapshot_every=0.5", "--set", "output.checkpoint_every_time=1.0"};
+const std::vector<std::string> kOutput{"--set", "output.snapshot_every=0.5", "--set",
+                                       "output.checkpoint_every_time=1.0"};
 
 void truncate_to_half(const std::string& file)
 {
@@ -38,7 +39,8 @@ std::vector<std::pair<std::string, std::string>> contents(const std::string& dir
 {
     std::vector<std::pair<std::string, std::string>> out;
     for (const auto& e : fs::recursive_directory_iterator(dir))
-        if (e.is_regular_file()) out.emplace_back(fs::relative(e.path(), dir).string(), testing::read_text_file(e.path().string()));
+        if (e.is_regular_file())
+            out.emplace_back(fs::relative(e.path(), dir).string(), testing::read_text_file(e.path().string()));
     std::sort(out.begin(), out.end());
     return out;
 }
@@ -187,5 +189,5 @@ TEST(CheckpointFile, FlippedByteIsCaughtByTheChecksum)
     }
 }
 
-} // namespace
-} // namespace stratadem
+}  // namespace
+}  // namespace stratadem

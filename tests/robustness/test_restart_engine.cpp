@@ -35,8 +35,7 @@ Scene make_scene(const std::string& estimate = "global")
 }
 
 //! Host copy of any View as a flat vector (empty for an unallocated View).
-template <class V>
-std::vector<typename V::non_const_value_type> flat(const V& v)
+template <class V> std::vector<typename V::non_const_value_type> flat(const V& v)
 {
     if (v.data() == nullptr) return {};
     auto h = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), v);
@@ -165,13 +164,16 @@ TEST(RestartEngine, EverySavedArrayMatters)
 
     const std::vector<std::pair<std::string, std::function<void(Checkpoint&)>>> changes = {
         {"none", [](Checkpoint&) {}},
-        {"history zeroed", [](Checkpoint& c) { std::fill(c.f64["engine.history"].begin(), c.f64["engine.history"].end(), 0.0); }},
+        {"history zeroed",
+         [](Checkpoint& c) { std::fill(c.f64["engine.history"].begin(), c.f64["engine.history"].end(), 0.0); }},
         {"one velocity", [](Checkpoint& c) { c.f64["engine.state.v"][7] += 1e-9; }},
-        {"one bond broken", [](Checkpoint& c) {
+        {"one bond broken",
+         [](Checkpoint& c) {
              auto& br = c.i32["engine.bonds.broken"];
              *std::find(br.begin(), br.end(), 0) = 1;
          }},
-        {"forces zeroed", [](Checkpoint& c) { std::fill(c.f64["engine.state.f"].begin(), c.f64["engine.state.f"].end(), 0.0); }},
+        {"forces zeroed",
+         [](Checkpoint& c) { std::fill(c.f64["engine.state.f"].begin(), c.f64["engine.state.f"].end(), 0.0); }},
         {"moving wall", [](Checkpoint& c) { c.f64["engine.walls"][2 * 6] += 1e-9; }},
         {"body velocity", [](Checkpoint& c) { c.f64["engine.bodies"][0] *= 0.5; }},
     };
@@ -202,5 +204,5 @@ TEST(RestartEngine, RestoreIntoAnotherSceneIsRefused)
     }
 }
 
-} // namespace
-} // namespace stratadem
+}  // namespace
+}  // namespace stratadem

@@ -60,5 +60,5 @@ TEST(CheckpointKeys, BadValuesAndMisplacedKeysAreRefused)
     EXPECT_NE(e.find("checkpoint_every_slip"), std::string::npos) << e;
 }
 
-} // namespace
-} // namespace stratadem
+}  // namespace
+}  // namespace stratadem

@@ -30,11 +30,18 @@ using testing::TempDir;
 // 1500 x 800 m, coarse, 60 m of slip (a second or two of wall time): a checkpoint every 5 m, a
 // snapshot every 10 m, a frame every 4 m, and a growth layer every 20 m up to a sea level 60 m above
 // the cover, so that the first one (dozens of discs of random radii) falls after the kill
-const std::vector<std::string> kOverrides{
-    "fault_fold.resolution=coarse",      "fault_fold.width=1500",          "fault_fold.height=800",
-    "fault_fold.settle_time=10",         "fault_fold.slip=60",             "fault_fold.tip_x=750",
-    "fault_fold.frame_every=4",          "fault_fold.snapshot_every=10",   "fault_fold.growth_interval=5",
-    "fault_fold.sea_level_offset=60",    "output.checkpoint_every_slip=5", "output.checkpoint_every_wall=0"};
+const std::vector<std::string> kOverrides{"fault_fold.resolution=coarse",
+                                          "fault_fold.width=1500",
+                                          "fault_fold.height=800",
+                                          "fault_fold.settle_time=10",
+                                          "fault_fold.slip=60",
+                                          "fault_fold.tip_x=750",
+                                          "fault_fold.frame_every=4",
+                                          "fault_fold.snapshot_every=10",
+                                          "fault_fold.growth_interval=5",
+                                          "fault_fold.sea_level_offset=60",
+                                          "output.checkpoint_every_slip=5",
+                                          "output.checkpoint_every_wall=0"};
 
 std::vector<std::string> run_args(const std::string& out)
 {
@@ -105,7 +112,8 @@ TEST(RestartKill, KilledFaultFoldRunResumesBitIdentical)
     EXPECT_EQ(testing::compare_outputs(whole, killed, "snapshots"), "");
     EXPECT_EQ(testing::compare_outputs(whole, killed, "frames"), "");
     EXPECT_EQ(testing::h5_names(killed, "checkpoints").size(), 2u);
-    EXPECT_TRUE(testing::read_text_file(whole + "/snapshots.xdmf") == testing::read_text_file(killed + "/snapshots.xdmf"))
+    EXPECT_TRUE(testing::read_text_file(whole + "/snapshots.xdmf") ==
+                testing::read_text_file(killed + "/snapshots.xdmf"))
         << "snapshots.xdmf differs";
     // the time series too: the rows after the checkpoint were written again, the same, none twice
     const std::string thermo = testing::read_text_file(whole + "/thermo.csv");
@@ -113,5 +121,5 @@ TEST(RestartKill, KilledFaultFoldRunResumesBitIdentical)
     EXPECT_TRUE(thermo == testing::read_text_file(killed + "/thermo.csv")) << "thermo.csv differs";
 }
 
-} // namespace
-} // namespace stratadem
+}  // namespace
+}  // namespace stratadem

@@ -23,16 +23,17 @@ const StabilityCase& case_named(const std::vector<StabilityCase>& cs, const std:
     throw std::runtime_error("no case " + name);
 }
 
-} // namespace
+}  // namespace
 
 TEST(StabilityStudy, QuickSubsetPassesAndWritesTheTable)
 {
     TempDir tmp("stratadem-stability");
-    const std::vector<std::string> quick = {"dt_1.0",        "dt_1.2_safety", "dt_1.2_explicit", "dt_1.2_forced_chain",
-                                            "overlap_50pct", "bond_cascade",  "leave_domain",    "large_coordinates",
-                                            "section_narrower_than_element"};
-    std::vector<std::string> args = {"study", "stability", "--out", tmp / "out", "--scenes",
-                                     std::string(STRATADEM_SOURCE_DIR) + "/experiments/stability"};
+    const std::vector<std::string> quick = {
+        "dt_1.0",       "dt_1.2_safety", "dt_1.2_explicit",   "dt_1.2_forced_chain",          "overlap_50pct",
+        "bond_cascade", "leave_domain",  "large_coordinates", "section_narrower_than_element"};
+    std::vector<std::string> args = {"study",    "stability",
+                                     "--out",    tmp / "out",
+                                     "--scenes", std::string(STRATADEM_SOURCE_DIR) + "/experiments/stability"};
     for (const auto& q : quick) {
         args.push_back("--only");
         args.push_back(q);
@@ -61,10 +62,12 @@ TEST(StabilityStudy, DocTableIsSplicedBetweenTheMarkers)
 {
     TempDir tmp("stratadem-stability");
     const std::string doc = tmp / "doc.md";
-    std::ofstream(doc) << "# Title\n\nbefore\n\n<!-- stability-table:begin (written by stratadem study stability) -->\nold\n"
-                          "<!-- stability-table:end -->\n\nafter\n";
-    const int status = run_stratadem({"study", "stability", "--out", tmp / "out", "--doc", doc, "--only", "dt_1.2_safety",
-                                      "--scenes", std::string(STRATADEM_SOURCE_DIR) + "/experiments/stability"});
+    std::ofstream(doc)
+        << "# Title\n\nbefore\n\n<!-- stability-table:begin (written by stratadem study stability) -->\nold\n"
+           "<!-- stability-table:end -->\n\nafter\n";
+    const int status =
+        run_stratadem({"study", "stability", "--out", tmp / "out", "--doc", doc, "--only", "dt_1.2_safety", "--scenes",
+                       std::string(STRATADEM_SOURCE_DIR) + "/experiments/stability"});
     EXPECT_EQ(status, 0);
     std::ifstream in(doc);
     const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
@@ -142,7 +145,8 @@ TEST(StabilityStudy, TheCheckFailsWhenTheOutcomeIsNotTheExpectedOne)
         r.onset_stable = 1.001;
         r.onset_unstable = 1.0013;
         r.dt_critical = r.dt_global = r.dt_power = 1.0;
-        const std::string guard = "stability guard at step 10 (t = 1 s): runaway kinetic energy: particle id 8 at (1, 0) m";
+        const std::string guard =
+            "stability guard at step 10 (t = 1 s): runaway kinetic energy: particle id 8 at (1, 0) m";
         for (double f : c.margin_factors) r.margin.push_back({f, f < 1 ? "stable" : "guard", f < 1 ? "" : guard, 10});
         judge(c, r);
         EXPECT_TRUE(r.pass) << r.verdict;

@@ -48,12 +48,14 @@ protected:
     void TearDown() override { fs::remove_all(dir_); }
 
     //! Expect exit 2, the message to contain every fragment, and no run directory.
-    void expect_refused(const std::string& scene, const std::string& extra, std::initializer_list<std::string> fragments)
+    void expect_refused(const std::string& scene, const std::string& extra,
+                        std::initializer_list<std::string> fragments)
     {
         const fs::path out = dir_ / "run";
         const Outcome o = run_stratadem("run " + scene + " " + extra + " --out " + out.string() + " --quiet", dir_);
         EXPECT_EQ(o.status, 2) << o.output;
-        for (const auto& f : fragments) EXPECT_NE(o.output.find(f), std::string::npos) << "missing '" << f << "' in: " << o.output;
+        for (const auto& f : fragments)
+            EXPECT_NE(o.output.find(f), std::string::npos) << "missing '" << f << "' in: " << o.output;
         EXPECT_FALSE(fs::exists(out)) << "a run directory was left behind for " << scene;
         for (const auto& e : fs::directory_iterator(dir_))
             EXPECT_EQ(e.path().filename().string().find("run.partial"), std::string::npos) << e.path();
@@ -98,7 +100,8 @@ run_time = 1e-5
 std::string file_scene(const std::string& csv)
 {
     return "[scene]\nname = \"csv\"\n[[material]]\nname = \"sand\"\n[particles]\nsource = \"file\"\n"
-           "[particles.file]\npath = \"" + csv + "\"\nmaterial = \"sand\"\n";
+           "[particles.file]\npath = \"" +
+           csv + "\"\nmaterial = \"sand\"\n";
 }
 
 //! Files of `kind` (".toml", ".csv") directly in tests/data/bad, sorted.
@@ -111,7 +114,7 @@ std::vector<fs::path> bad_files(const std::string& kind)
     return out;
 }
 
-} // namespace
+}  // namespace
 
 // Every malformed scene in tests/data/bad, run by the program: exit 2, a message naming the file,
 // no run directory, and an earlier run directory (given as --out, and beside the new one) unchanged.
@@ -119,9 +122,12 @@ TEST_F(BadInput, EveryBadSceneFileKeepsAnEarlierRun)
 {
     const fs::path earlier = dir_ / "earlier";
     std::ofstream(dir_ / "tiny.toml") << kTinyScene;
-    ASSERT_EQ(run_stratadem("run " + (dir_ / "tiny.toml").string() + " --out " + earlier.string() + " --quiet", dir_).status, 0);
+    ASSERT_EQ(
+        run_stratadem("run " + (dir_ / "tiny.toml").string() + " --out " + earlier.string() + " --quiet", dir_).status,
+        0);
     const auto before = contents(earlier);
-    ASSERT_TRUE(before.count("config.resolved.toml") && before.count("log.txt") && before.count("snapshots/snap_0000.h5"));
+    ASSERT_TRUE(before.count("config.resolved.toml") && before.count("log.txt") &&
+                before.count("snapshots/snap_0000.h5"));
     const auto scenes = bad_files(".toml");
     ASSERT_GE(scenes.size(), 35u);
     for (const fs::path& scene : scenes) {
@@ -129,7 +135,8 @@ TEST_F(BadInput, EveryBadSceneFileKeepsAnEarlierRun)
         expect_refused(scene.string(), "", {"stratadem run: error: ", scene.string(), "expected"});
         const Outcome o = run_stratadem("run " + scene.string() + " --out " + earlier.string() + " --quiet", dir_);
         EXPECT_EQ(o.status, 2) << o.output;
-        EXPECT_EQ(o.output.find("already exists"), std::string::npos) << "the scene must be refused first: " << o.output;
+        EXPECT_EQ(o.output.find("already exists"), std::string::npos)
+            << "the scene must be refused first: " << o.output;
     }
     EXPECT_TRUE(contents(earlier) == before) << "the earlier run directory changed";
 }
@@ -148,17 +155,22 @@ TEST_F(BadInput, EveryBadParticleFile)
 }
 
 // The scene path names a directory, and a scene file that does not exist.
-TEST_F(BadInput, SceneIsADirectory) { expect_refused(bad, "", {bad, "is a directory", "expected a scene TOML file"}); }
+TEST_F(BadInput, SceneIsADirectory)
+{
+    expect_refused(bad, "", {bad, "is a directory", "expected a scene TOML file"});
+}
 
 // --out under a regular file (so its parent cannot be made): refused, the file kept as it was.
 TEST_F(BadInput, OutputUnderARegularFile)
 {
     const fs::path file = dir_ / "plain.txt";
     std::ofstream(file) << "earlier output\n";
-    const Outcome o = run_stratadem("run " + verify + "settling_column.toml --out " + (file / "run").string() + " --quiet", dir_);
+    const Outcome o =
+        run_stratadem("run " + verify + "settling_column.toml --out " + (file / "run").string() + " --quiet", dir_);
     EXPECT_EQ(o.status, 2) << o.output;
     EXPECT_NE(o.output.find("cannot create the parent of output directory '" + (file / "run").string() + "'"),
-              std::string::npos) << o.output;
+              std::string::npos)
+        << o.output;
     EXPECT_EQ(contents(dir_).at("plain.txt"), "earlier output\n");
 }
 
@@ -181,7 +193,8 @@ TEST_F(BadInput, OutputParentNotWritable)
     fs::create_directories(locked);
     fs::permissions(locked, fs::perms::owner_read | fs::perms::owner_exec);
     const bool root_like = ::access(locked.c_str(), W_OK) == 0;
-    const Outcome o = run_stratadem("run " + verify + "settling_column.toml --out " + (locked / "run").string() + " --quiet", dir_);
+    const Outcome o =
+        run_stratadem("run " + verify + "settling_column.toml --out " + (locked / "run").string() + " --quiet", dir_);
     fs::permissions(locked, fs::perms::owner_all);
     if (root_like) GTEST_SKIP() << "running with rights that write anywhere (root)";
     EXPECT_EQ(o.status, 2) << o.output;
@@ -189,20 +202,48 @@ TEST_F(BadInput, OutputParentNotWritable)
     EXPECT_TRUE(fs::is_empty(locked));
 }
 
-TEST_F(BadInput, UnknownKey) { expect_refused(bad + "unknown_key.toml", "", {"unknown_key.toml", "allowed here"}); }
-TEST_F(BadInput, WrongType) { expect_refused(bad + "wrong_type.toml", "", {"wrong_type.toml", "key '"}); }
-TEST_F(BadInput, NegativeRadius) { expect_refused(bad + "negative_radius.toml", "", {"negative_radius.toml", "radius"}); }
-TEST_F(BadInput, ZeroTimeStep) { expect_refused(bad + "dt_zero.toml", "", {"dt_zero.toml", "time.dt", "= 0"}); }
-TEST_F(BadInput, NegativeTimeStep) { expect_refused(bad + "dt_negative.toml", "", {"time.dt", "-"}); }
-TEST_F(BadInput, MissingParticleFile) { expect_refused(bad + "missing_particle_file.toml", "", {"particles.file.path", "does not exist"}); }
-TEST_F(BadInput, MissingSceneFile) { expect_refused(bad + "no_such_scene.toml", "", {"no_such_scene.toml", "does not exist"}); }
-TEST_F(BadInput, UnknownOverride) { expect_refused(verify + "settling_column.toml", "--set time.dtt=1", {"time.dtt"}); }
-TEST_F(BadInput, BadOverrideValue) { expect_refused(verify + "settling_column.toml", "--set time.safety=2", {"time.safety", "2"}); }
+TEST_F(BadInput, UnknownKey)
+{
+    expect_refused(bad + "unknown_key.toml", "", {"unknown_key.toml", "allowed here"});
+}
+TEST_F(BadInput, WrongType)
+{
+    expect_refused(bad + "wrong_type.toml", "", {"wrong_type.toml", "key '"});
+}
+TEST_F(BadInput, NegativeRadius)
+{
+    expect_refused(bad + "negative_radius.toml", "", {"negative_radius.toml", "radius"});
+}
+TEST_F(BadInput, ZeroTimeStep)
+{
+    expect_refused(bad + "dt_zero.toml", "", {"dt_zero.toml", "time.dt", "= 0"});
+}
+TEST_F(BadInput, NegativeTimeStep)
+{
+    expect_refused(bad + "dt_negative.toml", "", {"time.dt", "-"});
+}
+TEST_F(BadInput, MissingParticleFile)
+{
+    expect_refused(bad + "missing_particle_file.toml", "", {"particles.file.path", "does not exist"});
+}
+TEST_F(BadInput, MissingSceneFile)
+{
+    expect_refused(bad + "no_such_scene.toml", "", {"no_such_scene.toml", "does not exist"});
+}
+TEST_F(BadInput, UnknownOverride)
+{
+    expect_refused(verify + "settling_column.toml", "--set time.dtt=1", {"time.dtt"});
+}
+TEST_F(BadInput, BadOverrideValue)
+{
+    expect_refused(verify + "settling_column.toml", "--set time.safety=2", {"time.safety", "2"});
+}
 
 // Radii so small that the disc mass and the critical step underflow to 0: refused when the scene is built.
 TEST_F(BadInput, CriticalStepUnderflows)
 {
-    expect_refused(bad + "tiny_radius.toml", "", {"tiny_radius.toml", "key 'time.dt' = \"auto\"", "is finite and > 0, not 0 s"});
+    expect_refused(bad + "tiny_radius.toml", "",
+                   {"tiny_radius.toml", "key 'time.dt' = \"auto\"", "is finite and > 0, not 0 s"});
 }
 
 // An explicit dt above the critical step is refused before the run.

@@ -91,8 +91,8 @@ TEST(Deposition, FillsABoxOfAccommodationAndStopsWhenFull)
     // 0.819, interior 0.830. Bounds: >= 0.80 and >= 0.82.
     const double phi_box = area_fraction(placed, 0, kFloorR, kBox.width, kBox.sea_level);
     const double rmax = 15.625;
-    const double phi_in = area_fraction(placed, 2 * rmax, kFloorR + 2 * rmax, kBox.width - 2 * rmax,
-                                        kBox.sea_level - 2 * rmax);
+    const double phi_in =
+        area_fraction(placed, 2 * rmax, kFloorR + 2 * rmax, kBox.width - 2 * rmax, kBox.sea_level - 2 * rmax);
     RecordProperty("area_fraction_box", std::to_string(phi_box));
     RecordProperty("area_fraction_interior", std::to_string(phi_in));
     EXPECT_GE(phi_box, 0.80);
@@ -108,8 +108,7 @@ TEST(Deposition, FillsABoxOfAccommodationAndStopsWhenFull)
 
     // full: a second call adds nothing, whatever the seed
     const std::vector<Disc> all = joined(floor, placed);
-    for (std::uint64_t seed : {11, 12})
-        EXPECT_TRUE(fill(all, lim, seed, draw).empty()) << "seed " << seed;
+    for (std::uint64_t seed : {11, 12}) EXPECT_TRUE(fill(all, lim, seed, draw).empty()) << "seed " << seed;
 
     // and raising sea level by 100 m adds discs on top, only above the old deposit
     DepositionLimits higher = lim;
@@ -121,7 +120,10 @@ TEST(Deposition, FillsABoxOfAccommodationAndStopsWhenFull)
 
     // max_discs caps the count
     Random rng(11);
-    EXPECT_EQ(deposit(floor, lim, draw.sizes(), [&] { return draw.next(rng); }, 17).size(), 17u);
+    EXPECT_EQ(deposit(
+                  floor, lim, draw.sizes(), [&] { return draw.next(rng); }, 17)
+                  .size(),
+              17u);
 }
 
 TEST(Deposition, DeterministicForASeed)
@@ -170,5 +172,5 @@ TEST(Deposition, NothingWhereNoElementFits)
     EXPECT_TRUE(deposit(floor, kBox.limits(), {}, [&] { return std::size_t(0); }).empty());
 }
 
-} // namespace
-} // namespace stratadem
+}  // namespace
+}  // namespace stratadem

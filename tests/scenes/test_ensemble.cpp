@@ -166,7 +166,8 @@ TEST(Ensemble, ParallelAndMpiRanksAreBitIdenticalAndResume)
     {
         const std::string cfg = a + "/members/seed-2/config.resolved.toml";
         std::string text = read_text_file(cfg);
-        text.insert(text.find('\n') + 1, "# [[material]] and [[pair_rule]] merged from include = [\"/elsewhere/c.toml\"]\n");
+        text.insert(text.find('\n') + 1,
+                    "# [[material]] and [[pair_rule]] merged from include = [\"/elsewhere/c.toml\"]\n");
         std::ofstream(cfg, std::ios::trunc) << text;
     }
     auto [s4b, out4b] = run(ensemble_args(a, {"-j", "1"}), tmp);
@@ -301,5 +302,5 @@ TEST(Ensemble, BadInputExitsTwo)
     EXPECT_TRUE(contains(text, "not a directory")) << text;
 }
 
-} // namespace
-} // namespace stratadem
+}  // namespace
+}  // namespace stratadem

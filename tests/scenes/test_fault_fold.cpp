@@ -273,5 +273,5 @@ TEST(FaultFold, BadInputExitsTwoAndLeavesNoRunDirectory)
     EXPECT_NE(text.find("resolution"), std::string::npos) << text;
 }
 
-} // namespace
-} // namespace stratadem
+}  // namespace
+}  // namespace stratadem

@@ -242,5 +242,5 @@ TEST(Bonds, MinIdSkipsPairsBothBelowIt)
     EXPECT_EQ(bond_set(e->bonds()), full);
 }
 
-} // namespace
-} // namespace stratadem
+}  // namespace
+}  // namespace stratadem

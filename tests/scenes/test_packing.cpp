@@ -28,9 +28,9 @@ constexpr double kSlip = 100.0;
 
 std::vector<Disc> pregrowth_pack(std::uint64_t seed, Scene* keep = nullptr, double slip = kSlip)
 {
-    const SceneSpec spec = parse_scene(
-        small_fault_fold_toml(kWidth, kHeight, "medium", seed) + "slip = " + std::to_string(slip) + "\n",
-        "pack_test.toml");
+    const SceneSpec spec =
+        parse_scene(small_fault_fold_toml(kWidth, kHeight, "medium", seed) + "slip = " + std::to_string(slip) + "\n",
+                    "pack_test.toml");
     Scene scene = build_fault_fold(spec);
     std::vector<Disc> cover = cover_discs(*scene.engine);
     if (keep) *keep = std::move(scene);
@@ -158,5 +158,5 @@ TEST(RadiusDraw, MeanAndClassFrequencies)
     EXPECT_NEAR(rsum / n, mean, 0.02 * mean);
 }
 
-} // namespace
-} // namespace stratadem
+}  // namespace
+}  // namespace stratadem

@@ -20,15 +20,25 @@ namespace fs = std::filesystem;
 using testing::TempDir;
 
 const std::vector<std::string> kOverrides{
-    "fault_fold.width=1500", "fault_fold.height=800",    "fault_fold.settle_time=10",    "fault_fold.slip=8",
+    "fault_fold.width=1500", "fault_fold.height=800",    "fault_fold.settle_time=10",  "fault_fold.slip=8",
     "fault_fold.tip_x=750",  "fault_fold.frame_every=4", "fault_fold.snapshot_every=4"};
 
 std::vector<std::string> study_args(const std::string& out, const std::vector<std::string>& extra = {})
 {
-    std::vector<std::string> args{"study", "error-vs-time",
+    std::vector<std::string> args{"study",
+                                  "error-vs-time",
                                   testing::source_path("experiments/fault_fold/flexural_slip_weak_growth.toml"),
-                                  "--levels", "coarse:0.5", "coarse:0.25:0.35", "--seeds", "2", "-j", "2",
-                                  "--metric", "top_pregrowth_z_m@final", "--metric", "final_slip_m"};
+                                  "--levels",
+                                  "coarse:0.5",
+                                  "coarse:0.25:0.35",
+                                  "--seeds",
+                                  "2",
+                                  "-j",
+                                  "2",
+                                  "--metric",
+                                  "top_pregrowth_z_m@final",
+                                  "--metric",
+                                  "final_slip_m"};
     for (const auto& o : kOverrides) args.insert(args.end(), {"--set", o});
     args.insert(args.end(), extra.begin(), extra.end());
     args.insert(args.end(), {"--out", out});
@@ -77,14 +87,16 @@ TEST(StudyErrorTime, RunsLevelsComparesAndResumes)
                              std::string("slip_rate = ") + rate + "\n"));
     }
     if (::access("/usr/bin/python3", X_OK) == 0) {
-        EXPECT_TRUE(fs::is_regular_file(out + "/figures/error_vs_time.png")) << read_text_file(out + "/logs/plot_error_time.txt");
+        EXPECT_TRUE(fs::is_regular_file(out + "/figures/error_vs_time.png"))
+            << read_text_file(out + "/logs/plot_error_time.txt");
     }
 
     // resume: a rerun runs no member; --report-only runs nothing and gives the same report
     const auto t = fs::last_write_time(out + "/levels/coarse_0.5_0.35/members/seed-1/log.txt");
     auto [s2, text2] = run(study_args(out), tmp);
     ASSERT_EQ(s2, 0) << text2;
-    EXPECT_TRUE(contains(read_text_file(out + "/logs/coarse_0.5_0.35.txt"), "ensemble: ran 0, analysed 0, reused 2 of 2"));
+    EXPECT_TRUE(
+        contains(read_text_file(out + "/logs/coarse_0.5_0.35.txt"), "ensemble: ran 0, analysed 0, reused 2 of 2"));
     EXPECT_EQ(fs::last_write_time(out + "/levels/coarse_0.5_0.35/members/seed-1/log.txt"), t);
     auto [s3, text3] = run(study_args(out, {"--report-only", "--reference", "coarse:0.5"}), tmp);
     ASSERT_EQ(s3, 0) << text3;
@@ -97,10 +109,16 @@ TEST(StudyErrorTime, LevelsSetTheEstimateAndTheGrowthSettle)
 {
     TempDir tmp("stratadem-evt");
     const std::string out = tmp / "study";
-    std::vector<std::string> args{"study", "error-vs-time",
+    std::vector<std::string> args{"study",
+                                  "error-vs-time",
                                   testing::source_path("experiments/fault_fold/flexural_slip_weak_growth.toml"),
-                                  "--levels", "coarse:0.5:0.35:global:20", "coarse:0.5:0.35:local:2", "--seeds", "1",
-                                  "--metric", "final_slip_m"};
+                                  "--levels",
+                                  "coarse:0.5:0.35:global:20",
+                                  "coarse:0.5:0.35:local:2",
+                                  "--seeds",
+                                  "1",
+                                  "--metric",
+                                  "final_slip_m"};
     for (const auto& o : kOverrides) args.insert(args.end(), {"--set", o});
     args.insert(args.end(), {"--out", out});
     auto [s, text] = run(args, tmp);
@@ -113,7 +131,8 @@ TEST(StudyErrorTime, LevelsSetTheEstimateAndTheGrowthSettle)
     EXPECT_EQ(c["levels"][1]["growth_settle_s"], 2.0);
     EXPECT_EQ(c["reference"], "coarse:0.5:0.35");  // the global estimate and the longer settle
     const std::string plain = read_text_file(out + "/levels/coarse_0.5_0.35/members/seed-1/config.resolved.toml");
-    const std::string fast = read_text_file(out + "/levels/coarse_0.5_0.35_local_2/members/seed-1/config.resolved.toml");
+    const std::string fast =
+        read_text_file(out + "/levels/coarse_0.5_0.35_local_2/members/seed-1/config.resolved.toml");
     EXPECT_FALSE(contains(plain, "estimate = \"local\"")) << plain;
     EXPECT_TRUE(contains(fast, "estimate = \"local\"\n")) << fast;
     EXPECT_TRUE(contains(fast, "deposit_settle_time = 2.0\n")) << fast;
@@ -126,10 +145,13 @@ TEST(StudyErrorTime, BadInputExitsTwo)
     const std::string out = tmp / "study";
     const std::string scene = testing::source_path("experiments/fault_fold/flexural_slip_weak_growth.toml");
     const std::vector<std::pair<std::vector<std::string>, std::string>> cases{
-        {{"study", "error-vs-time", scene, "--levels", "coarse:abc", "coarse:0.25", "--out", out}, "slip rate (m/s) 'abc'"},
-        {{"study", "error-vs-time", scene, "--levels", "huge:0.5", "coarse:0.25", "--out", out}, "coarse, medium or paper"},
+        {{"study", "error-vs-time", scene, "--levels", "coarse:abc", "coarse:0.25", "--out", out},
+         "slip rate (m/s) 'abc'"},
+        {{"study", "error-vs-time", scene, "--levels", "huge:0.5", "coarse:0.25", "--out", out},
+         "coarse, medium or paper"},
         {{"study", "error-vs-time", scene, "--levels", "coarse:0.5:1.5", "coarse:0.25", "--out", out}, "(0, 1]"},
-        {{"study", "error-vs-time", scene, "--levels", "coarse", "coarse:0.25", "--out", out}, "RES:RATE[:SAFETY[:ESTIMATE[:SETTLE]]]"},
+        {{"study", "error-vs-time", scene, "--levels", "coarse", "coarse:0.25", "--out", out},
+         "RES:RATE[:SAFETY[:ESTIMATE[:SETTLE]]]"},
         {{"study", "error-vs-time", scene, "--levels", "coarse:0.5:0.35:fast", "coarse:0.25", "--out", out},
          "estimate 'fast' must be global or local"},
         {{"study", "error-vs-time", scene, "--levels", "coarse:0.5:0.35:local:-1", "coarse:0.25", "--out", out},
@@ -139,16 +161,17 @@ TEST(StudyErrorTime, BadInputExitsTwo)
          "time.estimate is set by each level"},
         {{"study", "error-vs-time", scene, "--levels", "coarse:0.25", "--out", out}, "at least 2 levels"},
         {{"study", "error-vs-time", scene, "--levels", "coarse:0.25", "coarse:0.25:0.35", "--out", out}, "given twice"},
-        {{"study", "error-vs-time", scene, "--levels", "coarse:0.5", "coarse:0.25", "--reference", "medium:0.25", "--out",
-          out},
+        {{"study", "error-vs-time", scene, "--levels", "coarse:0.5", "coarse:0.25", "--reference", "medium:0.25",
+          "--out", out},
          "not one of --levels"},
         {{"study", "error-vs-time", scene, "--levels", "coarse:0.5", "coarse:0.25", "--set", "time.safety=0.2", "--out",
           out},
          "set by each level"},
-        {{"study", "error-vs-time", scene, "--levels", "coarse:0.5", "coarse:0.25", "--metric", "nope@500", "--out", out},
-         "--metric 'nope@500'"},
-        {{"study", "error-vs-time", scene, "--levels", "coarse:0.5", "coarse:0.25", "--set", "fault_fold.dip=-5", "--out",
+        {{"study", "error-vs-time", scene, "--levels", "coarse:0.5", "coarse:0.25", "--metric", "nope@500", "--out",
           out},
+         "--metric 'nope@500'"},
+        {{"study", "error-vs-time", scene, "--levels", "coarse:0.5", "coarse:0.25", "--set", "fault_fold.dip=-5",
+          "--out", out},
          "fault_fold.dip"},
         {{"study", "error-vs-time", tmp / "missing.toml", "--levels", "coarse:0.5", "coarse:0.25", "--out", out},
          "not found"},
@@ -163,5 +186,5 @@ TEST(StudyErrorTime, BadInputExitsTwo)
     }
 }
 
-} // namespace
-} // namespace stratadem
+}  // namespace
+}  // namespace stratadem

@@ -31,12 +31,13 @@ protected:
 
 const std::string verify = std::string(STRATADEM_SOURCE_DIR) + "/experiments/verify/";
 
-} // namespace
+}  // namespace
 
 TEST_F(VerifyScene, SettlingColumnRunsAndLayersByHeight)
 {
     const fs::path out = dir_ / "column";
-    ASSERT_EQ(run("run " + verify + "settling_column.toml --set stages.settle_time=5 --out " + out.string() + " --quiet"), 0);
+    ASSERT_EQ(
+        run("run " + verify + "settling_column.toml --set stages.settle_time=5 --out " + out.string() + " --quiet"), 0);
     ASSERT_TRUE(fs::exists(out / "config.resolved.toml"));
     ASSERT_TRUE(fs::exists(out / "snapshots.xdmf"));
     const stratadem::Frame last = stratadem::read_snapshot((out / "snapshots" / "snap_0001.h5").string());

@@ -33,4 +33,4 @@ inline EngineParams quiet_params(double dt)
     return p;
 }
 
-} // namespace stratadem::testing
+}  // namespace stratadem::testing

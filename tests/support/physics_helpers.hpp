@@ -66,17 +66,20 @@ inline ById by_id(const HostState& h)
     return b;
 }
 
-inline ById by_id(const Engine& e) { return by_id(to_host(e.state())); }
+inline ById by_id(const Engine& e)
+{
+    return by_id(to_host(e.state()));
+}
 
 //! One listed pair, seen from the ids: n from id a to id b, fn compressive-positive, fs along
 //! t = (-n_y, n_x) of the force on a. r is the current centre distance, R = r_a + r_b.
 struct PairView {
     std::int64_t a = -1, b = -1;
-    int pair = -1;        //!< index in the engine's pair arrays
+    int pair = -1;  //!< index in the engine's pair arrays
     double r = 0, R = 0;
     double fn = 0, fs = 0;
-    double history = 0;   //!< tangential history of the pair (0 without friction), as stored
-    bool flipped = false; //!< true when the engine stores the pair as (b, a)
+    double history = 0;    //!< tangential history of the pair (0 without friction), as stored
+    bool flipped = false;  //!< true when the engine stores the pair as (b, a)
 };
 
 //! The listed pair between ids a and b (found = false when it is not listed).
@@ -262,11 +265,7 @@ struct Hasher {
             h *= 1099511628211ull;
         }
     }
-    template <class T>
-    void value(const T& v)
-    {
-        bytes(&v, sizeof(T));
-    }
+    template <class T> void value(const T& v) { bytes(&v, sizeof(T)); }
 };
 
 //! Bitwise hash of the whole particle state (every array, in id order), the bond list with its
@@ -318,8 +317,7 @@ inline std::uint64_t hash_engine_state(const Engine& e)
             const std::int64_t a = h.id(pi(p)), c = h.id(pj(p));
             entries.push_back({{std::min(a, c), std::max(a, c)}, hh(p)});
         }
-        std::sort(entries.begin(), entries.end(),
-                  [](const auto& l, const auto& r) { return l.first < r.first; });
+        std::sort(entries.begin(), entries.end(), [](const auto& l, const auto& r) { return l.first < r.first; });
         for (const auto& en : entries) {
             hs.value(en.first.first);
             hs.value(en.first.second);
@@ -341,4 +339,4 @@ inline void wall_reaction_sum(const Engine& e, const std::vector<int>& walls, do
     }
 }
 
-} // namespace stratadem::testing
+}  // namespace stratadem::testing

@@ -44,4 +44,4 @@ inline void append_line(const std::string& path, const std::string& line)
     std::ofstream(path, std::ios::app) << line << "\n";
 }
 
-} // namespace stratadem::testing
+}  // namespace stratadem::testing

@@ -45,7 +45,10 @@ inline int run_stratadem(const std::vector<std::string>& args, const std::string
 
 using stratadem::read_text_file;  // the whole content of a file ("" when it cannot be read)
 
-inline bool contains(const std::string& text, const std::string& what) { return text.find(what) != std::string::npos; }
+inline bool contains(const std::string& text, const std::string& what)
+{
+    return text.find(what) != std::string::npos;
+}
 
 //! Runs the stratadem binary with these arguments; returns its exit status and its stdout + stderr
 //! (captured in `log`, which is replaced).
@@ -61,8 +64,8 @@ inline std::pair<int, std::string> run_stratadem_capture(const std::vector<std::
 inline const std::vector<std::string>& small_fault_fold_overrides()
 {
     static const std::vector<std::string> overrides{
-        "fault_fold.resolution=coarse", "fault_fold.width=1500",     "fault_fold.height=800",
-        "fault_fold.settle_time=10",    "fault_fold.slip=8",         "fault_fold.tip_x=750",
+        "fault_fold.resolution=coarse", "fault_fold.width=1500",      "fault_fold.height=800",
+        "fault_fold.settle_time=10",    "fault_fold.slip=8",          "fault_fold.tip_x=750",
         "fault_fold.frame_every=4",     "fault_fold.snapshot_every=4"};
     return overrides;
 }
@@ -74,8 +77,7 @@ inline std::string source_path(const std::string& relative)
 }
 
 //! Minimal fault-fold scene: one cover material (flexural slip), no growth strata.
-inline std::string small_fault_fold_toml(double width, double height, const std::string& resolution,
-                                         std::uint64_t seed)
+inline std::string small_fault_fold_toml(double width, double height, const std::string& resolution, std::uint64_t seed)
 {
     std::ostringstream os;
     os.precision(17);
@@ -118,8 +120,7 @@ inline bool same_bits(const std::vector<Disc>& a, const std::vector<Disc>& b)
     return a.empty() || std::memcmp(a.data(), b.data(), a.size() * sizeof(Disc)) == 0;
 }
 
-template <class T>
-bool same_bits(const std::vector<T>& a, const std::vector<T>& b)
+template <class T> bool same_bits(const std::vector<T>& a, const std::vector<T>& b)
 {
     if (a.size() != b.size()) return false;
     return a.empty() || std::memcmp(a.data(), b.data(), a.size() * sizeof(T)) == 0;
@@ -167,4 +168,4 @@ inline std::vector<std::string> files_with_suffix(const std::string& dir, const 
     return out;
 }
 
-} // namespace stratadem::testing
+}  // namespace stratadem::testing

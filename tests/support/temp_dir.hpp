@@ -45,4 +45,4 @@ private:
     std::filesystem::path path_;
 };
 
-} // namespace stratadem::testing
+}  // namespace stratadem::testing

@@ -1,7 +1,7 @@
 // The breaching displacement (repro/breach.*): a clean step breaches where it appears; a transient step
 // (one frame, or short flickers of a noisy horizon), a step smaller than the minimum offset, a
-// contact-graph split without a step and a step of a layer draped over the fault without a tear do not count; the end of the run, snapshots, and persist = 0 (the
-// unguarded criterion).
+// contact-graph split without a step and a step of a layer draped over the fault without a tear do not count; the end
+// of the run, snapshots, and persist = 0 (the unguarded criterion).
 #include "repro/breach.hpp"
 
 #include <gtest/gtest.h>
@@ -50,7 +50,7 @@ TEST(Breach, CleanStepBreachesWhereItAppears)
     EXPECT_DOUBLE_EQ(r.slip_m, 100.0);
     EXPECT_DOUBLE_EQ(r.first_offset_m, 100.0);
     EXPECT_DOUBLE_EQ(r.slip_snapshots_m, 250.0);  // entry 10, the first snapshot after it
-    EXPECT_DOUBLE_EQ(r.split_slip_m, 100.0);  // a cut through the layer tears it
+    EXPECT_DOUBLE_EQ(r.split_slip_m, 100.0);      // a cut through the layer tears it
     EXPECT_DOUBLE_EQ(r.untorn_step_slip_m, 100.0);
     ASSERT_EQ(r.evidence.size(), 24u);
     EXPECT_FALSE(r.evidence[3]);
@@ -126,5 +126,5 @@ TEST(Breach, FirstPersistentFlag)
     EXPECT_EQ(first_persistent({}, 2), -1);
 }
 
-} // namespace
-} // namespace stratadem
+}  // namespace
+}  // namespace stratadem

@@ -19,7 +19,10 @@ namespace {
 using testing::contains;
 using testing::TempDir;
 
-std::vector<std::string> sh(const std::string& script) { return {"/bin/sh", "-c", script}; }
+std::vector<std::string> sh(const std::string& script)
+{
+    return {"/bin/sh", "-c", script};
+}
 
 TEST(ChildProcess, LogEnvironmentAndStatus)
 {
@@ -95,8 +98,9 @@ TEST(ChildProcess, AMemberDiesWithItsParent)
     // a shell stands in for the ensemble: it starts a long run with STRATADEM_PARENT_PID as die_with_parent
     // sets it, and is killed; the run goes with it
     TempDir tmp("stratadem-child");
-    std::string run = testing::shell_quote(STRATADEM_BINARY) + " run " +
-                      testing::shell_quote(testing::source_path("experiments/fault_fold/flexural_slip_weak_growth.toml"));
+    std::string run =
+        testing::shell_quote(STRATADEM_BINARY) + " run " +
+        testing::shell_quote(testing::source_path("experiments/fault_fold/flexural_slip_weak_growth.toml"));
     for (const auto& o : testing::small_fault_fold_overrides()) run += " --set " + o;
     run += " --set fault_fold.slip=1000 --out " + testing::shell_quote(tmp / "run") + " --quiet";
     const pid_t parent = start_child(
@@ -115,5 +119,5 @@ TEST(ChildProcess, AMemberDiesWithItsParent)
     if (!ended(member)) ::kill(member, SIGKILL);
 }
 
-} // namespace
-} // namespace stratadem
+}  // namespace
+}  // namespace stratadem

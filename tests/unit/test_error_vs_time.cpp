@@ -16,7 +16,10 @@ namespace {
 
 using nlohmann::json;
 
-json stat(double n, double mean, double sd) { return {{"n", n}, {"mean", mean}, {"sd", sd}}; }
+json stat(double n, double mean, double sd)
+{
+    return {{"n", n}, {"mean", mean}, {"sd", sd}};
+}
 
 //! An ensemble.json with one entry metric at 500 m and one summary metric.
 json ensemble(const json& dip, const json& breach)
@@ -101,7 +104,8 @@ TEST(ErrorVsTime, ToleranceWidensTheAllowance)
     EXPECT_EQ(c["recommendation"]["level"], "fast");
     ErrorStudyCriteria two_sd;
     two_sd.noise_factor = 2;
-    EXPECT_DOUBLE_EQ(compare_error_levels(three_levels(), 0, kMetrics, two_sd)["rows"][0]["allowance"].get<double>(), 4.0);
+    EXPECT_DOUBLE_EQ(compare_error_levels(three_levels(), 0, kMetrics, two_sd)["rows"][0]["allowance"].get<double>(),
+                     4.0);
 }
 
 TEST(ErrorVsTime, MissingValuesAndUnscoredRows)
@@ -197,5 +201,5 @@ TEST(ErrorVsTime, DoneLine)
     std::remove(path.c_str());
 }
 
-} // namespace
-} // namespace stratadem
+}  // namespace
+}  // namespace stratadem

@@ -18,7 +18,8 @@ namespace {
 
 const fs::path kRegressions = fs::path(STRATADEM_SOURCE_DIR) / "tests" / "fuzz" / "regressions";
 
-std::vector<fs::path> files_in(const fs::path& dir) {
+std::vector<fs::path> files_in(const fs::path& dir)
+{
     std::vector<fs::path> out;
     for (const auto& e : fs::directory_iterator(dir))
         if (e.is_regular_file()) out.push_back(e.path());
@@ -26,15 +27,17 @@ std::vector<fs::path> files_in(const fs::path& dir) {
     return out;
 }
 
-std::string text_of(const fs::path& p) {
+std::string text_of(const fs::path& p)
+{
     std::ostringstream ss;
     ss << std::ifstream(p, std::ios::binary).rdbuf();
     return ss.str();
 }
 
-} // namespace
+}  // namespace
 
-TEST(FuzzRegressions, SceneInputsAreRefusedOrReadCleanly) {
+TEST(FuzzRegressions, SceneInputsAreRefusedOrReadCleanly)
+{
     const auto files = files_in(kRegressions / "scene");
     ASSERT_FALSE(files.empty());
     for (const fs::path& p : files) {
@@ -49,14 +52,16 @@ TEST(FuzzRegressions, SceneInputsAreRefusedOrReadCleanly) {
     }
 }
 
-TEST(FuzzRegressions, ParticleInputsAreRefusedOrReadCleanly) {
+TEST(FuzzRegressions, ParticleInputsAreRefusedOrReadCleanly)
+{
     const auto files = files_in(kRegressions / "particle_file");
     ASSERT_FALSE(files.empty());
     for (const fs::path& p : files) {
         SCOPED_TRACE(p.filename().string());
         for (int default_material : {-1, 1}) {
             try {
-                const ParticleTable t = parse_particle_csv(text_of(p), "fuzz.csv", {"sand", "shale", "0"}, default_material);
+                const ParticleTable t =
+                    parse_particle_csv(text_of(p), "fuzz.csv", {"sand", "shale", "0"}, default_material);
                 EXPECT_GT(t.size(), 0u);
                 for (std::size_t i = 0; i < t.size(); ++i) EXPECT_GT(t.r[i], 0.0);
             } catch (const ConfigError& e) {

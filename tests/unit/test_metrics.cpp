@@ -32,7 +32,10 @@ using namespace stratadem;
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
-double deg(double rad) { return rad * 180.0 / kPi; }
+double deg(double rad)
+{
+    return rad * 180.0 / kPi;
+}
 
 //! Bin centres 10, 30, ... over [0, 6000] (w = 20 m).
 std::vector<double> grid(double w = 20.0, double width = 6000.0)
@@ -136,22 +139,22 @@ std::vector<GroupBlocks> blocks_of_layers(const Frame& f)
 
 using stratadem::testing::TempDir;
 
-} // namespace
+}  // namespace
 
 TEST(Metrics, RunningMedianSkipsNanAndRespectsBarrier)
 {
     const double nan = metrics_nan;
     const std::vector<double> v{1, 9, 2, nan, 3, 100, 4, 5};
     const std::vector<double> m = running_median(v, 5);
-    EXPECT_DOUBLE_EQ(m[0], 1.0);     // an end bin keeps its value (window shrunk to 1)
-    EXPECT_DOUBLE_EQ(m[1], 2.0);     // {1, 9, 2}
-    EXPECT_DOUBLE_EQ(m[2], 2.5);     // {1, 9, 2, NaN, 3}: even count -> mean of the middle two
-    EXPECT_TRUE(std::isnan(m[3]));   // a dropped bin stays dropped
-    EXPECT_DOUBLE_EQ(m[5], 4.5);     // bins 3..7 = {NaN, 3, 100, 4, 5}: the outlier does not pull it
+    EXPECT_DOUBLE_EQ(m[0], 1.0);    // an end bin keeps its value (window shrunk to 1)
+    EXPECT_DOUBLE_EQ(m[1], 2.0);    // {1, 9, 2}
+    EXPECT_DOUBLE_EQ(m[2], 2.5);    // {1, 9, 2, NaN, 3}: even count -> mean of the middle two
+    EXPECT_TRUE(std::isnan(m[3]));  // a dropped bin stays dropped
+    EXPECT_DOUBLE_EQ(m[5], 4.5);    // bins 3..7 = {NaN, 3, 100, 4, 5}: the outlier does not pull it
     const std::vector<double> b = running_median(v, 5, 4);  // bins < 4 and >= 4 never mix
-    EXPECT_DOUBLE_EQ(b[2], 5.5);     // {9, 2, NaN}: bin 3 is the last before the barrier
-    EXPECT_DOUBLE_EQ(b[4], 3.0);     // first bin after the barrier: kept
-    EXPECT_DOUBLE_EQ(b[5], 4.0);     // {3, 100, 4}
+    EXPECT_DOUBLE_EQ(b[2], 5.5);                            // {9, 2, NaN}: bin 3 is the last before the barrier
+    EXPECT_DOUBLE_EQ(b[4], 3.0);                            // first bin after the barrier: kept
+    EXPECT_DOUBLE_EQ(b[5], 4.0);                            // {3, 100, 4}
     EXPECT_DOUBLE_EQ(b[7], 5.0);
 }
 
@@ -270,8 +273,7 @@ TEST(Metrics, BedDipAtTheFaultUpturnedAndTurnedDown)
     fault.slip = 200;
     for (const double sign : {1.0, -1.0}) {
         std::vector<double> z;
-        for (const double c : x)
-            z.push_back(c < 3000 ? 1500.0 : 1000.0 + sign * t * std::max(0.0, 3500.0 - c));
+        for (const double c : x) z.push_back(c < 3000 ? 1500.0 : 1000.0 + sign * t * std::max(0.0, 3500.0 - c));
         const Horizon h = make_horizon(x, z, fault, bins20());
         ASSERT_TRUE(h.offset);
         ASSERT_NEAR(h.split_x, 3000, 1e-9);
@@ -584,7 +586,7 @@ TEST(Metrics, LayerEndsApartAlsoWhenItsPiecesAreSmall)
 
 TEST(Metrics, BondedBlocksOfALayerAreItsBondComponents)
 {
-    Frame f = layered_pack(600, 300, 10, 100);  // layers 0, 1, 2 of 100 m, hexagonal: neighbours touch
+    Frame f = layered_pack(600, 300, 10, 100);    // layers 0, 1, 2 of 100 m, hexagonal: neighbours touch
     for (std::size_t i = 0; i < f.x.size(); ++i)  // a joint 1 m wide through layer 2 at x = 300 m
         if (f.layer[i] == 2 && f.x[i] > 300.0) f.x[i] += 1.0;
     for (int k = 0; k < 3; ++k) {  // three grains in layer 1, 0.05 m apart: too few for a block
@@ -737,7 +739,8 @@ TEST(Metrics, AnalyseCommand)
     EXPECT_EQ(analyse_run_directory(o), ExitStatus::bad_input);  // no frames
 
     // a resolved configuration of the real scene, and synthetic frames on its geometry
-    const SceneSpec spec = read_scene(std::string(STRATADEM_SOURCE_DIR) + "/experiments/fault_fold/flexural_slip_weak_growth.toml");
+    const SceneSpec spec =
+        read_scene(std::string(STRATADEM_SOURCE_DIR) + "/experiments/fault_fold/flexural_slip_weak_growth.toml");
     write_file_atomically((run / "config.resolved.toml").string(), to_toml(spec));
     const double tip = spec.fault_fold.tip_x < 0 ? 0.5 * spec.fault_fold.width : spec.fault_fold.tip_x;
     Provenance p;
@@ -774,7 +777,8 @@ TEST(Metrics, AnalyseCommand)
         EXPECT_NE(json.find(key), std::string::npos) << key;
     // four entries: slip 0 (snapshot), 25, 50 (frames), 75 (the snapshot stands for frame 2)
     std::size_t entries = 0;
-    for (std::size_t pos = json.find("\"file\":"); pos != std::string::npos; pos = json.find("\"file\":", pos + 1)) ++entries;
+    for (std::size_t pos = json.find("\"file\":"); pos != std::string::npos; pos = json.find("\"file\":", pos + 1))
+        ++entries;
     EXPECT_EQ(entries, 4u);
     EXPECT_EQ(json.find("frames/frame_0002.h5"), std::string::npos);
     // the breach criterion: half a coarse layer (55 m x 4 / 2) and two following entries
@@ -792,7 +796,8 @@ TEST(Metrics, AnalyseBreachNeedsTheCoverTornThroughItsTop)
     // crack: the top layer alone torn along the fault's up-dip projection and its hanging-wall part dropped
     // by 200 m, the layer below intact; or a cut: everything right of the projection dropped by 250 m,
     // more than a layer is thick, and every layer's bonds across it broken
-    const SceneSpec spec = read_scene(std::string(STRATADEM_SOURCE_DIR) + "/experiments/fault_fold/flexural_slip_weak_growth.toml");
+    const SceneSpec spec =
+        read_scene(std::string(STRATADEM_SOURCE_DIR) + "/experiments/fault_fold/flexural_slip_weak_growth.toml");
     Provenance p;
     p.scene_name = "synthetic";
     for (const bool cut : {false, true}) {
@@ -809,8 +814,10 @@ TEST(Metrics, AnalyseBreachNeedsTheCoverTornThroughItsTop)
                 break_bonds_along(g, 3125, 70, cut ? -1 : 6);  // the bonds the step tears
                 for (std::size_t i = 0; i < g.x.size(); ++i) {
                     if (g.x[i] <= 3125 - g.y[i] / std::tan(70 * kPi / 180)) continue;
-                    if (cut) g.y[i] -= 250;
-                    else if (g.layer[i] == 6) g.y[i] -= 200;
+                    if (cut)
+                        g.y[i] -= 250;
+                    else if (g.layer[i] == 6)
+                        g.y[i] -= 200;
                 }
             }
             write_snapshot((run / ("frames/frame_000" + std::to_string(k) + ".h5")).string(), g, p);
@@ -836,9 +843,9 @@ TEST(Metrics, AnalyseBreachNeedsTheCoverTornThroughItsTop)
             EXPECT_DOUBLE_EQ(m["summary"]["bond_band_breach_slip_m"].get<double>(), 75.0);  // the cross-check agrees
             EXPECT_EQ(m["entries"][3]["horizons"][0]["broken_bonds_in_band"], 4);  // one bond in each of 4 rows
         } else {
-            EXPECT_TRUE(m["summary"]["breach_slip_m"].is_null());  // a crack over an intact layer
+            EXPECT_TRUE(m["summary"]["breach_slip_m"].is_null());            // a crack over an intact layer
             EXPECT_TRUE(m["summary"]["bond_band_breach_slip_m"].is_null());  // nothing broke below it
-            o.breach_torn_depth_m = 0;                               // without the depth: a "breach"
+            o.breach_torn_depth_m = 0;                                       // without the depth: a "breach"
             ::testing::internal::CaptureStdout();
             ASSERT_EQ(analyse_run_directory(o), ExitStatus::done);
             ::testing::internal::GetCapturedStdout();

@@ -17,9 +17,10 @@ namespace {
 const std::string kBad = std::string(STRATADEM_SOURCE_DIR) + "/tests/data/bad/";
 const std::vector<std::string> kMaterials{"sand", "shale"};
 
-} // namespace
+}  // namespace
 
-TEST(ParticleFile, ColumnsInAnyOrderWithCommentsAndBlankLines) {
+TEST(ParticleFile, ColumnsInAnyOrderWithCommentsAndBlankLines)
+{
     const ParticleTable t = parse_particle_csv(
         "# made by hand\r\n\r\nlayer, r, material, x, y\r\n0, 0.01, sand, 1.5, -2\r\n\n# middle\n3,2e-3,1,0,0\n",
         "p.csv", kMaterials);
@@ -31,7 +32,8 @@ TEST(ParticleFile, ColumnsInAnyOrderWithCommentsAndBlankLines) {
     EXPECT_EQ(t.layer, (std::vector<int>{0, 3}));
 }
 
-TEST(ParticleFile, DefaultMaterialAndLayer) {
+TEST(ParticleFile, DefaultMaterialAndLayer)
+{
     const ParticleTable t = parse_particle_csv("x,y,r\n0,0,1\n2,0,1\n", "p.csv", kMaterials, 1);
     EXPECT_EQ(t.material, (std::vector<int>{1, 1}));
     EXPECT_EQ(t.layer, (std::vector<int>{0, 0}));
@@ -39,7 +41,8 @@ TEST(ParticleFile, DefaultMaterialAndLayer) {
     EXPECT_NE(e.find("'material'"), std::string::npos) << e;
 }
 
-TEST(ParticleFile, ReadsAFile) {
+TEST(ParticleFile, ReadsAFile)
+{
     const fs::path p = fs::temp_directory_path() / "stratadem_particles_ok.csv";
     std::ofstream(p) << "x,y,r,material\n0,0,0.5,shale\n";
     const ParticleTable t = read_particle_file(p.string(), kMaterials);
@@ -48,7 +51,8 @@ TEST(ParticleFile, ReadsAFile) {
     EXPECT_EQ(t.material[0], 1);
 }
 
-TEST(ParticleFile, MissingOrDirectory) {
+TEST(ParticleFile, MissingOrDirectory)
+{
     std::string e = error_of([] { read_particle_file(kBad + "no_such.csv", kMaterials, 0); });
     EXPECT_NE(e.find("no_such.csv"), std::string::npos) << e;
     EXPECT_NE(e.find("does not exist"), std::string::npos) << e;
@@ -56,7 +60,8 @@ TEST(ParticleFile, MissingOrDirectory) {
     EXPECT_NE(e.find("is a directory"), std::string::npos) << e;
 }
 
-TEST(ParticleFile, Unreadable) {
+TEST(ParticleFile, Unreadable)
+{
     const fs::path p = fs::temp_directory_path() / "stratadem_particles_locked.csv";
     std::ofstream(p) << "x,y,r\n0,0,1\n";
     fs::permissions(p, fs::perms::none);
@@ -95,7 +100,8 @@ const BadParticles kBadParticles[] = {
 
 class ParticleFileBad : public ::testing::TestWithParam<BadParticles> {};
 
-TEST_P(ParticleFileBad, MessageNamesFileLineColumnAndValue) {
+TEST_P(ParticleFileBad, MessageNamesFileLineColumnAndValue)
+{
     const BadParticles& c = GetParam();
     const std::string e = error_of([&] { read_particle_file(kBad + c.file, kMaterials, 0); });
     ASSERT_FALSE(e.empty()) << c.file << " was accepted";
@@ -111,7 +117,8 @@ INSTANTIATE_TEST_SUITE_P(ParticleFile, ParticleFileBad, ::testing::ValuesIn(kBad
                              return f.substr(0, f.find('.'));
                          });
 
-TEST(ParticleFile, EveryBadParticleFileHasACase) {
+TEST(ParticleFile, EveryBadParticleFileHasACase)
+{
     for (const auto& e : fs::directory_iterator(kBad)) {
         const std::string name = e.path().filename().string();
         if (e.path().extension() != ".csv") continue;

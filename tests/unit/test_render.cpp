@@ -81,7 +81,7 @@ bool dark(std::uint32_t rgb)
     return ((rgb >> 16) & 0xff) < 80 && ((rgb >> 8) & 0xff) < 80 && (rgb & 0xff) < 80;
 }
 
-} // namespace
+}  // namespace
 
 TEST(Render, WritesPngOfLayoutSizeWithValidHeader)
 {
@@ -120,8 +120,7 @@ TEST(Render, DiscCentresHaveTheirLayerColour)
 
     // expected colour of each row (row 0 kinematic), written out so the palette itself is checked
     const std::uint32_t yellow = 0xf2d16b, red = 0xc8553d, green = 0x6a994e, blue = 0x3d6fb6;
-    const std::uint32_t by_row[13] = {0,     yellow, yellow, red,    red,    green, green,
-                                      red,   red,    yellow, yellow, blue,   blue};
+    const std::uint32_t by_row[13] = {0, yellow, yellow, red, red, green, green, red, red, yellow, yellow, blue, blue};
     for (std::size_t i = 0; i < f.x.size(); ++i) {
         const int row = static_cast<int>(f.y[i] / 10.0);
         const std::uint32_t want = row == 0 ? particle_colour(0, 0, f.body[i]) : by_row[row];
@@ -152,8 +151,10 @@ TEST(Render, GrowthColoursCountFromThePackagesFirstLayer)
     // growth layer ids restarting at 0 in each package give the same picture as global ids
     Frame global = layered_frame(), local = layered_frame();
     for (std::size_t i = 0; i < local.x.size(); ++i)
-        if (local.package[i] == 1) local.layer[i] -= 4;
-        else if (local.package[i] == 2) local.layer[i] -= 8;
+        if (local.package[i] == 1)
+            local.layer[i] -= 4;
+        else if (local.package[i] == 2)
+            local.layer[i] -= 8;
     TempDir dir;
     RenderOptions o;
     o.width_px = 600;
@@ -245,7 +246,7 @@ TEST(Render, BrokenBondsAndBodiesOverlays)
     render_frame(f, dir.file("bonds.png"), o);
     const RgbImage plain = read_png(dir.file("plain.png")), bonds = read_png(dir.file("bonds.png"));
     EXPECT_EQ(pixel_at(plain, t, 55.0, 5.0), particle_colour(0, 0, 0));
-    EXPECT_TRUE(dark(pixel_at(bonds, t, 55.0, 5.0)));   // on the broken bond's line
+    EXPECT_TRUE(dark(pixel_at(bonds, t, 55.0, 5.0)));                     // on the broken bond's line
     EXPECT_EQ(pixel_at(bonds, t, 215.0, 5.0), particle_colour(0, 0, 1));  // unbroken bonds are not drawn
     EXPECT_EQ(pixel_at(bonds, t, 15.0, 15.0), pixel_at(plain, t, 15.0, 15.0));
 

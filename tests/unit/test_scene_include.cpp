@@ -14,9 +14,12 @@ namespace fs = std::filesystem;
 namespace {
 
 //! A scene with hex particles of `material`; `head` goes at the top (the include line).
-std::string scene_text(const std::string& head, const std::string& own = "", const std::string& material = "rock") {
-    return head + "\n[scene]\nname = \"inc\"\n" + own + "\n[particles]\nsource = \"hex\"\n[particles.hex]\n"
-                  "rows = 2\ncols = 2\nradius = 0.01\nmaterial = \"" + material + "\"\n";
+std::string scene_text(const std::string& head, const std::string& own = "", const std::string& material = "rock")
+{
+    return head + "\n[scene]\nname = \"inc\"\n" + own +
+           "\n[particles]\nsource = \"hex\"\n[particles.hex]\n"
+           "rows = 2\ncols = 2\nradius = 0.01\nmaterial = \"" +
+           material + "\"\n";
 }
 
 const std::string kCalibrated = R"([[material]]
@@ -35,14 +38,16 @@ mu = 0.2
 )";
 
 //! Expects `e` to contain every fragment.
-void expect_all(const std::string& e, std::initializer_list<std::string> fragments) {
+void expect_all(const std::string& e, std::initializer_list<std::string> fragments)
+{
     ASSERT_FALSE(e.empty()) << "no error";
     for (const auto& f : fragments) EXPECT_NE(e.find(f), std::string::npos) << "'" << f << "' missing in: " << e;
 }
 
-} // namespace
+}  // namespace
 
-TEST(SceneInclude, IncludedMaterialsComeBeforeTheScenesOwn) {
+TEST(SceneInclude, IncludedMaterialsComeBeforeTheScenesOwn)
+{
     const stratadem::testing::TestFolder d("stratadem_include_");
     d.write("lab/calibrated.toml", kCalibrated);
     const SceneSpec s = read_scene(
@@ -58,7 +63,8 @@ TEST(SceneInclude, IncludedMaterialsComeBeforeTheScenesOwn) {
     EXPECT_EQ(s.pair_rules[0].kn, 1e9);  // the softer of the two
 }
 
-TEST(SceneInclude, SceneMaterialAndPairRuleReplaceIncludedOnes) {
+TEST(SceneInclude, SceneMaterialAndPairRuleReplaceIncludedOnes)
+{
     const stratadem::testing::TestFolder d("stratadem_include_");
     d.write("calibrated.toml", kCalibrated);
     const std::string own = "[[material]]\nname = \"clay\"\nkn = 5.0e8\n"
@@ -74,7 +80,8 @@ TEST(SceneInclude, SceneMaterialAndPairRuleReplaceIncludedOnes) {
     EXPECT_EQ(s.pair_rules[0].kn, 5e8);
 }
 
-TEST(SceneInclude, SeveralFilesRelativeAndAbsolute) {
+TEST(SceneInclude, SeveralFilesRelativeAndAbsolute)
+{
     const stratadem::testing::TestFolder d("stratadem_include_");
     d.write("lib/rock.toml", "[[material]]\nname = \"rock\"\n");
     const std::string clay = d.write("lib/clay.toml", "[[material]]\nname = \"clay\"\n");
@@ -85,7 +92,8 @@ TEST(SceneInclude, SeveralFilesRelativeAndAbsolute) {
     EXPECT_EQ(s.materials[1].name, "clay");
 }
 
-TEST(SceneInclude, ResolvedTomlReadsBackWithoutTheInclude) {
+TEST(SceneInclude, ResolvedTomlReadsBackWithoutTheInclude)
+{
     const stratadem::testing::TestFolder d("stratadem_include_");
     d.write("calibrated.toml", kCalibrated);
     const SceneSpec s = read_scene(d.write("scene.toml", scene_text("include = [\"calibrated.toml\"]")));
@@ -103,7 +111,8 @@ TEST(SceneInclude, ResolvedTomlReadsBackWithoutTheInclude) {
     EXPECT_EQ(to_toml(r), to_toml(s));
 }
 
-TEST(SceneInclude, IncludeGivenBySet) {
+TEST(SceneInclude, IncludeGivenBySet)
+{
     const stratadem::testing::TestFolder d("stratadem_include_");
     d.write("calibrated.toml", kCalibrated);
     const SceneSpec s = read_scene(d.write("scene.toml", scene_text("", "[[material]]\nname = \"rock\"\n")),
@@ -112,7 +121,8 @@ TEST(SceneInclude, IncludeGivenBySet) {
     EXPECT_EQ(s.materials[0].kn, 2e9);  // the scene's own rock replaced the calibrated one
 }
 
-TEST(SceneInclude, MissingOrDirectoryInclude) {
+TEST(SceneInclude, MissingOrDirectoryInclude)
+{
     const stratadem::testing::TestFolder d("stratadem_include_");
     const std::string scene = d.write("scene.toml", scene_text("include = [\"no_such.toml\"]"));
     expect_all(error_of([&] { read_scene(scene); }),
@@ -121,18 +131,22 @@ TEST(SceneInclude, MissingOrDirectoryInclude) {
     const std::string dir = d.write("dir.toml", scene_text("include = [\"folder.toml\"]"));
     expect_all(error_of([&] { read_scene(dir); }), {dir + ":1", "key 'include'", "\"folder.toml\"", "not a directory"});
     const std::string dev = d.write("dev.toml", scene_text("include = [\"/dev/null\"]"));
-    expect_all(error_of([&] { read_scene(dev); }), {dev + ":1", "key 'include'", "\"/dev/null\"", "a regular TOML file"});
+    expect_all(error_of([&] { read_scene(dev); }),
+               {dev + ":1", "key 'include'", "\"/dev/null\"", "a regular TOML file"});
 }
 
-TEST(SceneInclude, IncludeOfTheWrongType) {
+TEST(SceneInclude, IncludeOfTheWrongType)
+{
     const stratadem::testing::TestFolder d("stratadem_include_");
     for (const char* v : {"\"calibrated.toml\"", "[1]", "[\"\"]", "{a = 1}"}) {
         const std::string scene = d.write("scene.toml", scene_text(std::string("include = ") + v));
-        expect_all(error_of([&] { read_scene(scene); }), {scene + ":1", "key 'include'", "an array of TOML file names"});
+        expect_all(error_of([&] { read_scene(scene); }),
+                   {scene + ":1", "key 'include'", "an array of TOML file names"});
     }
 }
 
-TEST(SceneInclude, IncludedFileHoldsOnlyMaterialsAndPairRules) {
+TEST(SceneInclude, IncludedFileHoldsOnlyMaterialsAndPairRules)
+{
     const stratadem::testing::TestFolder d("stratadem_include_");
     const std::string inc = d.write("inc.toml", "[[material]]\nname = \"rock\"\n[time]\ndt = 1e-6\n");
     const std::string scene = d.write("scene.toml", scene_text("include = [\"inc.toml\"]"));
@@ -145,7 +159,8 @@ TEST(SceneInclude, IncludedFileHoldsOnlyMaterialsAndPairRules) {
                {inc + ": key 'material' = (missing)", "at least one [[material]] or [[pair_rule]]"});
 }
 
-TEST(SceneInclude, ErrorsInAnIncludedFileNameThatFile) {
+TEST(SceneInclude, ErrorsInAnIncludedFileNameThatFile)
+{
     const stratadem::testing::TestFolder d("stratadem_include_");
     const std::string inc = d.write("inc.toml", "[[material]]\nname = \"rock\"\nkn = -1.0\n");
     const std::string scene = d.write("scene.toml", scene_text("include = [\"inc.toml\"]"));
@@ -157,15 +172,17 @@ TEST(SceneInclude, ErrorsInAnIncludedFileNameThatFile) {
     expect_all(error_of([&] { read_scene(scene); }), {inc + ":1:", "TOML syntax error"});
 }
 
-TEST(SceneInclude, NamesUniqueAcrossIncludedFiles) {
+TEST(SceneInclude, NamesUniqueAcrossIncludedFiles)
+{
     const stratadem::testing::TestFolder d("stratadem_include_");
     d.write("a.toml", "[[material]]\nname = \"rock\"\n");
     const std::string b = d.write("b.toml", "[[material]]\nname = \"rock\"\n");
     const std::string scene = d.write("scene.toml", scene_text("include = [\"a.toml\", \"b.toml\"]"));
-    expect_all(error_of([&] { read_scene(scene); }),
-               {b + ":2", "key 'material[0].name' = \"rock\"", "not used by another [[material]] of the included files"});
+    expect_all(error_of([&] { read_scene(scene); }), {b + ":2", "key 'material[0].name' = \"rock\"",
+                                                      "not used by another [[material]] of the included files"});
     // within the scene itself a name is still unique, even when it replaces an included one
-    const std::string twice = d.write(
-        "twice.toml", scene_text("include = [\"a.toml\"]", "[[material]]\nname = \"rock\"\n[[material]]\nname = \"rock\"\n"));
+    const std::string twice =
+        d.write("twice.toml",
+                scene_text("include = [\"a.toml\"]", "[[material]]\nname = \"rock\"\n[[material]]\nname = \"rock\"\n"));
     expect_all(error_of([&] { read_scene(twice); }), {twice, "key 'material[1].name' = \"rock\""});
 }

@@ -33,10 +33,14 @@ radius = 0.01
 material = "sand"
 )";
 
-auto tie_vec(const Vec2& v) { return std::tie(v.x, v.y); }
+auto tie_vec(const Vec2& v)
+{
+    return std::tie(v.x, v.y);
+}
 
 //! Every field of two specs, except source_file and resolved_toml.
-void expect_same(const SceneSpec& a, const SceneSpec& b) {
+void expect_same(const SceneSpec& a, const SceneSpec& b)
+{
     EXPECT_EQ(std::tie(a.name, a.seed, a.damping, a.cohesion), std::tie(b.name, b.seed, b.damping, b.cohesion));
     EXPECT_EQ(tie_vec(a.gravity), tie_vec(b.gravity));
     ASSERT_EQ(a.materials.size(), b.materials.size());
@@ -89,9 +93,10 @@ void expect_same(const SceneSpec& a, const SceneSpec& b) {
                        b.output.snapshot_every, b.output.progress_every));
 }
 
-} // namespace
+}  // namespace
 
-TEST(SceneReader, GoodSceneReads) {
+TEST(SceneReader, GoodSceneReads)
+{
     const SceneSpec s = read_scene(kData + "good_scene.toml");
     EXPECT_EQ(s.name, "good");
     EXPECT_EQ(s.seed, 7u);
@@ -116,7 +121,8 @@ TEST(SceneReader, GoodSceneReads) {
     EXPECT_FALSE(s.resolved_toml.empty());
 }
 
-TEST(SceneReader, DefaultsFilled) {
+TEST(SceneReader, DefaultsFilled)
+{
     const SceneSpec s = parse_scene(kMinimal, "minimal.toml");
     EXPECT_EQ(s.seed, 1u);
     EXPECT_EQ(s.gravity.x, 0.0);
@@ -149,7 +155,8 @@ TEST(SceneReader, DefaultsFilled) {
         EXPECT_NE(s.resolved_toml.find(key), std::string::npos) << key << "\n" << s.resolved_toml;
 }
 
-TEST(SceneReader, IntegerAcceptedForFloat) {
+TEST(SceneReader, IntegerAcceptedForFloat)
+{
     const SceneSpec s = parse_scene(kMinimal + "[time]\ndt = 1\n[guard]\nmax_speed = 50\n", "int.toml");
     EXPECT_FALSE(s.time.dt_auto);
     EXPECT_EQ(s.time.dt, 1.0);
@@ -159,7 +166,8 @@ TEST(SceneReader, IntegerAcceptedForFloat) {
     EXPECT_EQ(g.gravity.x, 0.0);
 }
 
-TEST(SceneReader, OverridesApplied) {
+TEST(SceneReader, OverridesApplied)
+{
     const SceneSpec s = read_scene(kData + "good_scene.toml",
                                    {"time.dt=1e-6", "material[1].kn=5e9", "material.0.mu = 0.5",
                                     "scene.name=renamed run", "scene.gravity[1]=-1", "stages.run_time=3",
@@ -179,7 +187,8 @@ TEST(SceneReader, OverridesApplied) {
     EXPECT_EQ(n.neighbour.skin, 0.001);
 }
 
-TEST(SceneReader, OverrideErrors) {
+TEST(SceneReader, OverrideErrors)
+{
     const std::string good = kData + "good_scene.toml";
     std::string e = error_of([&] { read_scene(good, {"time.dtt=1"}); });
     EXPECT_NE(e.find("'time.dtt'"), std::string::npos) << e;
@@ -196,14 +205,16 @@ TEST(SceneReader, OverrideErrors) {
     EXPECT_NE(e.find("'time.safety' = 0.3"), std::string::npos) << e;
 }
 
-TEST(SceneReader, SeedArgumentOverridesScene) {
+TEST(SceneReader, SeedArgumentOverridesScene)
+{
     EXPECT_EQ(read_scene(kData + "good_scene.toml", {}, 42).seed, 42u);
     EXPECT_EQ(read_scene(kData + "good_scene.toml", {"scene.seed=9"}).seed, 9u);
     const std::string e = error_of([&] { read_scene(kData + "good_scene.toml", {}, ~std::uint64_t(0)); });
     EXPECT_NE(e.find("scene.seed"), std::string::npos) << e;
 }
 
-TEST(SceneReader, RoundTripGivesEqualSpec) {
+TEST(SceneReader, RoundTripGivesEqualSpec)
+{
     const SceneSpec a = read_scene(kData + "good_scene.toml", {"time.dt=3.3e-7", "neighbour.skin=0.1"});
     const SceneSpec b = parse_scene(a.resolved_toml, "resolved.toml");
     expect_same(a, b);
@@ -217,7 +228,8 @@ TEST(SceneReader, RoundTripGivesEqualSpec) {
     expect_same(l, parse_scene(to_toml(l), "resolved.toml"));
 }
 
-TEST(SceneReader, FileSourceResolvedAgainstSceneFolder) {
+TEST(SceneReader, FileSourceResolvedAgainstSceneFolder)
+{
     TempDir dir;
     dir.write("p.csv", "x,y,r\n0,0,0.01\n");
     const std::string scene = dir.write("scene.toml", R"(
@@ -240,14 +252,16 @@ path = "p.csv"
     expect_same(s, read_scene((dir.path / "sub" / "elsewhere.toml").string()));
 }
 
-TEST(SceneReader, SceneFileErrors) {
+TEST(SceneReader, SceneFileErrors)
+{
     std::string e = error_of([] { read_scene(kData + "no_such_scene.toml"); });
     EXPECT_NE(e.find("no_such_scene.toml"), std::string::npos) << e;
     e = error_of([] { read_scene(kData + "bad"); });
     EXPECT_NE(e.find("directory"), std::string::npos) << e;
 }
 
-TEST(SceneReader, SyntaxErrorNamesLineAndColumn) {
+TEST(SceneReader, SyntaxErrorNamesLineAndColumn)
+{
     const std::string e = error_of([] { read_scene(kData + "bad/syntax_error.toml"); });
     EXPECT_NE(e.find("syntax_error.toml:9:"), std::string::npos) << e;
     EXPECT_NE(e.find("TOML syntax error"), std::string::npos) << e;
@@ -255,7 +269,8 @@ TEST(SceneReader, SyntaxErrorNamesLineAndColumn) {
 
 // toml++ 3.3 classifies a non-ASCII character met while skipping whitespace with undefined behaviour
 // (found by tests/fuzz): the reader refuses those places first, and keeps non-ASCII text in strings and comments.
-TEST(SceneReader, NonAsciiOutsideStringsRefusedBeforeToml) {
+TEST(SceneReader, NonAsciiOutsideStringsRefusedBeforeToml)
+{
     std::string e = error_of([] { parse_scene("\xcc\xaa", "u.toml"); });
     EXPECT_NE(e.find("u.toml:1:1: TOML syntax error: a non-ASCII character outside strings"), std::string::npos) << e;
     e = error_of([] { parse_scene(kMinimal + "[time]\ndt = [0,\xd1\xa2]\n", "u.toml"); });
@@ -266,8 +281,10 @@ TEST(SceneReader, NonAsciiOutsideStringsRefusedBeforeToml) {
     EXPECT_NE(e.find("u.toml:1:14: TOML syntax error"), std::string::npos) << e;
     e = error_of([] { parse_scene("s = \"\"\"\\\xc3\xa9\"\"\"\n" + kMinimal, "u.toml"); });
     EXPECT_NE(e.find("u.toml:1:9: TOML syntax error"), std::string::npos) << e;
-    const std::string ok = "# d\xc3\xa9p\xc3\xb4t\n" + kMinimal + "[[body]]\nname = \"d\xc3\xa9p\xc3\xb4t\\\"\"\n"
-                           "[[wall]]\nname = '''\xc3\xa9'''''\nfrom = [0, 0]\nto = [1, 0]\nbody = 'd\xc3\xa9p\xc3\xb4t\"'\n";
+    const std::string ok =
+        "# d\xc3\xa9p\xc3\xb4t\n" + kMinimal +
+        "[[body]]\nname = \"d\xc3\xa9p\xc3\xb4t\\\"\"\n"
+        "[[wall]]\nname = '''\xc3\xa9'''''\nfrom = [0, 0]\nto = [1, 0]\nbody = 'd\xc3\xa9p\xc3\xb4t\"'\n";
     const SceneSpec s = parse_scene(ok, "u.toml");
     EXPECT_EQ(s.bodies.at(0).name, "d\xc3\xa9p\xc3\xb4t\"");
     EXPECT_EQ(s.walls.at(0).name, "\xc3\xa9''");
@@ -320,13 +337,14 @@ const BadScene kBadScenes[] = {
     {"fault_fold_with_particles.toml", "particles", "{hex = "},
     {"missing_include.toml", "include", "\"include/no_such_materials.toml\""},
     {"include_directory.toml", "include", "\"include\""},
-    {"include_bad_key.toml", "time", "{dt = 1e-06}"},          // names include/with_time.toml, included by ...
-    {"include_bad_value.toml", "material[0].kn", "-2e+09"},    // names include/negative_kn.toml, included by ...
+    {"include_bad_key.toml", "time", "{dt = 1e-06}"},        // names include/with_time.toml, included by ...
+    {"include_bad_value.toml", "material[0].kn", "-2e+09"},  // names include/negative_kn.toml, included by ...
 };
 
 class SceneReaderBad : public ::testing::TestWithParam<BadScene> {};
 
-TEST_P(SceneReaderBad, MessageNamesFileKeyAndValue) {
+TEST_P(SceneReaderBad, MessageNamesFileKeyAndValue)
+{
     const BadScene& c = GetParam();
     const std::string e = error_of([&] { read_scene(kData + "bad/" + c.file); });
     ASSERT_FALSE(e.empty()) << c.file << " was accepted";
@@ -336,15 +354,14 @@ TEST_P(SceneReaderBad, MessageNamesFileKeyAndValue) {
     EXPECT_NE(e.find("expected"), std::string::npos) << e;
 }
 
-INSTANTIATE_TEST_SUITE_P(
-    SceneReader, SceneReaderBad,
-    ::testing::ValuesIn(kBadScenes),
-    [](const ::testing::TestParamInfo<BadScene>& info) {
-        const std::string f = info.param.file;
-        return f.substr(0, f.find('.'));
-    });
+INSTANTIATE_TEST_SUITE_P(SceneReader, SceneReaderBad, ::testing::ValuesIn(kBadScenes),
+                         [](const ::testing::TestParamInfo<BadScene>& info) {
+                             const std::string f = info.param.file;
+                             return f.substr(0, f.find('.'));
+                         });
 
-TEST(SceneReader, EveryBadSceneFileHasACase) {
+TEST(SceneReader, EveryBadSceneFileHasACase)
+{
     for (const auto& e : fs::directory_iterator(kData + "bad")) {
         const std::string name = e.path().filename().string();
         if (e.path().extension() != ".toml" || name == "syntax_error.toml") continue;  // that one: above

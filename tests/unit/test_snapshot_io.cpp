@@ -118,7 +118,7 @@ bool has_temp_files(const fs::path& dir)
     return false;
 }
 
-} // namespace
+}  // namespace
 
 TEST(SnapshotIO, RoundTripIsBitExact)
 {
@@ -279,11 +279,10 @@ TEST(SnapshotIO, AtomicWritesLeaveNoTempFiles)
     const std::string msg = error_of([&] { write_file_atomically(nodir, "x"); });
     EXPECT_NE(msg.find("missing_dir"), std::string::npos) << msg;
     EXPECT_NE(msg.find("No such file"), std::string::npos) << msg;
-    EXPECT_NE(error_of([&] { write_snapshot(dir.file("missing_dir/s.h5"), g, small_provenance()); })
-                  .find("missing_dir"),
-              std::string::npos);
-    EXPECT_NE(error_of([&] { commit_temp(dir.file("no_such_temp"), own); }).find("no_such_temp"),
-              std::string::npos);
+    EXPECT_NE(
+        error_of([&] { write_snapshot(dir.file("missing_dir/s.h5"), g, small_provenance()); }).find("missing_dir"),
+        std::string::npos);
+    EXPECT_NE(error_of([&] { commit_temp(dir.file("no_such_temp"), own); }).find("no_such_temp"), std::string::npos);
     EXPECT_FALSE(has_temp_files(dir.path()));
 }
 
@@ -323,8 +322,7 @@ TEST(SnapshotIO, XdmfIsWellFormed)
     ASSERT_EQ(times.size(), snaps.size());
     for (std::size_t i = 0; i < snaps.size(); ++i) EXPECT_EQ(times[i], snaps[i].second) << i;
 
-    EXPECT_NE(text.find("TopologyType=\"Polyvertex\" NodesPerElement=\"1\" NumberOfElements=\"5\""),
-              std::string::npos);
+    EXPECT_NE(text.find("TopologyType=\"Polyvertex\" NodesPerElement=\"1\" NumberOfElements=\"5\""), std::string::npos);
     EXPECT_NE(text.find("<Geometry GeometryType=\"XYZ\">"), std::string::npos);
     EXPECT_NE(text.find("Dimensions=\"5 3\" NumberType=\"Float\" Precision=\"8\" Format=\"HDF\">"
                         "snap_000200.h5:/particles/position</DataItem>"),

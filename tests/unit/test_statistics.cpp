@@ -19,15 +19,18 @@ namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
-bool same_bits(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; }
+bool same_bits(double a, double b)
+{
+    return std::memcmp(&a, &b, sizeof a) == 0;
+}
 
 TEST(Statistics, TQuantilesMatchReferenceValues)
 {
     // t_{0.975, ν} (mpmath, 30 digits)
-    const std::vector<std::pair<double, double>> ref{
-        {1, 12.7062047361747046460}, {2, 4.30265272974946385232}, {4, 2.77644510519779435780},
-        {9, 2.26215716279820554261}, {29, 2.04522964213270429819}, {100, 1.98397151852355228660},
-        {1000, 1.96233908082640848500}};
+    const std::vector<std::pair<double, double>> ref{{1, 12.7062047361747046460},   {2, 4.30265272974946385232},
+                                                     {4, 2.77644510519779435780},   {9, 2.26215716279820554261},
+                                                     {29, 2.04522964213270429819},  {100, 1.98397151852355228660},
+                                                     {1000, 1.96233908082640848500}};
     for (const auto& [dof, t] : ref) {
         EXPECT_NEAR(student_t_quantile(0.975, dof), t, 1e-12 * t) << "dof " << dof;
         EXPECT_NEAR(student_t_quantile(0.025, dof), -t, 1e-12 * t) << "dof " << dof;  // symmetric
@@ -47,10 +50,11 @@ TEST(Statistics, TDistributionAndIncompleteBeta)
     EXPECT_NEAR(student_t_cdf(-1.5, 7), 1.0 - 0.911350756505014983, 1e-14);
     EXPECT_DOUBLE_EQ(student_t_cdf(0.0, 3), 0.5);
     for (const double dof : {1.0, 3.0, 10.0, 57.0})
-        for (const double p : {0.6, 0.9, 0.975, 0.999}) EXPECT_NEAR(student_t_cdf(student_t_quantile(p, dof), dof), p, 1e-13);
+        for (const double p : {0.6, 0.9, 0.975, 0.999})
+            EXPECT_NEAR(student_t_cdf(student_t_quantile(p, dof), dof), p, 1e-13);
     EXPECT_NEAR(regularized_incomplete_beta(0.3, 2.5, 0.5), 0.0189271240719456516535, 1e-15);
-    EXPECT_NEAR(regularized_incomplete_beta(0.8, 10, 3), 0.55834574848, 1e-14);   // polynomial: exact
-    EXPECT_NEAR(regularized_incomplete_beta(0.25, 3, 4), 0.16943359375, 1e-15);   // exact: 347/2048
+    EXPECT_NEAR(regularized_incomplete_beta(0.8, 10, 3), 0.55834574848, 1e-14);  // polynomial: exact
+    EXPECT_NEAR(regularized_incomplete_beta(0.25, 3, 4), 0.16943359375, 1e-15);  // exact: 347/2048
     EXPECT_EQ(regularized_incomplete_beta(0.0, 2, 3), 0.0);
     EXPECT_EQ(regularized_incomplete_beta(1.0, 2, 3), 1.0);
 }
@@ -144,8 +148,14 @@ TEST(Statistics, DeterministicBits)
 
 json horizon(int layer, int package, double p95, double width, double z_ref, bool offset = false)
 {
-    return {{"layer", layer},         {"package", package}, {"limb_dip_p95_deg", p95}, {"limb_dip_max_deg", p95 + 5},
-            {"width_m", width},       {"z_ref_m", z_ref},   {"offset", offset},        {"throw_m", offset ? json(50.0) : json()},
+    return {{"layer", layer},
+            {"package", package},
+            {"limb_dip_p95_deg", p95},
+            {"limb_dip_max_deg", p95 + 5},
+            {"width_m", width},
+            {"z_ref_m", z_ref},
+            {"offset", offset},
+            {"throw_m", offset ? json(50.0) : json()},
             {"tanh_fit", {{"significant", true}, {"width_m", width * 0.5}, {"limb_dip_deg", p95 * 2}}}};
 }
 
@@ -161,9 +171,11 @@ json entry(double slip, double scale, bool breached)
     e["max_anticline_width_m"] = json();
     e["widening"] = {{"slope", 0.5 * scale}};
     e["widening_fit"] = {{"slope", nullptr}};
-    e["horizons"] = json::array({horizon(0, 0, 10 * scale, 400 * scale, 200), horizon(1, 0, 20 * scale, 300 * scale, 450, breached),
-                                 horizon(2, 1, 99, 9999, 900)});  // a growth horizon: never counted
-    e["growth"] = json::array({{{"package", 1}, {"t_min_ratio", 0.5 * scale}, {"t_max_ratio", 1.0}, {"expansion_index", nullptr}}});
+    e["horizons"] =
+        json::array({horizon(0, 0, 10 * scale, 400 * scale, 200), horizon(1, 0, 20 * scale, 300 * scale, 450, breached),
+                     horizon(2, 1, 99, 9999, 900)});  // a growth horizon: never counted
+    e["growth"] = json::array(
+        {{{"package", 1}, {"t_min_ratio", 0.5 * scale}, {"t_max_ratio", 1.0}, {"expansion_index", nullptr}}});
     return e;
 }
 
@@ -183,8 +195,8 @@ TEST(EnsembleAggregation, EntryMetricsAndNearestEntry)
 {
     const json m = metrics(1.0, 500);
     EXPECT_EQ(entry_near_slip(m, 250, 30), 2);
-    EXPECT_EQ(entry_near_slip(m, 20, 30), 1);      // 25 is nearer than 0
-    EXPECT_EQ(entry_near_slip(m, 750, 30), -1);    // nothing within 30 m
+    EXPECT_EQ(entry_near_slip(m, 20, 30), 1);    // 25 is nearer than 0
+    EXPECT_EQ(entry_near_slip(m, 750, 30), -1);  // nothing within 30 m
     EXPECT_EQ(entry_near_slip(m, 530, 30), 3);
     const json& e = m["entries"][3];
     EXPECT_EQ(entry_metric(e, "max_limb_dip_p95_deg"), 20.0);  // max over pregrowth (the growth 99 left out)
@@ -261,4 +273,4 @@ TEST(EnsembleAggregation, AggregatesMembersInSeedOrder)
     EXPECT_NE(md.find("**incomplete**"), std::string::npos);
 }
 
-} // namespace
+}  // namespace
