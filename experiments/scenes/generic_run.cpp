@@ -45,13 +45,9 @@ public:
         }
         if (phase_ == 0 && st.settle_time > 0) {
             stage("settle", st.settle_time, st.settle_max_speed);
-            const PackSpec& pack = scene_.spec.particles.pack;
-            if (scene_.spec.particles.source == ParticleSource::pack && pack.layer_thickness > 0)
-                assign_layers_by_height(e, pack.y0, pack.layer_thickness);
-            if (st.bond_at == "after_settle") {
-                const int n = e.create_bonds(st.bond_tolerance);
+            const int n = finish_generic_settle(scene_);
+            if (n >= 0) {
                 note("bonded after settling: " + std::to_string(n) + " bonds");
-                choose_time_step(scene_, "after_settle");
                 note("dt = " + num(scene_.dt) + " s (critical " + num(scene_.critical.dt) + " s)");
             }
             snapshot("settled");

@@ -201,6 +201,18 @@ void assign_layers_by_height(Engine& engine, double y0, double thickness)
     layers_by_height(engine.state(), y0, thickness);
 }
 
+int finish_generic_settle(Scene& scene)
+{
+    const SceneSpec& spec = scene.spec;
+    const PackSpec& pack = spec.particles.pack;
+    if (spec.particles.source == ParticleSource::pack && pack.layer_thickness > 0)
+        assign_layers_by_height(*scene.engine, pack.y0, pack.layer_thickness);
+    if (spec.stages.bond_at != "after_settle") return -1;
+    const int bonds = scene.engine->create_bonds(spec.stages.bond_tolerance);
+    choose_time_step(scene, "after_settle");
+    return bonds;
+}
+
 Frame frame_of(const Scene& scene, const std::string& label)
 {
     const Engine& e = *scene.engine;

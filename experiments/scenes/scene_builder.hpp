@@ -43,6 +43,12 @@ std::string both_estimates(const Scene& scene);
 //! Layer ids by height for a generated pack: floor((y - y0) / thickness) for free particles.
 void assign_layers_by_height(Engine& engine, double y0, double thickness);
 
+//! The end of a generic scene's settle stage ([stages], docs/scenes.md), the one owner of its order: a
+//! generated pack with layer_thickness > 0 gets its layer ids by height; then, with bond_at = "after_settle",
+//! the bonds are made and the time step is chosen again. Returns the bonds made, or -1 when bond_at is not
+//! "after_settle" (none made, dt unchanged). Used by the generic run and the stability study's cases.
+int finish_generic_settle(Scene& scene);
+
 //! Host frame of the current engine state, for snapshots.
 Frame frame_of(const Scene& scene, const std::string& label);
 

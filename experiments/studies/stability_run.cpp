@@ -49,14 +49,7 @@ public:
         if (st.settle_time > 0) {
             e_.set_bodies_moving(false);
             stage(st.settle_time, st.settle_max_speed);
-            const PackSpec& pack = scene_.spec.particles.pack;
-            if (scene_.spec.particles.source == ParticleSource::pack && pack.layer_thickness > 0)
-                assign_layers_by_height(e_, pack.y0, pack.layer_thickness);
-            if (st.bond_at == "after_settle") {
-                e_.create_bonds(st.bond_tolerance);
-                choose_time_step(scene_, "after_settle");
-                apply_factor();
-            }
+            if (finish_generic_settle(scene_) >= 0) apply_factor();
         }
         if (st.run_time > 0) {
             e_.set_bodies_moving(true);
