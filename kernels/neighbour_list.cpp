@@ -41,24 +41,10 @@ Bounds bounds_of(const State& s)
                 "dem::neigh::rmax", n, KOKKOS_LAMBDA(int i) { return r(i); })};
 }
 
-//! Cells per band of the cell order: a grid at most this many cells wide is ordered row by row; a wider
-//! one in bands of this many columns, each band row by row, so that the cells above and below a cell stay
-//! within about one band's row of slots (a 1M-particle pack 55 times wider than tall otherwise puts them
-//! 11,000 slots apart). Every fault-fold section of the paper's size is narrower than one band.
-constexpr int kCellsPerBand = 256;
-
-//! A uniform grid of square cells covering the particle centres, ordered in bands (kCellsPerBand).
+//! A uniform grid of square cells covering the particle centres.
 struct Grid {
     double x0 = 0, y0 = 0, cell = 1;
     int nx = 1, ny = 1;
-    int band = 1, nbands = 1;  //!< columns per band (nx when one band), bands
-    //! Position of cell (cx, cy) in the cell order: band by band, row by row inside a band.
-    KOKKOS_INLINE_FUNCTION int index(int cx, int cy) const
-    {
-        const int b = cx / band;
-        return (b * ny + cy) * band + (cx - b * band);
-    }
-    int cell_count() const { return nbands * band * ny; }
     KOKKOS_INLINE_FUNCTION int cx(double x) const
     {
         int c = static_cast<int>((x - x0) / cell);
@@ -79,8 +65,6 @@ Grid make_grid(const Bounds& b, double cell)
     g.y0 = b.y0;
     g.nx = static_cast<int>((b.x1 - b.x0) / cell) + 1;
     g.ny = static_cast<int>((b.y1 - b.y0) / cell) + 1;
-    g.band = g.nx < kCellsPerBand ? g.nx : kCellsPerBand;
-    g.nbands = (g.nx + g.band - 1) / g.band;
     return g;
 }
 
@@ -98,7 +82,7 @@ Binning bin_particles(const State& s, const Grid& g, NeighbourWorkspace& ws, Vie
     const auto key = leading(ws.key, n, "dem::neigh::key");
     Kokkos::parallel_for(
         "dem::neigh::key", RangePolicy(0, n), KOKKOS_LAMBDA(int i) {
-            const std::int64_t c = g.index(g.cx(x(i, 0)), g.cy(x(i, 1)));
+            const std::int64_t c = static_cast<std::int64_t>(g.cy(x(i, 1))) * g.nx + g.cx(x(i, 0));
             key(i) = c * n + i;  // unique keys: the sorted order is deterministic
         });
     Kokkos::sort(key);
@@ -111,7 +95,7 @@ Binning bin_particles(const State& s, const Grid& g, NeighbourWorkspace& ws, Vie
             order(k) = static_cast<int>(key(k) % n);
             cell_of(k) = static_cast<int>(key(k) / n);
         });
-    const int ncell = g.cell_count();
+    const int ncell = g.nx * g.ny;
     b.cell_start = leading(ws.cell_start, ncell + 1, "dem::neigh::cell_start");
     auto start = b.cell_start;
     Kokkos::parallel_for(
@@ -139,18 +123,13 @@ KOKKOS_INLINE_FUNCTION void for_each_candidate(int i, const VecView& x, const Vi
     for (int yy = cy - 1; yy <= cy + 1; ++yy) {
         if (yy < 0 || yy >= g.ny) continue;
         const int xlo = cx > 0 ? cx - 1 : 0, xhi = cx + 1 < g.nx ? cx + 1 : g.nx - 1;
-        // the cells of one row are contiguous in the sorted order within a band: one range per band
-        for (int xa = xlo; xa <= xhi;) {
-            const int band_end = (xa / g.band + 1) * g.band - 1;
-            const int xb = xhi < band_end ? xhi : band_end;
-            for (int k = start(g.index(xa, yy)); k < start(g.index(xb, yy) + 1); ++k) {
-                const int j = order(k);
-                if (j == i) continue;
-                const double dx = x(j, 0) - x(i, 0), dy = x(j, 1) - x(i, 1);
-                const double cut = scale * (r(i) + r(j)) + skin;
-                if (dx * dx + dy * dy < cut * cut) fn(j);
-            }
-            xa = xb + 1;
+        // the cells xlo..xhi of one row are contiguous in the sorted order
+        for (int k = start(yy * g.nx + xlo); k < start(yy * g.nx + xhi + 1); ++k) {
+            const int j = order(k);
+            if (j == i) continue;
+            const double dx = x(j, 0) - x(i, 0), dy = x(j, 1) - x(i, 1);
+            const double cut = scale * (r(i) + r(j)) + skin;
+            if (dx * dx + dy * dy < cut * cut) fn(j);
         }
     }
 }

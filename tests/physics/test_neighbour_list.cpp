@@ -181,15 +181,14 @@ TEST(NeighbourList, FourSizeClassesWithBondRangeStaticAndMoving)
     run_case({"4 classes 0.25-1.0, eps_b 0.08", 0.25, 1.0, 4, 0.08, 0.0, 260, 12});
 }
 
-// A strip more than 512 cells wide: the cell order runs in bands of 256 columns (kernels/neighbour_list.cpp),
-// so candidates of the cells at a band's edge are found in two ranges of slots.
-TEST(NeighbourList, WideStripOrderedInBandsStaticAndMoving)
+// A strip more than 512 cells wide and 5 tall: long cell rows, the shape of the 1M bench pack.
+TEST(NeighbourList, WideStripStaticAndMoving)
 {
     Case c{"wide strip, uniform 0.08-0.12", 0.08, 0.12, 0, 0.0, 0.0, 3000, 14};
     c.width = 150.0;
     c.height = 1.2;
     c.steps = 120;
-    ASSERT_GT(c.width / (2 * c.rmax + 0.2 * c.rmin), 2 * 256.0) << "the strip must span three bands";
+    ASSERT_GT(c.width / (2 * c.rmax + 0.2 * c.rmin), 512.0) << "the strip must be more than 512 cells wide";
     run_case(c);
 }
 
