@@ -10,6 +10,7 @@
 #include "experiments/commands/study_stability.hpp"
 #include "experiments/runtime/child_process.hpp"
 #include "experiments/runtime/exit_status.hpp"
+#include "core/provenance.hpp"
 
 #include <CLI/CLI.hpp>
 #include <cstdio>
@@ -28,6 +29,11 @@ ExitStatus parse_and_run(int argc, char** argv)
 
     CLI::App app{"stratadem: 2D lattice-solid DEM for structural geology (Hardy 2019 fault-propagation folds)"};
     app.require_subcommand(1);
+    {
+        const Provenance p = make_provenance(0, "", "", "");
+        app.set_version_flag("--version", "stratadem " + p.git_revision + ", Kokkos " + p.kokkos_version + " (" +
+                                              p.kokkos_backend + ", threads: " + std::to_string(p.threads) + ")");
+    }
 
     RunOptions run;
     run.command_line = command_line;
