@@ -87,11 +87,8 @@ std::string fmt_j(const json& v, const char* f = "%.3g")
 //! paper < medium < coarse (the order of core/resolution.hpp); an unknown name last.
 int resolution_rank(const std::string& r)
 {
-    try {
-        return static_cast<int>(parse_resolution(r));
-    } catch (const std::invalid_argument&) {
-        return 3;
-    }
+    const auto& names = resolution_names();
+    return static_cast<int>(std::find(names.begin(), names.end(), r) - names.begin());
 }
 
 }  // namespace

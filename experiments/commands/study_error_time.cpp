@@ -62,21 +62,14 @@ struct LevelDefaults {
 constexpr const char* kLevelKeys[] = {"fault_fold.resolution", "fault_fold.slip_rate", "time.safety", "time.estimate",
                                       "fault_fold.deposit_settle_time"};
 
-double parse_positive(const std::string& text, const std::string& whole, const char* what)
+//! A number of a level's field: > 0, or >= 0 with `zero_ok`; throws naming the level, the field and the bound.
+double parse_field(const std::string& text, const std::string& whole, const char* what, bool zero_ok = false)
 {
     char* end = nullptr;
     const double v = std::strtod(text.c_str(), &end);
-    if (text.empty() || *end || !std::isfinite(v) || !(v > 0))
-        throw std::invalid_argument("level '" + whole + "': " + what + " '" + text + "' must be a number > 0");
-    return v;
-}
-
-double parse_non_negative(const std::string& text, const std::string& whole, const char* what)
-{
-    char* end = nullptr;
-    const double v = std::strtod(text.c_str(), &end);
-    if (text.empty() || *end || !std::isfinite(v) || !(v >= 0))
-        throw std::invalid_argument("level '" + whole + "': " + what + " '" + text + "' must be a number >= 0");
+    if (text.empty() || *end || !std::isfinite(v) || !(zero_ok ? v >= 0 : v > 0))
+        throw std::invalid_argument("level '" + whole + "': " + what + " '" + text + "' must be a number " +
+                                    (zero_ok ? ">= 0" : "> 0"));
     return v;
 }
 
@@ -99,15 +92,15 @@ LevelSpec parse_level(const std::string& text, const LevelDefaults& scene)
     } catch (const std::invalid_argument& e) {
         throw std::invalid_argument("level '" + text + "': " + e.what());
     }
-    l.slip_rate = parse_positive(parts[1], text, "slip rate (m/s)");
-    l.safety = parts.size() >= 3 ? parse_positive(parts[2], text, "time-step safety") : scene.safety;
+    l.slip_rate = parse_field(parts[1], text, "slip rate (m/s)");
+    l.safety = parts.size() >= 3 ? parse_field(parts[2], text, "time-step safety") : scene.safety;
     if (l.safety > 1) throw std::invalid_argument("level '" + text + "': time-step safety must be in (0, 1]");
     l.estimate = parts.size() >= 4 ? parts[3] : scene.estimate;
     if (l.estimate != "global" && l.estimate != "local")
         throw std::invalid_argument("level '" + text + "': time-step estimate '" + l.estimate +
                                     "' must be global or local");
     l.growth_settle_s =
-        parts.size() >= 5 ? parse_non_negative(parts[4], text, "growth settle (s)") : scene.growth_settle_s;
+        parts.size() >= 5 ? parse_field(parts[4], text, "growth settle (s)", true) : scene.growth_settle_s;
     l.name = l.resolution + ":" + g(l.slip_rate) + ":" + g(l.safety);
     l.slug = l.resolution + "_" + g(l.slip_rate) + "_" + g(l.safety);
     l.sets = {"fault_fold.resolution=" + l.resolution, "fault_fold.slip_rate=" + g(l.slip_rate),
