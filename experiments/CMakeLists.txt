@@ -4,7 +4,7 @@
 
 # runtime/: run directory, progress, stage clock, thermo log, the process spawner and the Python scripts
 add_library(stratadem_runtime STATIC
-  runtime/child_process.cpp runtime/progress.cpp runtime/python_script.cpp runtime/run_directory.cpp
+  runtime/child_process.cpp runtime/engine_progress.cpp runtime/interrupt.cpp runtime/progress.cpp runtime/python_script.cpp runtime/run_directory.cpp
   runtime/stage_clock.cpp runtime/thermo_log.cpp)
 target_link_libraries(stratadem_runtime PUBLIC stratadem_kernels)
 

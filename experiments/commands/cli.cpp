@@ -19,13 +19,66 @@
 namespace stratadem {
 namespace {
 
+//! The option takes one value per flag and may be given again: `--set a=1 --set b=2 scene.toml` (a
+//! vector option would otherwise swallow the words after it, the scene file included).
+template <class T>
+CLI::Option* add_repeatable(CLI::App* cmd, const std::string& name, std::vector<T>& values, const std::string& help)
+{
+    return cmd->add_option(name, values, help)
+        ->expected(1)
+        ->allow_extra_args(false)
+        ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
+}
+
+//! A path that must not be the empty string (`--out ""` would write into the current folder).
+const CLI::Validator kNonEmpty(
+    [](std::string& s) { return s.empty() ? std::string("must not be empty") : std::string(); }, "PATH");
+
+const char* const kSubcommands[] = {"run", "render", "analyse", "ensemble", "lab", "study"};
+
+//! An unknown first word is named, with the subcommands there are (CLI11 would only say that one is required).
+bool known_subcommand_or_option(const char* word)
+{
+    if (word[0] == '-') return true;
+    for (const char* s : kSubcommands)
+        if (std::string(word) == s) return true;
+    return false;
+}
+
+//! Kokkos's own options are the --kokkos-* ones (e.g. --kokkos-num-threads=2, --kokkos-help); only they go
+//! to Kokkos, so that --help shows stratadem's options alone. Returns the other words, argv[0] first.
+std::vector<char*> split_kokkos_options(int argc, char** argv, std::vector<char*>& kokkos_args)
+{
+    std::vector<char*> rest{argv[0]};
+    kokkos_args = {argv[0]};
+    for (int i = 1; i < argc; ++i)
+        (std::string(argv[i]).rfind("--kokkos-", 0) == 0 ? kokkos_args : rest).push_back(argv[i]);
+    return rest;
+}
+
 //! The options of every subcommand; runs the one given.
-ExitStatus parse_and_run(int argc, char** argv)
+ExitStatus parse_and_run(int argc_all, char** argv_all)
 {
     std::string command_line;
-    for (int i = 0; i < argc; ++i) command_line += (i ? " " : "") + std::string(argv[i]);
-    // Kokkos takes its own --kokkos-* options (e.g. --kokkos-num-threads) out of argv
-    Kokkos::ScopeGuard kokkos(argc, argv);
+    for (int i = 0; i < argc_all; ++i) command_line += (i ? " " : "") + std::string(argv_all[i]);
+    std::vector<char*> kokkos_args;
+    std::vector<char*> args = split_kokkos_options(argc_all, argv_all, kokkos_args);
+    bool kokkos_help = false;
+    for (char* a : kokkos_args) kokkos_help = kokkos_help || std::string(a) == "--kokkos-help";
+    int kokkos_argc = static_cast<int>(kokkos_args.size());
+    kokkos_args.push_back(nullptr);
+    Kokkos::ScopeGuard kokkos(kokkos_argc, kokkos_args.data());
+    if (kokkos_help) return ExitStatus::done;  // Kokkos printed its options
+    int argc = static_cast<int>(args.size());
+    args.push_back(nullptr);
+    char** argv = args.data();
+    if (argc > 1 && !known_subcommand_or_option(argv[1])) {
+        std::string list;
+        for (const char* s : kSubcommands) list += std::string(list.empty() ? "" : ", ") + s;
+        std::fprintf(stderr, "stratadem: error: unknown subcommand '%s' (the subcommands are %s; see --help)\n",
+                     argv[1], list.c_str());
+        return ExitStatus::bad_input;
+    }
 
     CLI::App app{"stratadem: 2D lattice-solid DEM for structural geology (Hardy 2019 fault-propagation folds)"};
     app.require_subcommand(1);
@@ -40,14 +93,14 @@ ExitStatus parse_and_run(int argc, char** argv)
     std::uint64_t seed = 0;
     auto* run_cmd = app.add_subcommand("run", "Run a scene given in TOML (see docs/scenes.md)");
     run_cmd->add_option("scene", run.scene_file, "Scene file (TOML); required unless --resume");
-    run_cmd->add_option("--set", run.overrides, "Override a key: --set time.safety=0.2 (repeatable)")
-        ->expected(1)
-        ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
+    add_repeatable(run_cmd, "--set", run.overrides, "Override a key: --set time.safety=0.2 (repeatable)");
     auto* seed_opt = run_cmd->add_option("--seed", seed, "Random seed (replaces scene.seed)");
-    run_cmd->add_option("--out", run.out, "Run directory to create (default runs/<name>-seed<seed>); must not exist");
+    run_cmd->add_option("--out", run.out, "Run directory to create (default runs/<name>-seed<seed>); must not exist")
+        ->check(kNonEmpty);
     run_cmd->add_flag("--quiet", run.quiet, "No progress lines");
     run_cmd->add_option("--resume", run.resume,
-                        "Continue the run in this run directory from its newest good checkpoint (no scene file)");
+                        "Continue the run in this run directory from its newest good checkpoint (no scene file)")
+        ->check(kNonEmpty);
 
     RenderCommandOptions render;
     auto* render_cmd = app.add_subcommand("render", "Re-render the figures of a run directory from its snapshots");
@@ -78,11 +131,10 @@ ExitStatus parse_and_run(int argc, char** argv)
     ensemble_cmd->add_option("--seeds", ensemble.seeds, "Number of members N (seeds S .. S+N-1)")->required();
     ensemble_cmd->add_option("--first-seed", ensemble.first_seed, "First seed S (default 1)");
     ensemble_cmd->add_option("-j,--jobs", ensemble.jobs, "Members run at a time (default 1; per rank under mpirun)");
-    ensemble_cmd->add_option("--set", ensemble.overrides, "Override a key for every member (repeatable)")
-        ->expected(1)
-        ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
+    add_repeatable(ensemble_cmd, "--set", ensemble.overrides, "Override a key for every member (repeatable)");
     ensemble_cmd->add_option("--out", ensemble.out,
-                             "Ensemble directory (default runs/<name>-ensemble); reused to resume");
+                             "Ensemble directory (default runs/<name>-ensemble); reused to resume")
+        ->check(kNonEmpty);
     ensemble_cmd->add_option("--wait-timeout", ensemble.wait_timeout_s,
                              "Under mpirun: seconds rank 0 waits for the other ranks (default 172800)");
     ensemble_cmd->add_flag("--quiet", ensemble.quiet, "No progress lines");
@@ -97,12 +149,11 @@ ExitStatus parse_and_run(int argc, char** argv)
     auto lab_test = [&](const char* name, const char* help) {
         auto* c = lab_cmd->add_subcommand(name, help);
         c->add_option("scene", lab.scene_file, "Scene file with a [lab] table (TOML)")->required();
-        c->add_option("--set", lab.overrides, "Override a key: --set lab.resolution=coarse (repeatable)")
-            ->expected(1)
-            ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
+        add_repeatable(c, "--set", lab.overrides, "Override a key: --set lab.resolution=coarse (repeatable)");
         lab_seed_opts.push_back(c->add_option("--seed", lab_seed, "First packing seed (replaces scene.seed)"));
         c->add_option("--seeds", lab.seeds, "Number of packing seeds (default 1; calibrate: 3)");
-        c->add_option("--out", lab.out, "Output directory (default runs/lab-<name>-<test>); must not exist");
+        c->add_option("--out", lab.out, "Output directory (default runs/lab-<name>-<test>); must not exist")
+        ->check(kNonEmpty);
         c->add_flag("--quiet", lab.quiet, "No progress lines");
         c->callback([&lab, name] { lab.test = name; });
         return c;
@@ -112,17 +163,11 @@ ExitStatus parse_and_run(int argc, char** argv)
     lab_test("repose", "Angle of repose of a collapsed column of the unbonded material");
     auto* cal_cmd = lab_test("calibrate", "Search micro-parameters to hit bulk targets (mean over seeds; NLopt)");
     cal_cmd->add_option("--material", lab.material, "Material to calibrate (default lab.material)");
-    cal_cmd
-        ->add_option("--target", lab.targets,
-                     "Bulk target key=value: E (Pa), ucs (Pa), phi (degrees), c (Pa); repeatable")
-        ->required()
-        ->expected(1)
-        ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
-    cal_cmd
-        ->add_option("--vary", lab.vary,
-                     "Micro-parameter to search (kn, ks, eps_b, mu, c0; repeatable; default one per target)")
-        ->expected(1)
-        ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
+    add_repeatable(cal_cmd, "--target", lab.targets,
+                   "Bulk target key=value: E (Pa), ucs (Pa), phi (degrees), c (Pa); repeatable")
+        ->required();
+    add_repeatable(cal_cmd, "--vary", lab.vary,
+                   "Micro-parameter to search (kn, ks, eps_b, mu, c0; repeatable; default one per target)");
     cal_cmd->add_option("--tolerance", lab.tolerance, "Relative error every target must reach (default 0.03)");
     cal_cmd->add_option("--max-evals", lab.max_evals, "Evaluations at most (default 20)");
 
@@ -132,14 +177,15 @@ ExitStatus parse_and_run(int argc, char** argv)
     auto* stability_cmd =
         study_cmd->add_subcommand("stability", "Stiff and extreme cases, each checked against its expected outcome");
     stability_cmd->add_option("--out", stability.out,
-                              "Output folder: stability.md, .json, .csv, cases/ (default runs/stability-study)");
+                              "Output folder: stability.md, .json, .csv, cases/ (default runs/stability-study)")
+        ->check(kNonEmpty);
     stability_cmd->add_option("--doc", stability.doc,
-                              "Also write the table into this Markdown file, between its marker lines");
+                              "Also write the table into this Markdown file, between its marker lines")
+        ->check(kNonEmpty);
     stability_cmd->add_option("--scenes", stability.scenes,
-                              "Folder of the case scenes (default experiments/stability)");
-    stability_cmd->add_option("--only", stability.only, "Run only these cases (repeatable)")
-        ->expected(1)
-        ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
+                              "Folder of the case scenes (default experiments/stability)")
+        ->check(kNonEmpty);
+    add_repeatable(stability_cmd, "--only", stability.only, "Run only these cases (repeatable)");
     stability_cmd->add_flag("--list", stability.list, "List the cases and their expected outcomes");
     stability_cmd->add_option("--time-scale", stability.time_scale,
                               "Multiply every case's wall-time limit (default 1)");
@@ -161,22 +207,19 @@ ExitStatus parse_and_run(int argc, char** argv)
     error_time_cmd->add_option("--seeds", error_time.seeds, "Members per level (default 3)");
     error_time_cmd->add_option("--first-seed", error_time.first_seed, "First seed (default 1)");
     error_time_cmd->add_option("-j,--jobs", error_time.jobs, "Members run at a time (default 1)");
-    error_time_cmd
-        ->add_option("--set", error_time.overrides,
-                     "Override a key for every member, e.g. fault_fold.slip=500 (m; repeatable)")
-        ->expected(1)
-        ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
-    error_time_cmd
-        ->add_option("--metric", error_time.metrics, "Compare only these: KEY (summary) or KEY@SLIP (m; repeatable)")
-        ->expected(1)
-        ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
+    add_repeatable(error_time_cmd, "--set", error_time.overrides,
+                   "Override a key for every member, e.g. fault_fold.slip=500 (m; repeatable)");
+    add_repeatable(error_time_cmd, "--metric", error_time.metrics,
+                   "Compare only these: KEY (summary) or KEY@SLIP (m; repeatable)");
     error_time_cmd->add_option("--tolerance", error_time.tolerance,
                                "Also allow this fraction of |reference mean| (default 0: noise floor only)");
     error_time_cmd->add_option("--noise-factor", error_time.noise_factor, "Allowance in reference sds (default 1)");
     error_time_cmd->add_option("--out", error_time.out,
-                               "Study folder (default runs/<name>-error-vs-time); reused to resume");
+                               "Study folder (default runs/<name>-error-vs-time); reused to resume")
+        ->check(kNonEmpty);
     error_time_cmd->add_option("--doc", error_time.doc,
-                               "Also write the tables into this Markdown file, between its marker lines");
+                               "Also write the tables into this Markdown file, between its marker lines")
+        ->check(kNonEmpty);
     error_time_cmd->add_flag("--report-only", error_time.report_only,
                              "Run nothing: compare the ensembles already in --out");
     error_time_cmd->add_flag("--quiet", error_time.quiet, "No progress lines");

@@ -5,6 +5,8 @@
 #include "core/packing.hpp"
 #include "core/provenance.hpp"
 #include "core/render.hpp"
+#include "experiments/runtime/engine_progress.hpp"
+#include "experiments/runtime/interrupt.hpp"
 #include "experiments/runtime/progress.hpp"
 #include "experiments/runtime/thermo_log.hpp"
 #include "experiments/scenes/run_checkpoint.hpp"
@@ -286,16 +288,22 @@ private:
     }
 
     //! Writes a checkpoint when one is due (between chunks of steps, after the events).
+    //! Also when a SIGINT or SIGTERM asked the run to stop: then it ends here, after the checkpoint.
     void maybe_checkpoint()
     {
-        if (!clock_.due(slip())) return;
-        const auto t = timed("checkpoints");
-        clock_.written(slip());
-        Checkpoint c;
-        save_schedule(c);
-        write_run_checkpoint(scene_, dir_, prov_, c);
+        const int signal = interrupt_signal();
+        if (!signal && !clock_.due(slip())) return;
+        std::string file;
+        {
+            const auto t = timed("checkpoints");
+            clock_.written(slip());
+            Checkpoint c;
+            save_schedule(c);
+            file = write_run_checkpoint(scene_, dir_, prov_, c);
+        }
         dir_.log(stages_.summary() + " so far, at slip " + num(slip()) + " m, " + std::to_string(count_free()) +
                  " elements");  // a long run's breakdown before it ends
+        if (signal) stop_interrupted(scene_, dir_, signal, "slip " + num(slip()) + " m", file);
     }
 
     //! Bodies paused until quasi-static (every free speed < max_speed) or `duration` s. The first
@@ -308,11 +316,13 @@ private:
         long local_done = 0;
         long& done = resumable ? settle_done_ : local_done;
         const double t0 = resumable ? settle_t0_ : e_.time();
+        progress_.start_stage(name);
         while (done < nsteps) {
             e_.run(std::min(100L, nsteps - done));
             done += 100;
             thermo_.maybe_write(e_, name.c_str(), slip());
-            progress_.update(name, e_.time() - t0, duration, "s", e_.step_count());
+            if (phase_ == Phase::fault) progress_.set_run_progress(slip(), f_.slip);  // growth settles
+            progress_.update(name, e_.time() - t0, duration, "s", e_.step_count(), model_state());
             if (fastest_particle(e_.state()).speed < max_speed) break;
             if (resumable) maybe_checkpoint();
         }
@@ -328,6 +338,11 @@ private:
             note(line);  // the pregrowth settle, once a run: worth a line on the terminal too
         else
             dir_.log(line);
+    }
+
+    std::function<ProgressState()> model_state() const
+    {
+        return [this] { return progress_state(e_); };
     }
 
     int count_faster(double speed) const { return stratadem::count_faster(e_.state(), speed); }
@@ -436,7 +451,7 @@ private:
         double& next_snap = next_snap_;
         double& next_frame = next_frame_;
         double& next_growth = next_growth_;
-        progress_.restart();
+        progress_.start_stage("fault");
         while (slip() < f_.slip - 0.5 * ds) {
             const double next = std::min({next_snap, next_frame, next_growth, f_.slip});
             const long n = std::max(1L, std::min(200L, static_cast<long>(std::ceil((next - slip()) / ds - 1e-9))));
@@ -444,7 +459,8 @@ private:
                 const auto t = timed("fault steps");
                 e_.run(n);
                 thermo_.maybe_write(e_, "fault", slip());
-                progress_.update("fault", slip(), f_.slip, "m slip", e_.step_count());
+                progress_.set_run_progress(slip(), f_.slip);
+                progress_.update("fault", slip(), f_.slip, "m slip", e_.step_count(), model_state());
             }
             const double s = slip() + 0.5 * ds;
             if (s >= next_growth) {
@@ -461,7 +477,7 @@ private:
             }
             if (slip() < f_.slip - 0.5 * ds) maybe_checkpoint();
         }
-        progress_.update("fault", slip(), f_.slip, "m slip", e_.step_count(), true);
+        progress_.update("fault", slip(), f_.slip, "m slip", e_.step_count(), model_state(), true);
     }
 
     Scene& scene_;

@@ -2,6 +2,8 @@
 #include "experiments/scenes/generic_run.hpp"
 
 #include "core/provenance.hpp"
+#include "experiments/runtime/engine_progress.hpp"
+#include "experiments/runtime/interrupt.hpp"
 #include "experiments/runtime/progress.hpp"
 #include "experiments/runtime/run_directory.hpp"
 #include "experiments/runtime/thermo_log.hpp"
@@ -117,14 +119,17 @@ private:
     }
 
     //! Writes a checkpoint when one is due (between chunks of steps, after the events).
+    //! Also when a SIGINT or SIGTERM asked the run to stop: then it ends here, after the checkpoint.
     void maybe_checkpoint()
     {
         const double t = scene_.engine->time();
-        if (!clock_.due(t)) return;
+        const int signal = interrupt_signal();
+        if (!signal && !clock_.due(t)) return;
         clock_.written(t);
         Checkpoint c;
         save_schedule(c);
-        write_run_checkpoint(scene_, dir_, prov_, c);
+        const std::string file = write_run_checkpoint(scene_, dir_, prov_, c);
+        if (signal) stop_interrupted(scene_, dir_, signal, "t = " + num(t) + " s", file);
     }
 
     //! Runs `duration` seconds of model time (or until every particle is slower than stop_speed),
@@ -137,12 +142,17 @@ private:
         const long nsteps = static_cast<long>(std::ceil(duration / scene_.dt - 1e-9));
         const long chunk = 100;
         long& done = stage_done_;
+        const auto model_state = [&e] { return progress_state(e); };
+        // the whole run in model seconds from t = 0: the settle (to its bound until it has ended), then the run
+        const double run_total = (phase_ == 0 ? scene_.spec.stages.settle_time : t0) + scene_.spec.stages.run_time;
+        progress_.start_stage(name);
         while (done < nsteps) {
             const long n = std::min(chunk, nsteps - done);
             e.run(n);
             done += n;
             thermo_.maybe_write(e, name.c_str());
-            progress_.update(name, e.time() - t0, duration, "s", e.step_count());
+            progress_.set_run_progress(e.time(), run_total);
+            progress_.update(name, e.time() - t0, duration, "s", e.step_count(), model_state);
             if (every > 0 && e.time() >= next_snapshot_ - 1e-12) {
                 snapshot(name);
                 while (next_snapshot_ <= e.time() + 1e-12) next_snapshot_ += every;
@@ -154,7 +164,7 @@ private:
             }
             if (done < nsteps) maybe_checkpoint();
         }
-        progress_.update(name, e.time() - t0, duration, "s", e.step_count(), true);
+        progress_.update(name, e.time() - t0, duration, "s", e.step_count(), model_state, true);
     }
 
     Scene& scene_;

@@ -1,5 +1,7 @@
 #include "experiments/scenes/run_checkpoint.hpp"
 
+#include "experiments/runtime/interrupt.hpp"
+
 #include "experiments/runtime/run_directory.hpp"
 
 #include <cmath>
@@ -39,6 +41,16 @@ std::string write_run_checkpoint(const Scene& scene, RunDirectory& dir, const Pr
     const std::string file = dir.write_checkpoint(c, prov);
     dir.log("checkpoint " + file + " (step " + std::to_string(scene.engine->step_count()) + ")");
     return file;
+}
+
+void stop_interrupted(const Scene& scene, RunDirectory& dir, int signal, const std::string& where,
+                      const std::string& file)
+{
+    const std::string line = "interrupted by " + signal_name(signal) + " at step " +
+                             std::to_string(scene.engine->step_count()) + " (" + where + "), checkpoint " + file +
+                             "; continue with: stratadem run --resume " + dir.path();
+    dir.log(line);
+    throw RunInterrupted(signal, line);
 }
 
 void restore_run(Scene& scene, RunDirectory& dir, const Checkpoint& c)

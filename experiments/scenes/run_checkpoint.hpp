@@ -33,6 +33,12 @@ private:
 //! "run.*" entries), writes it as the run's next checkpoint and logs it. Returns the file.
 std::string write_run_checkpoint(const Scene& scene, RunDirectory& dir, const Provenance& prov, Checkpoint& c);
 
+//! After the checkpoint `file` that a SIGINT or SIGTERM asked for (runtime/interrupt.hpp): logs
+//! "interrupted by SIG at step N (where); continue with: stratadem run --resume DIR" and throws
+//! RunInterrupted with that line.
+[[noreturn]] void stop_interrupted(const Scene& scene, RunDirectory& dir, int signal, const std::string& where,
+                                   const std::string& file);
+
 //! Restores what write_run_checkpoint() added (the runner restores its "run.*" entries itself).
 void restore_run(Scene& scene, RunDirectory& dir, const Checkpoint& c);
 

@@ -6,6 +6,7 @@
 #include "core/scene_reader.hpp"
 #include "experiments/scenes/fault_fold.hpp"
 #include "experiments/scenes/generic_run.hpp"
+#include "experiments/runtime/interrupt.hpp"
 #include "experiments/runtime/progress.hpp"
 #include "experiments/runtime/thermo_log.hpp"
 #include "experiments/scenes/run_checkpoint.hpp"
@@ -14,6 +15,7 @@
 #include "kernels/diagnostics.hpp"
 
 #include <cmath>
+#include <csignal>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -33,6 +35,9 @@ ExitStatus execute(Scene& scene, std::unique_ptr<RunDirectory>& dir, const Prove
             run_fault_fold(scene, *dir, prov, quiet, resume);
         else
             run_generic_scene(scene, *dir, prov, quiet, resume);
+    } catch (const RunInterrupted& err) {
+        std::fprintf(stderr, "stratadem run: %s\n", err.what());
+        return err.signal() == SIGTERM ? ExitStatus::terminated : ExitStatus::interrupted;
     } catch (const GuardError& err) {
         dir->log(std::string("stopped: ") + err.what());
         std::fprintf(stderr, "stratadem run: stopped: %s\n(snapshots written so far are kept in %s)\n", err.what(),

@@ -1,7 +1,8 @@
 // A coarse fault-fold run killed with SIGKILL in the middle of its fault stage and continued with
 // `stratadem run --resume` ends bit-identical to the same run left alone: every snapshot and light
 // frame, including those after the depositions that follow the checkpoint it resumed from. Every
-// snapshot written before the kill is intact, readable and equal to the uninterrupted one.
+// snapshot written before the kill is intact, readable and equal to the uninterrupted one. The same
+// for a run stopped by SIGINT or SIGTERM, which writes its own checkpoint first.
 #include "core/snapshot_io.hpp"
 #include "../support/restart_helpers.hpp"
 #include "../support/scene_helpers.hpp"
@@ -120,6 +121,52 @@ TEST(RestartKill, KilledFaultFoldRunResumesBitIdentical)
     EXPECT_GT(std::count(thermo.begin(), thermo.end(), '\n'), 10) << thermo;
     EXPECT_TRUE(thermo == testing::read_text_file(killed + "/thermo.csv")) << "thermo.csv differs";
 }
+
+//! SIGINT (Ctrl-C) and SIGTERM (a batch system's limit): the run writes a checkpoint at its next chunk,
+//! logs how to continue, exits 130 or 143, and the resumed run ends bit-identical to the run left alone.
+class RestartSignal : public ::testing::TestWithParam<int> {};
+
+TEST_P(RestartSignal, InterruptedRunCheckpointsSaysHowToContinueAndResumesBitIdentical)
+{
+    const int sig = GetParam();
+    TempDir tmp("stratadem-restart-signal");
+    const std::string whole = tmp / "whole", stopped = tmp / "stopped", log = tmp / "log.txt";
+    ASSERT_EQ(testing::run_stratadem(run_args(whole), log), 0) << testing::read_text_file(log);
+
+    const pid_t pid = spawn_stratadem(run_args(stopped), log);
+    ASSERT_GT(pid, 0);
+    const std::string first = stopped + "/checkpoints/ckpt_000000.h5";  // the fault stage has begun
+    int status = 0;
+    bool exited = false;
+    while (!fs::exists(first) && !exited) {
+        const timespec pause{0, 2000000};  // 2 ms
+        nanosleep(&pause, nullptr);
+        exited = waitpid(pid, &status, WNOHANG) == pid;
+    }
+    ASSERT_FALSE(exited) << "the run ended before its first checkpoint: " << testing::read_text_file(log);
+    ASSERT_EQ(kill(pid, sig), 0);
+    ASSERT_EQ(waitpid(pid, &status, 0), pid);
+    ASSERT_TRUE(WIFEXITED(status)) << "ended by the signal itself (status " << status << ")";
+    EXPECT_EQ(WEXITSTATUS(status), sig == SIGINT ? 130 : 143);
+
+    const std::string text = testing::read_text_file(stopped + "/log.txt");
+    const std::size_t at = text.rfind("\ninterrupted by ");
+    ASSERT_NE(at, std::string::npos) << text;
+    const std::string line = text.substr(at + 1);
+    EXPECT_EQ(line.find('\n'), line.size() - 1) << "the interruption is the log's last line: " << line;
+    EXPECT_TRUE(testing::contains(line, sig == SIGINT ? "SIGINT at step " : "SIGTERM at step ")) << line;
+    EXPECT_TRUE(testing::contains(line, "continue with: stratadem run --resume " + stopped)) << line;
+    EXPECT_TRUE(testing::contains(testing::read_text_file(log), line.substr(0, line.size() - 1)))
+        << "and said on the terminal";
+
+    ASSERT_EQ(testing::run_stratadem({"run", "--resume", stopped, "--quiet"}, log), 0) << testing::read_text_file(log);
+    EXPECT_EQ(testing::compare_outputs(whole, stopped, "snapshots"), "");
+    EXPECT_EQ(testing::compare_outputs(whole, stopped, "frames"), "");
+    EXPECT_TRUE(testing::read_text_file(whole + "/thermo.csv") == testing::read_text_file(stopped + "/thermo.csv"))
+        << "thermo.csv differs";
+}
+
+INSTANTIATE_TEST_SUITE_P(IntAndTerm, RestartSignal, ::testing::Values(SIGINT, SIGTERM));
 
 }  // namespace
 }  // namespace stratadem
