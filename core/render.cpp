@@ -28,6 +28,7 @@ namespace {
 
 constexpr std::uint32_t yellow = 0xf2d16b, red = 0xc8553d, green = 0x6a994e, blue = 0x3d6fb6;
 constexpr std::uint32_t grey_light = 0xa6a6a6, grey_dark = 0x858585;
+constexpr std::uint32_t sea_blue = 0x1f5fa8;  //!< the sea-level overlay
 constexpr std::uint32_t ink = figure_ink;  //!< text, scale bar, broken bonds
 constexpr double pi = 3.14159265358979323846;
 constexpr int max_image_side = 32767;  //!< Cairo's limit for an image surface
@@ -71,16 +72,6 @@ std::string format_length(double metres)
     else
         std::snprintf(buf, sizeof buf, "%g m", metres);
     return buf;
-}
-
-std::string default_title(const Frame& f)
-{
-    char buf[64];
-    if (f.slip != 0.0)
-        std::snprintf(buf, sizeof buf, std::fabs(f.slip) >= 10.0 ? "slip %.0f m" : "slip %.3g m", f.slip);
-    else
-        std::snprintf(buf, sizeof buf, "t = %.4g s", f.time);
-    return f.label.empty() ? std::string(buf) : f.label + ", " + buf;
 }
 
 //! Lowest layer id of each package bucket among the free particles (0 where a package is absent).
@@ -154,6 +145,75 @@ void draw_scale_bar(cairo_t* cr, const WorldToPixel& t, const Style& s)
     draw_text(cr, format_length(length), s.label_px, x0 + len_px + 0.6 * s.label_px, y_mid, 0.0);
 }
 
+//! A dashed line across the plot, with a label at its start.
+void draw_dashed(cairo_t* cr, double x0, double y0, double x1, double y1, std::uint32_t colour, double width)
+{
+    const double dash[] = {3.0 * width, 2.0 * width};
+    cairo_save(cr);
+    cairo_set_dash(cr, dash, 2, 0.0);
+    cairo_set_line_width(cr, width);
+    set_colour(cr, colour);
+    cairo_move_to(cr, x0, y0);
+    cairo_line_to(cr, x1, y1);
+    cairo_stroke(cr);
+    cairo_restore(cr);
+}
+
+void draw_overlays(cairo_t* cr, const Frame& f, const WorldToPixel& t, const RenderOptions& o, const Style& s)
+{
+    const double width = std::max(1.5, s.label_px / 6.0);
+    if (std::isfinite(o.fault_x0))
+        draw_dashed(cr, t.px(o.fault_x0), t.py(o.fault_y0), t.px(o.fault_x1), t.py(o.fault_y1), ink, width);
+    if (o.sea_level && std::isfinite(f.sea_level)) {
+        const double y = t.py(f.sea_level);
+        draw_dashed(cr, t.left, y, t.left + t.plot_width, y, sea_blue, width);
+        draw_text(cr, "sea level", s.label_px, t.left + 0.5 * s.label_px, y - 0.8 * s.label_px, 0.0);
+    }
+}
+
+//! The legend, right-aligned in the band under the section: two swatches (a package's pair of layer
+//! colours) and a name for each package present among the free particles, and the basement if drawn.
+void draw_legend(cairo_t* cr, const Frame& f, const WorldToPixel& t, const RenderOptions& o, const Style& s)
+{
+    std::array<bool, 3> present{false, false, false};
+    bool basement = false;
+    for (std::size_t i = 0; i < f.x.size(); ++i) {
+        if (f.body[i] >= 0)
+            basement = basement || o.bodies;
+        else
+            present[package_bucket(f.package[i])] = true;
+    }
+    struct Entry {
+        std::uint32_t a, b;
+        const char* name;
+    };
+    std::vector<Entry> entries;
+    const char* names[3] = {"pregrowth", "early growth", "late growth"};
+    for (int p = 0; p < 3; ++p)
+        if (present[p]) entries.push_back({particle_colour(p, 0, -1), particle_colour(p, 2, -1), names[p]});
+    if (basement) entries.push_back({particle_colour(0, 0, 0), particle_colour(0, 0, 1), "basement"});
+    const double box = 0.9 * s.label_px, gap = 0.6 * s.label_px, y_mid = t.height - s.bottom_band / 2.0;
+    double x = t.left + t.plot_width;  // right edge; entries are laid out from the last one leftwards
+    for (auto e = entries.rbegin(); e != entries.rend(); ++e) {
+        cairo_text_extents_t ext;
+        cairo_set_font_size(cr, s.label_px);
+        cairo_text_extents(cr, e->name, &ext);
+        x -= ext.x_advance;
+        draw_text(cr, e->name, s.label_px, x, y_mid, 0.0);
+        x -= gap;
+        for (const std::uint32_t c : {e->b, e->a}) {
+            x -= box;
+            cairo_rectangle(cr, x, y_mid - box / 2, box, box);
+            set_colour(cr, c);
+            cairo_fill_preserve(cr);
+            set_colour(cr, ink);
+            cairo_set_line_width(cr, 0.5);
+            cairo_stroke(cr);
+        }
+        x -= 2.0 * gap;
+    }
+}
+
 void draw_figure(cairo_t* cr, const Frame& f, const WorldToPixel& t, const RenderOptions& o)
 {
     const Style s(t.width);
@@ -164,9 +224,11 @@ void draw_figure(cairo_t* cr, const Frame& f, const WorldToPixel& t, const Rende
     cairo_clip(cr);
     draw_discs(cr, f, t, o);
     if (o.broken_bonds) draw_broken_bonds(cr, f, t);
+    draw_overlays(cr, f, t, o, s);
     cairo_restore(cr);
     draw_scale_bar(cr, t, s);
-    draw_text(cr, o.title.empty() ? default_title(f) : o.title, s.title_px, t.width / 2.0,
+    if (o.legend) draw_legend(cr, f, t, o, s);
+    draw_text(cr, o.title.empty() ? figure_title(o.scene, f) : o.title, s.title_px, t.width / 2.0,
               s.margin / 2.0 + s.title_band / 2.0, 0.5);
 }
 
@@ -213,6 +275,20 @@ void write_figure(const std::string& path, bool svg, const Frame& f, const World
 }
 
 }  // namespace
+
+std::string figure_title(const std::string& scene, const Frame& f)
+{
+    char buf[64];
+    std::string what;
+    if (f.slip != 0.0) {
+        std::snprintf(buf, sizeof buf, std::fabs(f.slip) >= 10.0 ? "slip %.0f m" : "slip %.3g m", f.slip);
+        what = buf;
+    } else {
+        std::snprintf(buf, sizeof buf, "t = %.4g s", f.time);
+        what = f.label.empty() ? std::string(buf) : f.label + ", " + buf;
+    }
+    return scene.empty() ? what : scene + ": " + what;
+}
 
 std::uint32_t particle_colour(int package, int layer_in_package, int body)
 {

@@ -8,10 +8,13 @@
 //!   kinematic particles (body >= 0) grey (two shades alternating with the body index).
 //! Within a package the pair index counts from the lowest layer id of that package present in the frame,
 //! so it works whether growth layer ids are global (48, 49, ...) or restart at 0 in each package.
-//! A title sits above the section and a distance scale bar (a round length: 1, 2 or 5 x 10^k m) below it.
+//! A title sits above the section (figure_title()); below it a distance scale bar (a round length: 1, 2 or
+//! 5 x 10^k m) and a legend of the packages present (and the basement, when drawn). Optional overlays: the
+//! sea level (dashed, from the frame) and the basement fault trace (dashed, from the options).
 #include "snapshot_io.hpp"
 
 #include <cstdint>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -22,12 +25,21 @@ struct RenderOptions {
     bool svg = false;           //!< also write an SVG next to the PNG (same name, extension ".svg")
     bool broken_bonds = false;  //!< overlay broken bonds as short dark lines between the particle centres
     bool bodies = true;         //!< draw the kinematic (body >= 0) particles; false leaves them out
-    std::string title;          //!< "" = the frame's label and its slip ("slip 750 m"), or its time if slip is 0
+    std::string title;          //!< "" = figure_title(scene, frame)
+    std::string scene;          //!< the scene's name and resolution for the title, e.g. "flexural_slip (paper)"
+    bool legend = true;         //!< a legend of the packages (and the basement) under the section
+    bool sea_level = false;     //!< draw the frame's sea level (if it has one) as a dashed line, labelled
+    //! The basement fault trace as a dashed line from (x0, y0) to (x1, y1), m; drawn when x0 is finite.
+    double fault_x0 = std::numeric_limits<double>::quiet_NaN(), fault_y0 = 0, fault_x1 = 0, fault_y1 = 0;
     //! World window drawn, m. If x_max <= x_min (the default) it is the bounding box of all discs
     //! (kinematic ones included, so toggling `bodies` does not change the image size), padded by 2%.
     //! A run fixes it over all its snapshots so that every figure has the same size and scale.
     double x_min = 0, x_max = 0, y_min = 0, y_max = 0;
 };
+
+//! The figure's title: "SCENE: slip 750 m" (slip in whole metres from 10 m), or "SCENE: LABEL, t = 5 s"
+//! when the frame has no slip; without a scene, the same without "SCENE: ".
+std::string figure_title(const std::string& scene, const Frame& frame);
 
 //! Colour of a particle as 0xRRGGBB: `layer_in_package` counts from 0 at the lowest layer of its package.
 std::uint32_t particle_colour(int package, int layer_in_package, int body);

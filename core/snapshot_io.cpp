@@ -123,6 +123,7 @@ void write_snapshot(const std::string& path, const Frame& f, const Provenance& p
         write_attribute(file, "time", f.time, w);
         write_attribute(file, "slip", f.slip, w);
         write_attribute(file, "label", f.label, w);
+        write_attribute(file, "sea_level", f.sea_level, w);
         {
             const Handle g = create_group(file, "particles", w);
             std::vector<std::int64_t> vertex(f.x.size());
@@ -158,6 +159,7 @@ Frame read_snapshot(const std::string& path)
     f.time = read_attribute<double>(file, "time", w);
     f.slip = read_attribute<double>(file, "slip", w);
     f.label = read_string_attribute(file, "label", w);
+    if (H5Aexists(file, "sea_level") > 0) f.sea_level = read_attribute<double>(file, "sea_level", w);  // since 2026-12
     split_xy(read_dataset<double>(file, "/particles/position", 3, w), f.x, f.y);
     split_xy(read_dataset<double>(file, "/particles/velocity", 3, w), f.vx, f.vy);
     f.radius = read_dataset<double>(file, "/particles/radius", 0, w);

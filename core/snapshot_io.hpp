@@ -16,6 +16,7 @@
 #include "provenance.hpp"
 
 #include <cstdint>
+#include <limits>
 #include <string>
 #include <utility>
 #include <vector>
@@ -32,6 +33,7 @@ struct Frame {
     double time = 0.0;                         //!< simulated time, s
     double slip = 0.0;                         //!< fault slip, m (0 if there is no fault)
     std::string label;                         //!< free text, e.g. "end of early growth"
+    double sea_level = std::numeric_limits<double>::quiet_NaN();  //!< m (fault-fold runs; NaN: none)
     std::vector<double> x, y, vx, vy, radius;  //!< m, m, m/s, m/s, m
     std::vector<int> material;                 //!< material index into material_names
     std::vector<int> layer;                    //!< layer id

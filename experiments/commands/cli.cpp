@@ -110,6 +110,12 @@ ExitStatus parse_and_run(int argc_all, char** argv_all)
     bool hide_basement = false;
     render_cmd->add_flag("--hide-basement", hide_basement, "Do not draw the basement (kinematic) discs");
     render_cmd->add_option("--width", render.width_px, "Figure width in pixels (default 1600)");
+    render_cmd->add_option("--out", render.out, "Folder of the figures (default RUN_DIR/figures; created if missing)")
+        ->check(kNonEmpty);
+    render_cmd->add_flag("--sea-level", render.sea_level, "Draw the sea level (fault-fold runs), dashed");
+    render_cmd->add_flag("--fault-trace", render.fault_trace, "Draw the basement fault trace (fault-fold runs), dashed");
+    bool no_legend = false;
+    render_cmd->add_flag("--no-legend", no_legend, "No legend of the packages under the section");
 
     AnalyseOptions analyse;
     auto* analyse_cmd =
@@ -239,6 +245,7 @@ ExitStatus parse_and_run(int argc_all, char** argv_all)
     }
     if (*render_cmd) {
         render.basement = !hide_basement;
+        render.legend = !no_legend;
         return render_run_directory(render);
     }
     if (*analyse_cmd) return analyse_run_directory(analyse);

@@ -2,7 +2,9 @@
 #include "experiments/commands/render.hpp"
 
 #include "core/render.hpp"
+#include "core/scene_reader.hpp"
 #include "core/snapshot_io.hpp"
+#include "experiments/scenes/fault_fold.hpp"
 
 #include <algorithm>
 #include <cstdio>
@@ -49,6 +51,26 @@ void extend_window(RenderOptions& o, const Frame& f)
     }
 }
 
+//! The figure options a run's own figures have (title, and the overlays asked for), from the scene
+//! recorded in a snapshot's provenance. A snapshot without a readable configuration (written by another
+//! program, or one whose keys have since changed) is titled with its scene name and has no overlays.
+RenderOptions options_of_run(const fs::path& snapshot, const RenderCommandOptions& options)
+{
+    const Provenance prov = read_provenance(snapshot.string());
+    RenderOptions ro;
+    ro.scene = prov.scene_name;
+    if (prov.resolved_config.empty()) return ro;
+    try {
+        const SceneSpec spec = parse_scene(prov.resolved_config, snapshot.string() + " (its resolved_config)");
+        if (spec.fault_fold.enabled) return fault_fold_figure_options(spec, options.fault_trace, options.sea_level);
+        ro.scene = spec.name;
+    } catch (const std::exception& err) {
+        if (options.fault_trace || options.sea_level)
+            std::fprintf(stderr, "stratadem render: no overlays: %s\n", err.what());
+    }
+    return ro;
+}
+
 }  // namespace
 
 ExitStatus render_run_directory(const RenderCommandOptions& options)
@@ -63,6 +85,12 @@ ExitStatus render_run_directory(const RenderCommandOptions& options)
                     "no snapshots (snapshots/snap_NNNN.h5) in run directory '" + options.run_dir + "'");
 
     RenderOptions ro;
+    try {
+        ro = options_of_run(files.front(), options);
+    } catch (const std::exception& err) {
+        return fail(ExitStatus::bad_input, err.what());
+    }
+    ro.legend = options.legend;
     ro.width_px = options.width_px;
     ro.svg = options.svg;
     ro.broken_bonds = options.broken_bonds;
@@ -80,7 +108,7 @@ ExitStatus render_run_directory(const RenderCommandOptions& options)
     const double pad = 0.02 * std::max(ro.x_max - ro.x_min, ro.y_max - ro.y_min);
     ro.x_min -= pad, ro.x_max += pad, ro.y_min -= pad, ro.y_max += pad;
 
-    const fs::path figures = run_dir / "figures";
+    const fs::path figures = options.out.empty() ? run_dir / "figures" : fs::path(options.out);
     fs::create_directories(figures, ec);
     if (ec) return fail(ExitStatus::failed, "cannot create '" + figures.string() + "': " + ec.message());
     for (const auto& file : files) {

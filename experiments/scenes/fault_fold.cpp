@@ -65,6 +65,21 @@ FaultFoldGeometry fault_fold_geometry(const SceneSpec& spec)
     return g;
 }
 
+RenderOptions fault_fold_figure_options(const SceneSpec& spec, bool fault_trace, bool sea_level)
+{
+    const FaultFoldSpec& f = spec.fault_fold;
+    const FaultFoldGeometry g = fault_fold_geometry(spec);
+    RenderOptions o;
+    o.scene = spec.name + " (" + to_string(f.resolution) + ")";
+    o.sea_level = sea_level;
+    if (fault_trace) {
+        const double length = f.slip + 4 * g.rmax;  // the footwall's fault face (build_fault_fold)
+        o.fault_x0 = g.tip_x, o.fault_y0 = 0.0;
+        o.fault_x1 = g.tip_x + length * g.slip_dx, o.fault_y1 = length * g.slip_dy;
+    }
+    return o;
+}
+
 Scene build_fault_fold(const SceneSpec& spec)
 {
     const auto t0 = std::chrono::steady_clock::now();
@@ -368,14 +383,13 @@ private:
         const auto t = timed("snapshots");
         Frame fr = frame_of(scene_, "slip " + num(std::round(slip())) + " m");
         fr.slip = slip();
+        fr.sea_level = sea_level_;
         const std::string file = dir_.write_snapshot(fr, prov_);
         char name[64];  // the same names as `stratadem render` gives
         std::snprintf(name, sizeof name, "figures/snap_%04zu.png", dir_.snapshot_files().size() - 1);
         const std::filesystem::path fig = std::filesystem::path(dir_.path()) / name;
         std::filesystem::create_directories(fig.parent_path());
-        RenderOptions opt;
-        opt.title = scene_.spec.name + " (" + to_string(f_.resolution) + "): slip " + num(std::round(fr.slip)) + " m";
-        render_frame(fr, fig.string(), opt);
+        render_frame(fr, fig.string(), fault_fold_figure_options(scene_.spec, false, false));
         dir_.log("snapshot " + file + ", figure " + fig.string());
     }
 

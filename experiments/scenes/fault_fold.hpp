@@ -9,6 +9,7 @@
 //! lowest cover elements (the cover grips it); the side walls are smooth.
 #include "core/checkpoint_io.hpp"
 #include "core/scene_spec.hpp"
+#include "core/render.hpp"
 #include "experiments/scenes/scene_builder.hpp"
 
 namespace stratadem {
@@ -26,6 +27,11 @@ struct FaultFoldGeometry {
 };
 
 FaultFoldGeometry fault_fold_geometry(const SceneSpec& spec);
+
+//! The figure options of a fault-fold run's snapshots: the title's "name (resolution)" and the basement
+//! fault trace (the footwall's fault face, from the fault tip down the dip for slip + 4 r_max), shown
+//! when `fault_trace`; the sea level when `sea_level`.
+RenderOptions fault_fold_figure_options(const SceneSpec& spec, bool fault_trace, bool sea_level);
 
 //! Builds the pregrowth pack, basement and walls (not yet settled or bonded).
 Scene build_fault_fold(const SceneSpec& spec);
