@@ -317,4 +317,64 @@ TEST(Render, RunDirectoryCommand)
     const RgbImage a = read_png((figs / "snap_0000.png").string()), b = read_png((figs / "snap_0001.png").string());
     EXPECT_EQ(a.width, 400);
     EXPECT_EQ(a.height, b.height);  // one window for the whole run
+
+    // --out: the figures go there (created), the run directory's own are left as they were
+    const auto before = fs::last_write_time(figs / "snap_0000.png");
+    o.out = dir.file("elsewhere/figs");
+    o.svg = false;
+    ::testing::internal::CaptureStdout();
+    ASSERT_EQ(render_run_directory(o), ExitStatus::done);
+    ::testing::internal::GetCapturedStdout();
+    EXPECT_TRUE(fs::exists(dir.path() / "elsewhere/figs/snap_0000.png"));
+    EXPECT_TRUE(fs::exists(dir.path() / "elsewhere/figs/snap_0001.png"));
+    EXPECT_EQ(fs::last_write_time(figs / "snap_0000.png"), before);
+}
+
+TEST(Render, TitleNamesTheSceneAndTheSlipOnce)
+{
+    Frame f = layered_frame();  // label "synthetic", slip 750 m
+    EXPECT_EQ(figure_title("flexural_slip (paper)", f), "flexural_slip (paper): slip 750 m");
+    f.label = "slip 750 m";  // a fault-fold snapshot's own label: not repeated
+    EXPECT_EQ(figure_title("", f), "slip 750 m");
+    f.slip = 0;
+    f.label = "settled";
+    EXPECT_EQ(figure_title("column", f), "column: settled, t = 12.5 s");
+}
+
+namespace {
+//! How many pixels of the band under the section (right half, where the legend is) have this colour.
+int legend_pixels(const RgbImage& img, const WorldToPixel& t, std::uint32_t colour)
+{
+    int n = 0;
+    for (int y = static_cast<int>(t.top + t.plot_height) + 1; y < img.height; ++y)
+        for (int x = img.width / 2; x < img.width; ++x) n += img.at(x, y) == colour;
+    return n;
+}
+}  // namespace
+
+TEST(Render, LegendShowsThePackagesPresentAndTheBasement)
+{
+    TempDir dir;
+    Frame f = layered_frame();
+    RenderOptions o;
+    o.width_px = 1000;
+    render_frame(f, dir.file("all.png"), o);
+    const WorldToPixel t = figure_layout(f, o);
+    const RgbImage all = read_png(dir.file("all.png"));
+    const std::uint32_t green = particle_colour(1, 0, -1), blue = particle_colour(2, 2, -1);
+    const std::uint32_t grey = particle_colour(0, 0, 0);
+    EXPECT_GT(legend_pixels(all, t, green), 20);  // early growth's swatch
+    EXPECT_GT(legend_pixels(all, t, blue), 20);   // late growth's
+    EXPECT_GT(legend_pixels(all, t, grey), 20);   // the basement's
+
+    // no late growth in the frame: no late-growth swatch; no legend: none at all
+    Frame early = f;
+    for (auto& p : early.package) p = std::min(p, 1);
+    render_frame(early, dir.file("early.png"), o);
+    EXPECT_EQ(legend_pixels(read_png(dir.file("early.png")), t, blue), 0);
+    o.legend = false;
+    render_frame(f, dir.file("none.png"), o);
+    const RgbImage none = read_png(dir.file("none.png"));
+    EXPECT_EQ(legend_pixels(none, t, green), 0);
+    EXPECT_EQ(legend_pixels(none, t, grey), 0);
 }
