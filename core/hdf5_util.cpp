@@ -127,6 +127,12 @@ Handle create_file(const std::string& temp, const std::string& where)
                   "cannot create HDF5 file '" + temp + "'");
 }
 
+void write_units(hid_t loc, const char* name, const char* units, const std::string& where)
+{
+    const Handle d(H5Dopen2(loc, name, H5P_DEFAULT), H5Dclose, where, std::string("cannot open dataset ") + name);
+    write_attribute(d, "units", std::string(units), where);
+}
+
 Handle create_group(hid_t loc, const char* name, const std::string& where)
 {
     return Handle(H5Gcreate2(loc, name, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Gclose, where,

@@ -115,6 +115,8 @@ void write_dataset(hid_t loc, const char* name, const std::vector<T>& v, hsize_t
     write_dataset(loc, name, Traits<T>::mem(), Traits<T>::file(), v.data(), rows, cols, true, where);
 }
 void write_dataset(hid_t loc, const char* name, const std::vector<std::string>& v, const std::string& where);
+//! A string attribute "units" on the dataset `name` of `loc` ("m", "m/s", "1" for a count or an index).
+void write_units(hid_t loc, const char* name, const char* units, const std::string& where);
 
 // ---- reading -------------------------------------------------------------------------------------
 

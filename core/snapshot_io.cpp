@@ -6,6 +6,8 @@
 
 #include <hdf5.h>
 
+#include <utility>
+
 #include <algorithm>
 #include <cerrno>
 #include <cstdio>
@@ -137,15 +139,22 @@ void write_snapshot(const std::string& path, const Frame& f, const Provenance& p
             write_dataset(g, "body", f.body, 0, w);
             write_dataset(g, "id", f.id, 0, w);
             write_dataset(g, "vertex", vertex, 0, w);
+            // units of every dataset (docs/output-format.md); "1": a count, an index or a flag
+            for (const auto& [name, units] : {std::pair{"position", "m"}, {"velocity", "m/s"}, {"radius", "m"},
+                                              {"material", "1"}, {"layer", "1"}, {"package", "1"}, {"body", "1"},
+                                              {"id", "1"}, {"vertex", "1"}})
+                write_units(g, name, units, w);
         }
         {
             const Handle g = create_group(file, "bonds", w);
             write_dataset(g, "a", f.bond_a, 0, w);
             write_dataset(g, "b", f.bond_b, 0, w);
             write_dataset(g, "broken", f.bond_broken, 0, w);
+            for (const char* name : {"a", "b", "broken"}) write_units(g, name, "1", w);
         }
         const Handle g = create_group(file, "materials", w);
         write_dataset(g, "names", f.material_names, w);
+        write_units(g, "names", "text", w);
     });
 }
 

@@ -25,6 +25,11 @@ foreach(_t ${_script_tests})
   get_filename_component(_name ${_t} NAME_WE)
   add_test(NAME scripts.${_name} COMMAND /usr/bin/python3 ${_t})
 endforeach()
+# The Python package scripts/python/stratadem against a real run, under pytest (python3-pytest from scripts/setup).
+add_test(NAME python.stratadem_package
+         COMMAND /usr/bin/python3 -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/python)
+set_tests_properties(python.stratadem_package PROPERTIES
+  ENVIRONMENT "STRATADEM_BINARY=$<TARGET_FILE:stratadem>;STRATADEM_SOURCE_DIR=${CMAKE_SOURCE_DIR}")
 # The layering rules of docs/architecture.md over the source tree, and the check's own test on planted violations.
 add_test(NAME layering COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/scripts/check_layers.py ${CMAKE_SOURCE_DIR})
 add_test(NAME layering.self_test COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/scripts/check_layers.py --self-test)

@@ -398,6 +398,7 @@ private:
         const auto t = timed("frames");
         Frame fr = frame_of(scene_, "frame");
         fr.slip = slip();
+        fr.sea_level = sea_level_;
         fr.vx.assign(fr.vx.size(), 0.0);  // light frames: positions, layers and bonds are what metrics need
         fr.vy.assign(fr.vy.size(), 0.0);
         dir_.write_frame(fr, prov_);
