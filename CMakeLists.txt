@@ -80,3 +80,17 @@ if(STRATADEM_ENABLE_FUZZ)
   enable_testing()
   add_subdirectory(tests/fuzz)
 endif()
+
+# ---- cmake --install: the program, the scene files, the plotting scripts and the Python package ------
+#   PREFIX/bin/stratadem
+#   PREFIX/share/stratadem/experiments/{fault_fold,lab,stability,verify}/   (relative includes kept)
+#   PREFIX/share/stratadem/scripts/*.py   (the figures the program draws through python3)
+#   PREFIX/share/stratadem/python/stratadem/ and python/examples/   (sys.path.insert(0, PREFIX/share/stratadem/python))
+include(GNUInstallDirs)
+install(TARGETS stratadem RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(DIRECTORY experiments/fault_fold experiments/lab experiments/stability experiments/verify
+        DESTINATION ${CMAKE_INSTALL_DATADIR}/stratadem/experiments)
+install(DIRECTORY scripts/ DESTINATION ${CMAKE_INSTALL_DATADIR}/stratadem/scripts
+        FILES_MATCHING PATTERN "*.py" PATTERN "python" EXCLUDE PATTERN "fuzz" EXCLUDE PATTERN "__pycache__" EXCLUDE)
+install(DIRECTORY scripts/python/stratadem scripts/python/examples DESTINATION ${CMAKE_INSTALL_DATADIR}/stratadem/python
+        PATTERN "__pycache__" EXCLUDE)

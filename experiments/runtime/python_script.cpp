@@ -34,6 +34,9 @@ std::string find_script(const std::string& binary, const std::string& name)
         if (fs::is_regular_file(s, ec)) return s.string();
         if (p == p.parent_path()) break;
     }
+    // an installed program: PREFIX/bin/stratadem beside PREFIX/share/stratadem/scripts (CMakeLists.txt install)
+    const fs::path installed = fs::path(binary).parent_path().parent_path() / "share" / "stratadem" / "scripts" / name;
+    if (!binary.empty() && fs::is_regular_file(installed, ec)) return installed.string();
     const std::string here = __FILE__;  // <source>/experiments/runtime/python_script.cpp
     const std::string tail = "experiments/runtime/python_script.cpp";
     if (here.size() > tail.size() && here.compare(here.size() - tail.size(), tail.size(), tail) == 0) {
