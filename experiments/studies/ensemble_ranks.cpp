@@ -13,6 +13,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <optional>
+#include <stdexcept>
 #include <thread>
 #include <vector>
 
@@ -56,9 +57,8 @@ bool read_marker(const std::filesystem::path& dir, const EnsembleRank& rank, int
     return true;
 }
 
-}  // namespace
-
-EnsembleRank detect_rank()
+//! The MPI rank from the launcher's environment (size 1 when there is none).
+EnsembleRank detect_mpi_rank()
 {
     EnsembleRank r;
     for (const auto& [size_var, rank_var] :
@@ -80,6 +80,43 @@ EnsembleRank detect_rank()
         }
     }
     return r;
+}
+
+
+//! The task of a Slurm job array, if the environment names one.
+std::optional<EnsembleRank> slurm_array_task()
+{
+    const auto id = env_int("SLURM_ARRAY_TASK_ID"), count = env_int("SLURM_ARRAY_TASK_COUNT");
+    if (!id || !count) return std::nullopt;
+    const long min = env_int("SLURM_ARRAY_TASK_MIN").value_or(0), step = env_int("SLURM_ARRAY_TASK_STEP").value_or(1);
+    const long k = step > 0 && *id >= min && (*id - min) % step == 0 ? (*id - min) / step : -1;
+    if (*count < 1 || k < 0 || k >= *count)
+        throw std::runtime_error("SLURM_ARRAY_TASK_ID=" + std::to_string(*id) + " is not one of the " +
+                                 std::to_string(*count) + " tasks of SLURM_ARRAY_TASK_MIN=" + std::to_string(min) +
+                                 ", SLURM_ARRAY_TASK_STEP=" + std::to_string(step) +
+                                 " (SLURM_ARRAY_TASK_COUNT): an array like --array=0-7 or 1-8:1 is expected");
+    EnsembleRank r;
+    r.rank = static_cast<int>(k);
+    r.size = static_cast<int>(*count);
+    r.array = true;
+    r.source = "SLURM_ARRAY_TASK_ID/SLURM_ARRAY_TASK_COUNT";
+    const char* job = std::getenv("SLURM_ARRAY_JOB_ID");
+    if (job && *job) r.token = std::string("SLURM_ARRAY_JOB_ID=") + job;
+    return r;
+}
+
+}  // namespace
+
+EnsembleRank detect_rank()
+{
+    EnsembleRank r = detect_mpi_rank();
+    const std::optional<EnsembleRank> task = slurm_array_task();
+    if (!task) return r;
+    if (r.size > 1)
+        throw std::runtime_error("both MPI ranks (" + r.source + ") and a Slurm job array (" + task->source +
+                                 ") share the members here: run the array's tasks without mpirun, or mpirun " +
+                                 "outside an array");
+    return *task;
 }
 
 std::string rank_marker(const std::filesystem::path& dir, int rank)
@@ -135,6 +172,15 @@ bool wait_for_ranks(const std::filesystem::path& dir, const EnsembleRank& rank, 
         }
         std::this_thread::sleep_for(std::chrono::seconds(2));
     }
+    return true;
+}
+
+bool all_array_tasks_done(const std::filesystem::path& dir, const EnsembleRank& rank, EnsembleFailures& failures)
+{
+    EnsembleFailures others;
+    for (int r = 0; r < rank.size; ++r)
+        if (r != rank.rank && !read_marker(dir, rank, r, 0, others)) return false;
+    failures.insert(others.begin(), others.end());
     return true;
 }
 

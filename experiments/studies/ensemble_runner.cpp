@@ -139,7 +139,11 @@ std::optional<ExitStatus> open_folder(Ensemble& e)
             return ensemble_error(ExitStatus::bad_input,
                                   "cannot create '" + (dir / sub).string() + "': " + ec.message());
     }
-    e.rank = detect_rank();
+    try {
+        e.rank = detect_rank();
+    } catch (const std::exception& err) {
+        return ensemble_error(ExitStatus::bad_input, err.what());
+    }
     e.mpi = e.rank.size > 1;
     if (e.mpi) {
         fs::create_directories(dir / "ranks", ec);
@@ -380,12 +384,22 @@ ExitStatus run_ensemble(const EnsembleRequest& o)
         } catch (const std::exception& err) {
             return ensemble_error(ExitStatus::failed, err.what());
         }
-        if (e.rank.rank != 0) {
+        if (e.rank.array) {  // a Slurm array's tasks need not run at once: the one that ends last aggregates
+            if (!all_array_tasks_done(e.dir, e.rank, failures)) {
+                if (!o.quiet)
+                    std::fprintf(stderr, "ensemble: array task %d of %d finished; the last task to finish aggregates\n",
+                                 e.rank.rank, e.rank.size);
+                return failures.empty() ? ExitStatus::done : ExitStatus::failed;
+            }
+            if (!o.quiet)
+                std::fprintf(stderr, "ensemble: array task %d finished last of %d: aggregating\n", e.rank.rank,
+                             e.rank.size);
+        } else if (e.rank.rank != 0) {
             if (!o.quiet) std::fprintf(stderr, "ensemble: rank %d finished; rank 0 aggregates\n", e.rank.rank);
             return failures.empty() ? ExitStatus::done : ExitStatus::failed;
-        }
-        if (!wait_for_ranks(e.dir, e.rank, e.started_unix, o.wait_timeout_s, o.quiet, failures))
+        } else if (!wait_for_ranks(e.dir, e.rank, e.started_unix, o.wait_timeout_s, o.quiet, failures)) {
             return ExitStatus::failed;
+        }
     }
     return aggregate(e, failures);
 }
