@@ -64,6 +64,7 @@ Scene fault_fold_state(const std::string& resolution, const std::string& cache_d
     std::vector<std::string> rejected;
     const LoadedCheckpoint ckpt = load_newest_checkpoint(run.string(), recorded, rejected);
     RunDirectory dir(run.string(), RunDirectory::Reopen{});
+    dir.set_slip_as_time(true);  // a fault-fold run
     restore_run(scene, dir, ckpt.data);
     return scene;
 }

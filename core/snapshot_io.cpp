@@ -6,6 +6,7 @@
 
 #include <hdf5.h>
 
+#include <unordered_map>
 #include <utility>
 
 #include <algorithm>
@@ -60,6 +61,25 @@ void check_lengths(const Frame& f, const std::string& path)
                                      std::to_string(n));
     if (f.bond_b.size() != f.bond_a.size() || f.bond_broken.size() != f.bond_a.size())
         fail(where_of(path), "Frame.bond_a, bond_b and bond_broken differ in length");
+}
+
+//! Each bond's two particles as rows of this frame (M x 2, row-major), for the XDMF's Polyline cells.
+std::vector<std::int64_t> bond_vertices(const Frame& f, const std::string& path)
+{
+    std::unordered_map<std::int64_t, std::int64_t> row;
+    row.reserve(f.id.size());
+    for (std::size_t i = 0; i < f.id.size(); ++i) row.emplace(f.id[i], static_cast<std::int64_t>(i));
+    std::vector<std::int64_t> v;
+    v.reserve(2 * f.bond_a.size());
+    for (std::size_t b = 0; b < f.bond_a.size(); ++b)
+        for (const std::int64_t id : {f.bond_a[b], f.bond_b[b]}) {
+            const auto it = row.find(id);
+            if (it == row.end())
+                fail(where_of(path), "bond " + std::to_string(b) + " names particle id " + std::to_string(id) +
+                                         ", which is not in the frame");
+            v.push_back(it->second);
+        }
+    return v;
 }
 
 //! Splits N x 3 triples into their first two components.
@@ -150,7 +170,8 @@ void write_snapshot(const std::string& path, const Frame& f, const Provenance& p
             write_dataset(g, "a", f.bond_a, 0, w);
             write_dataset(g, "b", f.bond_b, 0, w);
             write_dataset(g, "broken", f.bond_broken, 0, w);
-            for (const char* name : {"a", "b", "broken"}) write_units(g, name, "1", w);
+            write_dataset(g, "vertex", bond_vertices(f, path), 2, w);  // the XDMF's two-node cells
+            for (const char* name : {"a", "b", "broken", "vertex"}) write_units(g, name, "1", w);
         }
         const Handle g = create_group(file, "materials", w);
         write_dataset(g, "names", f.material_names, w);
@@ -193,51 +214,86 @@ Provenance read_provenance(const std::string& path)
     return h5::read_provenance(file, w);
 }
 
-void write_xdmf(const std::string& xdmf_path, const std::vector<std::pair<std::string, double>>& snapshots,
-                const std::vector<std::int64_t>& counts)
+XdmfEntry xdmf_entry_of(const std::string& path, const std::string& file)
+{
+    const std::string w = where_of(path);
+    const QuietHdf5 quiet;
+    const Handle h = open_tagged_file(path, w, "snapshot", snapshot_format);
+    XdmfEntry e;
+    e.file = file;
+    e.time = read_attribute<double>(h, "time", w);
+    e.slip = read_attribute<double>(h, "slip", w);
+    e.particles = static_cast<std::int64_t>(open_dataset(h, "/particles/id", H5T_INTEGER, 0, w).rows);
+    e.bonds = static_cast<std::int64_t>(open_dataset(h, "/bonds/a", H5T_INTEGER, 0, w).rows);
+    return e;
+}
+
+void write_xdmf(const std::string& xdmf_path, const std::vector<XdmfEntry>& entries, bool slip_as_time)
 {
     const auto bad = [&](const std::string& what) { throw std::runtime_error("XDMF '" + xdmf_path + "': " + what); };
-    if (snapshots.size() != counts.size())
-        bad(std::to_string(snapshots.size()) + " snapshots but " + std::to_string(counts.size()) + " counts");
-
     std::ostringstream x;
     x << "<?xml version=\"1.0\" encoding=\"utf-8\"?>\n"
       << "<Xdmf Version=\"3.0\" xmlns:xi=\"http://www.w3.org/2001/XInclude\">\n"
       << "  <Domain>\n"
-      << "    <Grid Name=\"particles\" GridType=\"Collection\" CollectionType=\"Temporal\">\n";
-    for (std::size_t i = 0; i < snapshots.size(); ++i) {
-        const std::string& file = snapshots[i].first;
-        if (counts[i] < 0) bad("negative particle count for " + file);
-        if (file.empty() || file.find(':') != std::string::npos)
-            bad("snapshot file name '" + file + "' is empty or contains ':'");
-        const std::string n = std::to_string(counts[i]);
-        const std::string h5 = xml_escape(file);
-        // One HDF DataItem: Dimensions "N" or "N 3"; type from NumberType/Precision.
-        const auto item = [&](const char* set, const char* dims_suffix, const char* type, int precision) {
-            x << "          <DataItem Dimensions=\"" << n << dims_suffix << "\" NumberType=\"" << type
-              << "\" Precision=\"" << precision << "\" Format=\"HDF\">" << h5 << ":/particles/" << set
-              << "</DataItem>\n";
+      << "    <Grid Name=\"run\" GridType=\"Collection\" CollectionType=\"Temporal\">\n";
+    for (const XdmfEntry& e : entries) {
+        if (e.particles < 0 || e.bonds < 0) bad("negative particle or bond count for " + e.file);
+        if (e.file.empty() || e.file.find(':') != std::string::npos)
+            bad("file name '" + e.file + "' is empty or contains ':'");
+        const std::string n = std::to_string(e.particles), m = std::to_string(e.bonds);
+        const std::string h5 = xml_escape(e.file);
+        // One HDF DataItem: Dimensions "rows" or "rows cols"; type from NumberType/Precision.
+        const auto item = [&](const std::string& rows, const char* set, const char* dims_suffix, const char* type,
+                              int precision) {
+            x << "            <DataItem Dimensions=\"" << rows << dims_suffix << "\" NumberType=\"" << type
+              << "\" Precision=\"" << precision << "\" Format=\"HDF\">" << h5 << ":" << set << "</DataItem>\n";
         };
-        const auto attribute = [&](const char* name, const char* kind, const char* dims_suffix, const char* type,
-                                   int precision) {
-            x << "        <Attribute Name=\"" << name << "\" AttributeType=\"" << kind << "\" Center=\"Node\">\n";
-            item(name, dims_suffix, type, precision);
-            x << "        </Attribute>\n";
+        const auto node = [&](const char* name, const char* kind, const char* dims_suffix, const char* type,
+                              int precision) {
+            x << "          <Attribute Name=\"" << name << "\" AttributeType=\"" << kind << "\" Center=\"Node\">\n";
+            item(n, (std::string("/particles/") + name).c_str(), dims_suffix, type, precision);
+            x << "          </Attribute>\n";
         };
-        x << "      <Grid Name=\"" << xml_escape(file) << "\" GridType=\"Uniform\">\n"
-          << "        <Time Value=\"" << exact_decimal(snapshots[i].second) << "\"/>\n"
-          << "        <Topology TopologyType=\"Polyvertex\" NodesPerElement=\"1\" NumberOfElements=\"" << n << "\">\n";
-        item("vertex", "", "Int", 8);  // explicit connectivity 0..N-1 (XDMF 3 readers need it for cells)
-        x << "        </Topology>\n"
-          << "        <Geometry GeometryType=\"XYZ\">\n";
-        item("position", " 3", "Float", 8);
-        x << "        </Geometry>\n";
-        attribute("radius", "Scalar", "", "Float", 8);
-        attribute("material", "Scalar", "", "Int", 4);
-        attribute("layer", "Scalar", "", "Int", 4);
-        attribute("package", "Scalar", "", "Int", 4);
-        attribute("body", "Scalar", "", "Int", 4);
-        attribute("velocity", "Vector", " 3", "Float", 8);
+        const auto grid_value = [&](const char* name, double v) {
+            x << "          <Attribute Name=\"" << name << "\" AttributeType=\"Scalar\" Center=\"Grid\">\n"
+              << "            <DataItem Dimensions=\"1\" NumberType=\"Float\" Precision=\"8\" Format=\"XML\">"
+              << exact_decimal(v) << "</DataItem>\n"
+              << "          </Attribute>\n";
+        };
+        const auto geometry = [&] {
+            x << "          <Geometry GeometryType=\"XYZ\">\n";
+            item(n, "/particles/position", " 3", "Float", 8);
+            x << "          </Geometry>\n";
+        };
+        x << "      <Grid Name=\"" << h5 << "\" GridType=\"Collection\" CollectionType=\"Spatial\">\n"
+          << "        <Time Value=\"" << exact_decimal(slip_as_time ? e.slip : e.time) << "\"/>\n"
+          << "        <Grid Name=\"particles\" GridType=\"Uniform\">\n"
+          << "          <Topology TopologyType=\"Polyvertex\" NodesPerElement=\"1\" NumberOfElements=\"" << n << "\">\n";
+        item(n, "/particles/vertex", "", "Int", 8);  // explicit connectivity 0..N-1 (XDMF 3 readers need it)
+        x << "          </Topology>\n";
+        geometry();
+        node("id", "Scalar", "", "Int", 8);
+        node("radius", "Scalar", "", "Float", 8);
+        node("material", "Scalar", "", "Int", 4);
+        node("layer", "Scalar", "", "Int", 4);
+        node("package", "Scalar", "", "Int", 4);
+        node("body", "Scalar", "", "Int", 4);
+        node("velocity", "Vector", " 3", "Float", 8);
+        grid_value("slip", e.slip);
+        grid_value("time", e.time);
+        x << "        </Grid>\n";
+        if (e.bonds > 0) {
+            x << "        <Grid Name=\"bonds\" GridType=\"Uniform\">\n"
+              << "          <Topology TopologyType=\"Polyline\" NodesPerElement=\"2\" NumberOfElements=\"" << m
+              << "\">\n";
+            item(m, "/bonds/vertex", " 2", "Int", 8);
+            x << "          </Topology>\n";
+            geometry();
+            x << "          <Attribute Name=\"broken\" AttributeType=\"Scalar\" Center=\"Cell\">\n";
+            item(m, "/bonds/broken", "", "UChar", 1);
+            x << "          </Attribute>\n"
+              << "        </Grid>\n";
+        }
         x << "      </Grid>\n";
     }
     x << "    </Grid>\n"

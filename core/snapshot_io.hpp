@@ -57,12 +57,23 @@ Frame read_snapshot(const std::string& path);
 //! Reads only the provenance attributes of a snapshot (same errors as read_snapshot()).
 Provenance read_provenance(const std::string& path);
 
-//! Writes (atomically) an XDMF 3 file with one temporal collection over the given snapshots, for ParaView.
-//! `snapshots` holds (file name relative to the directory of `xdmf_path`, time in s); `counts[i]` is the
-//! particle count N of snapshot i. Each snapshot is a Uniform grid with Polyvertex topology, XYZ geometry
-//! from /particles/position, node attributes radius, material, layer, package, body (scalars) and
-//! velocity (vector). Throws std::runtime_error if the sizes differ or the file cannot be written.
-void write_xdmf(const std::string& xdmf_path, const std::vector<std::pair<std::string, double>>& snapshots,
-                const std::vector<std::int64_t>& counts);
+//! What the XDMF index needs of one snapshot or light frame file.
+struct XdmfEntry {
+    std::string file;             //!< the file's name relative to the directory of the XDMF file
+    double time = 0, slip = 0;    //!< s of model time, m of slip
+    std::int64_t particles = 0;   //!< N
+    std::int64_t bonds = 0;       //!< M
+};
+
+//! The XdmfEntry of the snapshot `path` (read from its attributes and dataset sizes only), named `file`.
+XdmfEntry xdmf_entry_of(const std::string& path, const std::string& file);
+
+//! Writes (atomically) an XDMF 3 file for ParaView: a temporal collection over `entries`, whose time is
+//! the slip (m) when `slip_as_time`, else the model time (s). Each time step is a spatial collection of
+//! two Uniform grids: "particles" (Polyvertex topology, XYZ geometry from /particles/position, node
+//! attributes id, radius, material, layer, package, body and velocity, and grid attributes slip and time)
+//! and "bonds" (Polyline cells of two nodes from /bonds/vertex over the same geometry, cell attribute
+//! broken; left out when M = 0). Throws std::runtime_error for a bad entry or when it cannot be written.
+void write_xdmf(const std::string& xdmf_path, const std::vector<XdmfEntry>& entries, bool slip_as_time);
 
 }  // namespace stratadem

@@ -32,6 +32,10 @@ set_tests_properties(python.stratadem_package PROPERTIES
   ENVIRONMENT "STRATADEM_BINARY=$<TARGET_FILE:stratadem>;STRATADEM_SOURCE_DIR=${CMAKE_SOURCE_DIR}")
 # `cmake --install` of this build into a temporary prefix, and runs from it (tests/install/check_install.sh).
 add_test(NAME install.prefix COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install/check_install.sh ${CMAKE_BINARY_DIR})
+# snapshots.xdmf and frames.xdmf opened in ParaView's own Python; skipped where ParaView is absent (.ci/run installs it).
+add_test(NAME paraview.xdmf
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/paraview/run_check.sh $<TARGET_FILE:stratadem> ${CMAKE_SOURCE_DIR})
+set_tests_properties(paraview.xdmf PROPERTIES SKIP_RETURN_CODE 77)
 # The layering rules of docs/architecture.md over the source tree, and the check's own test on planted violations.
 add_test(NAME layering COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/scripts/check_layers.py ${CMAKE_SOURCE_DIR})
 add_test(NAME layering.self_test COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/scripts/check_layers.py --self-test)

@@ -76,6 +76,26 @@ void RunDirectory::log(const std::string& line)
     std::fflush(log_);
 }
 
+namespace {
+//! The XdmfEntry of a frame as it was just written under `name`.
+XdmfEntry entry_of(const Frame& f, const std::string& name)
+{
+    XdmfEntry e;
+    e.file = name;
+    e.time = f.time;
+    e.slip = f.slip;
+    e.particles = static_cast<std::int64_t>(f.x.size());
+    e.bonds = static_cast<std::int64_t>(f.bond_a.size());
+    return e;
+}
+}  // namespace
+
+void RunDirectory::write_xdmf_files() const
+{
+    write_xdmf((fs::path(path_) / "snapshots.xdmf").string(), snapshot_entries_, slip_as_time_);
+    if (!frame_entries_.empty()) write_xdmf((fs::path(path_) / "frames.xdmf").string(), frame_entries_, slip_as_time_);
+}
+
 std::string RunDirectory::write_snapshot(const Frame& frame, const Provenance& prov)
 {
     char name[64];
@@ -83,9 +103,8 @@ std::string RunDirectory::write_snapshot(const Frame& frame, const Provenance& p
     const std::string file = (fs::path(path_) / name).string();
     stratadem::write_snapshot(file, frame, prov);
     files_.push_back(file);
-    xdmf_entries_.emplace_back(name, frame.time);
-    counts_.push_back(static_cast<std::int64_t>(frame.x.size()));
-    write_xdmf((fs::path(path_) / "snapshots.xdmf").string(), xdmf_entries_, counts_);
+    snapshot_entries_.push_back(entry_of(frame, name));
+    write_xdmf_files();
     return file;
 }
 
@@ -96,6 +115,8 @@ std::string RunDirectory::write_frame(const Frame& frame, const Provenance& prov
     const fs::path file = fs::path(path_) / name;
     fs::create_directories(file.parent_path());
     stratadem::write_snapshot(file.string(), frame, prov);
+    frame_entries_.push_back(entry_of(frame, name));
+    write_xdmf_files();
     return file.string();
 }
 
@@ -103,9 +124,11 @@ std::string RunDirectory::write_checkpoint(Checkpoint& c, const Provenance& prov
 {
     std::vector<std::string> names;
     std::vector<double> times;
-    for (const auto& [name, time] : xdmf_entries_) {
-        names.push_back(name);
-        times.push_back(time);
+    std::vector<std::int64_t> counts;
+    for (const XdmfEntry& e : snapshot_entries_) {
+        names.push_back(e.file);
+        times.push_back(e.time);
+        counts.push_back(e.particles);
     }
     c.put("dir.snapshot_names", [&] {
         std::string all;  // one name a line (names have no newlines: snapshots/snap_NNNN.h5)
@@ -113,7 +136,7 @@ std::string RunDirectory::write_checkpoint(Checkpoint& c, const Provenance& prov
         return all;
     }());
     c.f64["dir.snapshot_times"] = times;
-    c.i64["dir.snapshot_counts"] = counts_;
+    c.i64["dir.snapshot_counts"] = counts;
     c.put("dir.frames", frames_);
     c.put("dir.checkpoint_index", checkpoints_);
     char name[64];
@@ -132,21 +155,28 @@ void RunDirectory::restore(const Checkpoint& c)
 {
     const std::string& all = c.str("dir.snapshot_names");
     const std::vector<double>& times = c.f64s("dir.snapshot_times");
-    counts_ = c.i64s("dir.snapshot_counts");
-    xdmf_entries_.clear();
-    files_.clear();
+    std::vector<std::string> names;
     std::size_t start = 0;
-    for (std::size_t end; (end = all.find('\n', start)) != std::string::npos; start = end + 1) {
-        const std::string name = all.substr(start, end - start);
-        if (xdmf_entries_.size() >= times.size()) break;
-        xdmf_entries_.emplace_back(name, times[xdmf_entries_.size()]);
-        files_.push_back((fs::path(path_) / name).string());
-    }
-    if (xdmf_entries_.size() != times.size() || counts_.size() != times.size())
+    for (std::size_t end; (end = all.find('\n', start)) != std::string::npos; start = end + 1)
+        names.push_back(all.substr(start, end - start));
+    if (names.size() != times.size() || c.i64s("dir.snapshot_counts").size() != times.size())
         throw std::runtime_error("checkpoint '" + c.source + "': the snapshot list is inconsistent");
     frames_ = c.int32("dir.frames");
     checkpoints_ = c.int32("dir.checkpoint_index") + 1;
-    write_xdmf((fs::path(path_) / "snapshots.xdmf").string(), xdmf_entries_, counts_);
+    // the XDMF entries from the files themselves: each was complete before the checkpoint was written
+    files_.clear();
+    snapshot_entries_.clear();
+    frame_entries_.clear();
+    for (const std::string& name : names) {
+        files_.push_back((fs::path(path_) / name).string());
+        snapshot_entries_.push_back(xdmf_entry_of(files_.back(), name));
+    }
+    for (int k = 0; k < frames_; ++k) {
+        char name[64];
+        std::snprintf(name, sizeof name, "frames/frame_%04d.h5", k);
+        frame_entries_.push_back(xdmf_entry_of((fs::path(path_) / name).string(), name));
+    }
+    write_xdmf_files();
 }
 
 std::vector<std::pair<int, std::string>> checkpoint_files(const std::string& run_dir)

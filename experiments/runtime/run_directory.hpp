@@ -29,9 +29,13 @@ public:
     const std::string& path() const { return path_; }
     //! Appends a line to log.txt (flushed at once).
     void log(const std::string& line);
+    //! The time axis of snapshots.xdmf and frames.xdmf: the slip (m; fault-fold runs) or the model time (s).
+    //! Set before restore() or the first snapshot.
+    void set_slip_as_time(bool slip) { slip_as_time_ = slip; }
     //! Writes snapshots/snap_NNNN.h5 atomically and rewrites snapshots.xdmf. Returns the file path.
     std::string write_snapshot(const Frame& frame, const Provenance& prov);
-    //! Writes a light frame frames/frame_NNNN.h5 atomically (for metrics between snapshots).
+    //! Writes a light frame frames/frame_NNNN.h5 atomically (for metrics between snapshots) and rewrites
+    //! frames.xdmf.
     std::string write_frame(const Frame& frame, const Provenance& prov);
     //! Writes a file inside the folder atomically.
     void write_file(const std::string& name, const std::string& text);
@@ -39,8 +43,9 @@ public:
     //! Writes checkpoints/ckpt_NNNNNN.h5 atomically (NNNNNN counts up from 0; c gets "dir.*" first) and
     //! then removes all but the newest two. Returns the file path.
     std::string write_checkpoint(Checkpoint& c, const Provenance& prov);
-    //! Restores the snapshot, frame and checkpoint counters and the XDMF list saved in c, so that
-    //! the next files continue the numbering (later files from before a kill are overwritten).
+    //! Restores the snapshot, frame and checkpoint counters saved in c, so that the next files continue
+    //! the numbering (later files from before a kill are overwritten), and rewrites both XDMF files from
+    //! the snapshots and frames the checkpoint counts (read back from their files).
     void restore(const Checkpoint& c);
 
 private:
@@ -48,8 +53,9 @@ private:
     std::FILE* log_ = nullptr;
     std::vector<std::string> files_;
     int frames_ = 0;
-    std::vector<std::pair<std::string, double>> xdmf_entries_;
-    std::vector<std::int64_t> counts_;
+    bool slip_as_time_ = false;
+    std::vector<XdmfEntry> snapshot_entries_, frame_entries_;  //!< what the two XDMF files index
+    void write_xdmf_files() const;
     int checkpoints_ = 0;  //!< index of the next checkpoint
     void open_log();
 };

@@ -135,6 +135,7 @@ ExitStatus resume_run(const SceneRunRequest& o)
     LoadedCheckpoint ckpt;
     try {
         dir = std::make_unique<RunDirectory>(path, RunDirectory::Reopen{});
+        dir->set_slip_as_time(scene.spec.fault_fold.enabled);
         std::vector<std::string> rejected;
         try {
             ckpt = load_newest_checkpoint(path, recorded, rejected);
@@ -181,6 +182,7 @@ ExitStatus run_scene(const SceneRunRequest& o)
     std::unique_ptr<RunDirectory> dir;
     try {
         dir = std::make_unique<RunDirectory>(out, scene.spec.resolved_toml);
+        dir->set_slip_as_time(scene.spec.fault_fold.enabled);
     } catch (const std::exception& err) {
         std::fprintf(stderr, "stratadem run: error: %s\n", err.what());
         return ExitStatus::bad_input;

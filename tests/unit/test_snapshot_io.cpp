@@ -290,10 +290,12 @@ TEST(SnapshotIO, XdmfIsWellFormed)
 {
     TempDir dir;
     const std::string xmf = dir.file("run.xmf");
-    const std::vector<std::pair<std::string, double>> snaps = {
-        {"snap_000000.h5", 0.0}, {"snap_000100.h5", 0.1 + 0.2}, {"snap_000200.h5", 12.5}};
-    const std::vector<std::int64_t> counts = {4, 4, 5};
-    write_xdmf(xmf, snaps, counts);
+    std::vector<XdmfEntry> snaps(3);
+    const double times_s[] = {0.0, 0.1 + 0.2, 12.5}, slips_m[] = {0.0, 250.0, 500.0};
+    const std::int64_t particles[] = {4, 4, 5}, bonds[] = {0, 3, 2};
+    const char* files[] = {"snap_000000.h5", "snap_000100.h5", "snap_000200.h5"};
+    for (int i = 0; i < 3; ++i) snaps[i] = {files[i], times_s[i], slips_m[i], particles[i], bonds[i]};
+    write_xdmf(xmf, snaps, false);
     EXPECT_FALSE(has_temp_files(dir.path()));
     const std::string text = slurp(xmf);
 
@@ -309,28 +311,42 @@ TEST(SnapshotIO, XdmfIsWellFormed)
         EXPECT_EQ(n_open, n_close) << tag;
     }
 
+    // each time step: a spatial collection of the particles and (when there are bonds) the bonds
     const std::regex uniform(R"re(<Grid Name="([^"]+)" GridType="Uniform">)re");
     std::vector<std::string> names;
     for (auto it = std::sregex_iterator(text.begin(), text.end(), uniform); it != std::sregex_iterator(); ++it)
         names.push_back((*it)[1]);
-    ASSERT_EQ(names.size(), snaps.size());
+    EXPECT_EQ(names, (std::vector<std::string>{"particles", "particles", "bonds", "particles", "bonds"}));
 
-    const std::regex time(R"re(<Time Value="([^"]+)"/>)re");
-    std::vector<double> times;
-    for (auto it = std::sregex_iterator(text.begin(), text.end(), time); it != std::sregex_iterator(); ++it)
-        times.push_back(std::stod((*it)[1]));
-    ASSERT_EQ(times.size(), snaps.size());
-    for (std::size_t i = 0; i < snaps.size(); ++i) EXPECT_EQ(times[i], snaps[i].second) << i;
+    const auto time_values = [](const std::string& t) {
+        const std::regex time(R"re(<Time Value="([^"]+)"/>)re");
+        std::vector<double> v;
+        for (auto it = std::sregex_iterator(t.begin(), t.end(), time); it != std::sregex_iterator(); ++it)
+            v.push_back(std::stod((*it)[1]));
+        return v;
+    };
+    EXPECT_EQ(time_values(text), (std::vector<double>{0.0, 0.1 + 0.2, 12.5}));
 
     EXPECT_NE(text.find("TopologyType=\"Polyvertex\" NodesPerElement=\"1\" NumberOfElements=\"5\""), std::string::npos);
     EXPECT_NE(text.find("<Geometry GeometryType=\"XYZ\">"), std::string::npos);
     EXPECT_NE(text.find("Dimensions=\"5 3\" NumberType=\"Float\" Precision=\"8\" Format=\"HDF\">"
                         "snap_000200.h5:/particles/position</DataItem>"),
               std::string::npos);
-    for (const char* attr : {"radius", "layer", "material", "package"})
+    for (const char* attr : {"id", "radius", "layer", "material", "package", "body"})
         EXPECT_NE(text.find("<Attribute Name=\"" + std::string(attr) + "\" AttributeType=\"Scalar\" Center=\"Node\">"),
                   std::string::npos)
             << attr;
+    EXPECT_NE(text.find("<Attribute Name=\"slip\" AttributeType=\"Scalar\" Center=\"Grid\">"), std::string::npos);
+    EXPECT_NE(text.find("TopologyType=\"Polyline\" NodesPerElement=\"2\" NumberOfElements=\"3\""), std::string::npos);
+    EXPECT_NE(text.find("Dimensions=\"2 2\" NumberType=\"Int\" Precision=\"8\" Format=\"HDF\">"
+                        "snap_000200.h5:/bonds/vertex</DataItem>"),
+              std::string::npos);
+    EXPECT_NE(text.find("<Attribute Name=\"broken\" AttributeType=\"Scalar\" Center=\"Cell\">"), std::string::npos);
 
-    EXPECT_THROW(write_xdmf(xmf, snaps, {1, 2}), std::runtime_error);
+    // a fault-fold run's time axis is the slip
+    write_xdmf(xmf, snaps, true);
+    EXPECT_EQ(time_values(slurp(xmf)), (std::vector<double>{0.0, 250.0, 500.0}));
+
+    snaps[1].particles = -1;
+    EXPECT_THROW(write_xdmf(xmf, snaps, false), std::runtime_error);
 }
