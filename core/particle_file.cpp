@@ -11,6 +11,8 @@
 #include <fstream>
 #include <optional>
 #include <sstream>
+#include <functional>
+#include <unordered_map>
 #include <stdexcept>
 
 namespace stratadem {
@@ -101,6 +103,46 @@ int material_of(const std::string& where, const std::string& field, const std::v
     return int(m);
 }
 
+//! Refuses two discs whose centres are closer than half the sum of their radii (coincident, or overlapping
+//! so deeply that their springs would throw them apart at once), naming both lines. A grid of cells
+//! 2 r_max wide finds the candidates.
+void refuse_deep_overlaps(const ParticleTable& t, const std::vector<int>& line_of, const std::string& file)
+{
+    if (t.size() < 2) return;
+    const double cell = 2.0 * *std::max_element(t.r.begin(), t.r.end());
+    const auto index = [cell](double v) {
+        return static_cast<long long>(std::clamp(std::floor(v / cell), -4.0e18, 4.0e18));
+    };
+    struct PairHash {
+        std::size_t operator()(const std::pair<long long, long long>& k) const
+        {
+            return std::hash<long long>()(k.first) * 1000003u ^ std::hash<long long>()(k.second);
+        }
+    };
+    std::unordered_map<std::pair<long long, long long>, std::vector<std::size_t>, PairHash> cells;
+    for (std::size_t i = 0; i < t.size(); ++i) {
+        const long long cx = index(t.x[i]), cy = index(t.y[i]);
+        for (long long dx = -1; dx <= 1; ++dx)
+            for (long long dy = -1; dy <= 1; ++dy) {
+                const auto it = cells.find({cx + dx, cy + dy});
+                if (it == cells.end()) continue;
+                for (const std::size_t j : it->second) {
+                    const double d = std::hypot(t.x[i] - t.x[j], t.y[i] - t.y[j]), sum = t.r[i] + t.r[j];
+                    if (!(d < 0.5 * sum)) continue;
+                    std::ostringstream msg;
+                    msg.precision(9);
+                    msg << file << ":" << line_of[j] << " and line " << line_of[i] << ": discs at (" << t.x[j] << ", "
+                        << t.y[j] << ") r " << t.r[j] << " and (" << t.x[i] << ", " << t.y[i] << ") r " << t.r[i]
+                        << " m are " << (d == 0 ? "coincident" : "overlapping by more than half their radii")
+                        << " (centres " << d << " m apart): expected centres at least (r_i + r_j) / 2 = " << 0.5 * sum
+                        << " m apart";
+                    throw ConfigError(msg.str());
+                }
+            }
+        cells[{cx, cy}].push_back(i);
+    }
+}
+
 }  // namespace
 
 ParticleTable parse_particle_csv(const std::string& text, const std::string& name_for_errors,
@@ -111,6 +153,7 @@ ParticleTable parse_particle_csv(const std::string& text, const std::string& nam
     std::optional<FieldOf> field_of;  // set once the header is read
     std::size_t n_fields = 0;
     ParticleTable t;
+    std::vector<int> line_of;  // the line of each row, for messages
     std::istringstream in(text);
     int line_no = 0;
     for (std::string line; std::getline(in, line);) {
@@ -140,10 +183,12 @@ ParticleTable parse_particle_csv(const std::string& text, const std::string& nam
         const long layer = has(col_layer) ? index_below(field(col_layer), long(INT_MAX)) : 0;
         if (layer < 0) bad(where, col_layer, field(col_layer), "an integer >= 0");
         t.layer.push_back(int(layer));
+        line_of.push_back(line_no);
     }
     if (!field_of) throw ConfigError(name_for_errors + ": empty file: expected a header line with columns x,y,r");
     if (t.size() == 0)
         throw ConfigError(name_for_errors + ": no particle rows: expected at least one after the header");
+    refuse_deep_overlaps(t, line_of, name_for_errors);
     return t;
 }
 

@@ -591,9 +591,26 @@ std::vector<Included> read_includes(const Tab& top)
     for (const toml::node& e : *n->as_array()) {
         if (!e.is_string() || e.as_string()->get().empty()) fail_at(top.file(), "include", &e, expected);
         const std::string path = resolve_file(top.file(), "include", &e, e.as_string()->get(), "TOML file");
+        std::error_code ec;
+        if (std::filesystem::equivalent(path, top.file(), ec))
+            top.fail("include", "not the scene file itself (an include cycle: " + top.file() + " includes " + path + ")");
         included_by(top.file(), [&] {
             out.push_back({path, parse_toml(read_text(path, "included file"), path)});
             const Tab t(out.back().path, "", &out.back().root);
+            if (const toml::node* inner = out.back().root.get("include")) {
+                // includes do not nest; one that leads back to the scene is named as the cycle it is
+                bool back = false;
+                if (inner->is_array())
+                    for (const toml::node& f : *inner->as_array())
+                        if (f.is_string()) {
+                            const std::filesystem::path again =
+                                std::filesystem::path(path).parent_path() / f.as_string()->get();
+                            back = back || std::filesystem::equivalent(again, top.file(), ec);
+                        }
+                t.fail("include", back ? "no include in an included file (an include cycle: " + top.file() +
+                                             " includes " + path + ", which includes " + top.file() + " again)"
+                                       : "no include in an included file (includes do not nest)");
+            }
             t.allow({"material", "pair_rule"}, "in an included file");
             if (out.back().root.empty())
                 t.fail("material", "at least one [[material]] or [[pair_rule]] table in an included file");
@@ -801,6 +818,14 @@ void read_fault_fold(const Tab& root, SceneSpec& s)
     if (most > kMaxParticles)
         t.fail("width", "a section of at most " + num(kMaxParticles) + " particles (up to " + num(std::round(most)) +
                             " here, width * height / (pi * r_min^2) at this resolution)");
+    // the basement rows reach past the section by the slip (build_fault_fold): refuse before allocating
+    if (f.slip > 10 * f.width)
+        t.fail("slip", "at most 10 x width = " + num(10 * f.width) +
+                           " m (a larger slip carries the hanging wall far out of the section)");
+    const double basement = (f.width + 2 * f.slip + 12 * f.scale() * f.radius_max) / (2 * f.scale() * f.radius_min);
+    if (basement > kMaxParticles)
+        t.fail("slip", "a basement of at most " + num(kMaxParticles) + " discs (about " + num(std::round(basement)) +
+                           " here, (width + 2 slip) / (2 r_min) at this resolution)");
     f.radius_classes = int(t.integer("radius_classes", d.radius_classes, 0));  // count, 0 = continuous
     f.layer_thickness = t.number("layer_thickness", d.layer_thickness, Bound::positive, "m at paper resolution");
     const auto materials = names_of(s.materials);
@@ -856,6 +881,10 @@ void read_lab(const Tab& root, SceneSpec& s)
     l.width_diameters = t.number("width_diameters", d.width_diameters, Bound::positive, "mean element diameters");
     if (l.width_diameters < 15) t.fail("width_diameters", "at least 15 mean element diameters");
     l.aspect = t.number("aspect", d.aspect, Bound::positive, "height / width, dimensionless");
+    if (l.width_diameters * l.width_diameters * l.aspect > kMaxParticles)  // the sample's elements, about
+        t.fail("width_diameters", "a sample of at most " + num(kMaxParticles) +
+                                      " elements (width_diameters^2 * aspect = " +
+                                      num(l.width_diameters * l.width_diameters * l.aspect) + " here)");
     l.strain_per_step = t.number("strain_per_step", d.strain_per_step, Bound::positive, "strain per time step");
     if (l.strain_per_step > 1e-5) t.fail("strain_per_step", "at most 1e-5 per step (quasi-static loading)");
     l.ramp_steps = long(t.integer("ramp_steps", d.ramp_steps, 0));  // time steps
@@ -868,6 +897,11 @@ void read_lab(const Tab& root, SceneSpec& s)
     l.repose_width_diameters =
         t.number("repose_width_diameters", d.repose_width_diameters, Bound::positive, "mean element diameters");
     l.repose_aspect = t.number("repose_aspect", d.repose_aspect, Bound::positive, "height / width, dimensionless");
+    if (l.repose_width_diameters * l.repose_width_diameters * l.repose_aspect > kMaxParticles)
+        t.fail("repose_width_diameters", "a column of at most " + num(kMaxParticles) +
+                                             " elements (repose_width_diameters^2 * repose_aspect = " +
+                                             num(l.repose_width_diameters * l.repose_width_diameters * l.repose_aspect) +
+                                             " here)");
     l.repose_time = t.number("repose_time", d.repose_time, Bound::positive, "s of model time");
     l.repose_max_speed = t.number("repose_max_speed", d.repose_max_speed, Bound::positive, "m/s");
 }

@@ -34,6 +34,16 @@ CLI::Option* add_repeatable(CLI::App* cmd, const std::string& name, std::vector<
 const CLI::Validator kNonEmpty(
     [](std::string& s) { return s.empty() ? std::string("must not be empty") : std::string(); }, "PATH");
 
+//! A seed as typed: digits only, at most 2^63 - 1 (scene.seed's range), named in the message as typed
+//! (a uint64 option would take "-5" as 18446744073709551611).
+const CLI::Validator kSeed(
+    [](std::string& s) {
+        const bool digits = !s.empty() && s.size() <= 19 && s.find_first_not_of("0123456789") == std::string::npos;
+        if (digits && std::stoull(s) <= 9223372036854775807ULL) return std::string();
+        return "'" + s + "' is not an integer from 0 to 9223372036854775807";
+    },
+    "SEED");
+
 const char* const kSubcommands[] = {"run", "render", "analyse", "ensemble", "lab", "study"};
 
 //! An unknown first word is named, with the subcommands there are (CLI11 would only say that one is required).
@@ -94,7 +104,7 @@ ExitStatus parse_and_run(int argc_all, char** argv_all)
     auto* run_cmd = app.add_subcommand("run", "Run a scene given in TOML (see docs/scenes.md)");
     run_cmd->add_option("scene", run.scene_file, "Scene file (TOML); required unless --resume");
     add_repeatable(run_cmd, "--set", run.overrides, "Override a key: --set time.safety=0.2 (repeatable)");
-    auto* seed_opt = run_cmd->add_option("--seed", seed, "Random seed (replaces scene.seed)");
+    auto* seed_opt = run_cmd->add_option("--seed", seed, "Random seed (replaces scene.seed)")->check(kSeed);
     run_cmd->add_option("--out", run.out, "Run directory to create (default runs/<name>-seed<seed>); must not exist")
         ->check(kNonEmpty);
     run_cmd->add_flag("--quiet", run.quiet, "No progress lines");
@@ -135,7 +145,7 @@ ExitStatus parse_and_run(int argc_all, char** argv_all)
         "ensemble", "Run N seeds of a fault-fold scene, analyse them, and write ensemble statistics");
     ensemble_cmd->add_option("scene", ensemble.scene_file, "Scene file (TOML, with [fault_fold])")->required();
     ensemble_cmd->add_option("--seeds", ensemble.seeds, "Number of members N (seeds S .. S+N-1)")->required();
-    ensemble_cmd->add_option("--first-seed", ensemble.first_seed, "First seed S (default 1)");
+    ensemble_cmd->add_option("--first-seed", ensemble.first_seed, "First seed S (default 1)")->check(kSeed);
     ensemble_cmd->add_option("-j,--jobs", ensemble.jobs, "Members run at a time (default 1; per rank under mpirun)");
     add_repeatable(ensemble_cmd, "--set", ensemble.overrides, "Override a key for every member (repeatable)");
     ensemble_cmd->add_option("--out", ensemble.out,
@@ -156,7 +166,8 @@ ExitStatus parse_and_run(int argc_all, char** argv_all)
         auto* c = lab_cmd->add_subcommand(name, help);
         c->add_option("scene", lab.scene_file, "Scene file with a [lab] table (TOML)")->required();
         add_repeatable(c, "--set", lab.overrides, "Override a key: --set lab.resolution=coarse (repeatable)");
-        lab_seed_opts.push_back(c->add_option("--seed", lab_seed, "First packing seed (replaces scene.seed)"));
+        lab_seed_opts.push_back(
+            c->add_option("--seed", lab_seed, "First packing seed (replaces scene.seed)")->check(kSeed));
         c->add_option("--seeds", lab.seeds, "Number of packing seeds (default 1; calibrate: 3)");
         c->add_option("--out", lab.out, "Output directory (default runs/lab-<name>-<test>); must not exist")
         ->check(kNonEmpty);
@@ -211,7 +222,7 @@ ExitStatus parse_and_run(int argc_all, char** argv_all)
     error_time_cmd->add_option("--reference", error_time.reference,
                                "Reference level (default: finest, slowest, smallest safety)");
     error_time_cmd->add_option("--seeds", error_time.seeds, "Members per level (default 3)");
-    error_time_cmd->add_option("--first-seed", error_time.first_seed, "First seed (default 1)");
+    error_time_cmd->add_option("--first-seed", error_time.first_seed, "First seed (default 1)")->check(kSeed);
     error_time_cmd->add_option("-j,--jobs", error_time.jobs, "Members run at a time (default 1)");
     add_repeatable(error_time_cmd, "--set", error_time.overrides,
                    "Override a key for every member, e.g. fault_fold.slip=500 (m; repeatable)");

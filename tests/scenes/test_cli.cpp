@@ -1,5 +1,5 @@
 // The command line itself: --version, --help without Kokkos's options, an unknown subcommand named,
-// --set one pair per flag, and an empty --out refused.
+// --set one pair per flag, an empty --out refused, and a bad --seed named as typed.
 #include "../support/scene_helpers.hpp"
 
 #include <gtest/gtest.h>
@@ -83,6 +83,20 @@ TEST(Cli, AnEmptyOutIsRefusedAndNothingIsWritten)
     int entries = 0;
     for (const auto& e : fs::directory_iterator(tmp.path())) entries += e.path().filename() != "out.txt";
     EXPECT_EQ(entries, 0) << "nothing but the captured output in the working folder";
+}
+
+TEST(Cli, ASeedIsRefusedAsItWasTyped)
+{
+    testing::TempDir tmp("stratadem-seed");
+    for (const std::string typed : {"-5", "abc", "99999999999999999999"}) {
+        auto [status, text] = testing::run_stratadem_capture(
+            {"run", verify_scene("settling_column.toml"), "--seed=" + typed, "--out", tmp / "run", "--quiet"},
+            tmp / ("out" + std::to_string(typed.size()) + ".txt"));
+        EXPECT_EQ(status, 2) << text;
+        EXPECT_TRUE(testing::contains(text, "--seed: '" + typed + "' is not an integer from 0 to 9223372036854775807"))
+            << text;
+        EXPECT_FALSE(fs::exists(tmp / "run"));
+    }
 }
 
 }  // namespace

@@ -96,6 +96,9 @@ const BadParticles kBadParticles[] = {
     {"overflow.csv", "overflow.csv:3", "'x'", "\"1e999\""},
     {"duplicate_column.csv", "duplicate_column.csv:2", "'x' appears twice", ""},
     {"header_only.csv", "header_only.csv: no particle rows", "", ""},
+    // both lines named; "column" and "value" hold what the message must say of the pair
+    {"coincident_discs.csv", "coincident_discs.csv:3 and line 5", "coincident", "(0, 0) r 1"},
+    {"deep_overlap.csv", "deep_overlap.csv:3 and line 4", "more than half their radii", "0.5 m apart"},
 };
 
 class ParticleFileBad : public ::testing::TestWithParam<BadParticles> {};

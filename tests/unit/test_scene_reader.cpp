@@ -339,6 +339,11 @@ const BadScene kBadScenes[] = {
     {"include_directory.toml", "include", "\"include\""},
     {"include_bad_key.toml", "time", "{dt = 1e-06}"},        // names include/with_time.toml, included by ...
     {"include_bad_value.toml", "material[0].kn", "-2e+09"},  // names include/negative_kn.toml, included by ...
+    {"include_self.toml", "include", "[\"include_self.toml\"]"},       // "an include cycle"
+    {"include_cycle.toml", "include", "[\"../include_cycle.toml\"]"},  // names include/cycle_back.toml
+    {"fault_fold_slip_huge.toml", "fault_fold.slip", "1e+09"},
+    {"fault_fold_basement_huge.toml", "fault_fold.slip", "9000.0"},
+    {"lab_sample_huge.toml", "lab.width_diameters", "1e+05"},
 };
 
 class SceneReaderBad : public ::testing::TestWithParam<BadScene> {};
@@ -352,6 +357,8 @@ TEST_P(SceneReaderBad, MessageNamesFileKeyAndValue)
     EXPECT_NE(e.find(std::string("key '") + c.key + "'"), std::string::npos) << e;
     EXPECT_NE(e.find(std::string(" = ") + c.value), std::string::npos) << e;
     EXPECT_NE(e.find("expected"), std::string::npos) << e;
+    if (std::string(c.file) == "include_self.toml" || std::string(c.file) == "include_cycle.toml")
+        EXPECT_NE(e.find("an include cycle"), std::string::npos) << e;
 }
 
 INSTANTIATE_TEST_SUITE_P(SceneReader, SceneReaderBad, ::testing::ValuesIn(kBadScenes),
