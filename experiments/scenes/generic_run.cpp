@@ -146,6 +146,7 @@ private:
         // the whole run in model seconds from t = 0: the settle (to its bound until it has ended), then the run
         const double run_total = (phase_ == 0 ? scene_.spec.stages.settle_time : t0) + scene_.spec.stages.run_time;
         progress_.start_stage(name);
+        bool ended_early = false;
         while (done < nsteps) {
             const long n = std::min(chunk, nsteps - done);
             e.run(n);
@@ -158,12 +159,18 @@ private:
                 while (next_snapshot_ <= e.time() + 1e-12) next_snapshot_ += every;
             }
             if (stop_speed > 0 && fastest_particle(e.state()).speed < stop_speed) {
-                note(name + ": quasi-static (all speeds < " + num(stop_speed) + " m/s) after " + num(e.time() - t0) +
-                     " s");
+                note(name + ": ended early, quasi-static (all speeds < " + num(stop_speed) + " m/s) after " +
+                     num(e.time() - t0) + " s of its " + num(duration) + " s");
+                ended_early = true;
                 break;
             }
             if (done < nsteps) maybe_checkpoint();
         }
+        if (stop_speed > 0 && !ended_early)
+            note(name + ": ran to its bound of " + num(duration) + " s, not quasi-static: " +
+                 std::to_string(count_faster(e.state(), stop_speed)) + " of " + std::to_string(count_free(e.state())) +
+                 " free particles still faster than " + num(stop_speed) + " m/s (max " +
+                 num(fastest_particle(e.state()).speed) + " m/s)");
         progress_.update(name, e.time() - t0, duration, "s", e.step_count(), model_state, true);
     }
 
