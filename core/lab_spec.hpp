@@ -9,6 +9,9 @@
 
 namespace stratadem {
 
+//! lab.packing (names "deposit", "hex").
+enum class LabPacking { deposit = 0, hex = 1 };
+
 struct LabSpec {
     bool enabled = false;                       //!< true when the scene has a [lab] table
     std::string material;                       //!< name of the [[material]] under test (required)
@@ -16,7 +19,7 @@ struct LabSpec {
     double radius_min = 6.25;                   //!< m at paper resolution (as [fault_fold])
     double radius_max = 15.625;                 //!< m at paper resolution
     int radius_classes = 4;                     //!< equally spaced radius sizes, drawn with weights 1/r
-    std::string packing = "deposit";            //!< "deposit": the experiments' generator; "hex": a regular hexagonal
+    LabPacking packing = LabPacking::deposit;   //!< deposit: the experiments' generator; hex: a regular hexagonal
                                                 //!< block of discs of radius radius_max (a check of the test itself)
     double bond_tolerance = 0.1;                //!< m at paper resolution: touching pairs closer than this bond
     double preload = 1.0e6;                     //!< Pa: isotropic seating stress under which the sample is bonded, then

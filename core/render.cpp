@@ -29,7 +29,7 @@ namespace {
 constexpr std::uint32_t yellow = 0xf2d16b, red = 0xc8553d, green = 0x6a994e, blue = 0x3d6fb6;
 constexpr std::uint32_t grey_light = 0xa6a6a6, grey_dark = 0x858585;
 constexpr std::uint32_t sea_blue = 0x1f5fa8;  //!< the sea-level overlay
-constexpr std::uint32_t ink = figure_ink;  //!< text, scale bar, broken bonds
+constexpr std::uint32_t ink = figure_ink;     //!< text, scale bar, broken bonds
 constexpr double pi = 3.14159265358979323846;
 constexpr int max_image_side = 32767;  //!< Cairo's limit for an image surface
 

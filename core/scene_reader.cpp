@@ -21,10 +21,11 @@ namespace fs = std::filesystem;
 const std::vector<std::string> kCohesionNames{"cap", "spring"};            // CohesionMode order
 const std::vector<std::string> kBondNames{"none", "all", "within_layer"};  // BondRule order
 const std::vector<std::string> kSourceNames{"pack", "hex", "file"};        // ParticleSource order
-const std::vector<std::string> kBondAtNames{"start", "after_settle"};
-const std::vector<std::string> kEstimateNames{"global", "local"};  // StepEstimate order
-const std::vector<std::string> kSideNames{"right", "left"};        // hanging-wall side
-const std::vector<std::string> kGrowthNames{"none", "weak", "lithified"};
+const std::vector<std::string> kBondAtNames{"start", "after_settle"};      // BondAt order
+const std::vector<std::string> kEstimateNames{"global", "local"};          // StepEstimate order
+const std::vector<std::string> kSideNames{"right", "left"};                // hanging-wall side
+const std::vector<std::string> kGrowthNames{"none", "weak", "lithified"};  // Growth order
+const std::vector<std::string> kPackingNames{"deposit", "hex"};            // LabPacking order
 constexpr std::int64_t kIntMax = std::numeric_limits<int>::max();
 constexpr std::int64_t kInt64Max = std::numeric_limits<std::int64_t>::max();
 //! Most particles a pack, hex block or fault-fold section may hold: far above what a run can use, it
@@ -593,7 +594,8 @@ std::vector<Included> read_includes(const Tab& top)
         const std::string path = resolve_file(top.file(), "include", &e, e.as_string()->get(), "TOML file");
         std::error_code ec;
         if (std::filesystem::equivalent(path, top.file(), ec))
-            top.fail("include", "not the scene file itself (an include cycle: " + top.file() + " includes " + path + ")");
+            top.fail("include",
+                     "not the scene file itself (an include cycle: " + top.file() + " includes " + path + ")");
         included_by(top.file(), [&] {
             out.push_back({path, parse_toml(read_text(path, "included file"), path)});
             const Tab t(out.back().path, "", &out.back().root);
@@ -715,17 +717,17 @@ void read_run(const Tab& root, SceneSpec& s)
     if (!s.time.dt_auto) s.time.dt = t.number("dt", {}, Bound::positive, "s", " or \"auto\"");
     s.time.safety = t.number("safety", s.time.safety, Bound::fraction, "dimensionless");       // of the critical step
     s.time.min_coordination = int(t.integer("min_coordination", s.time.min_coordination, 1));  // contacts
-    s.time.estimate = kEstimateNames[t.choice("estimate", 0, kEstimateNames)];  // critical-step estimate, no unit
+    s.time.estimate = StepEstimate(t.choice("estimate", 0, kEstimateNames));  // critical-step estimate, no unit
 
     const Tab g = root.table("stages");
     StagesSpec& st = s.stages;
     g.allow({"settle_time", "settle_max_speed", "bond_at", "bond_tolerance", "run_time"});
     st.settle_time = g.number("settle_time", 0.0, Bound::non_negative, "s");              // s of model time
     st.settle_max_speed = g.number("settle_max_speed", 0.0, Bound::non_negative, "m/s");  // m/s
-    st.bond_at = kBondAtNames[g.choice("bond_at", 0, kBondAtNames)];                      // when bonds form
+    st.bond_at = BondAt(g.choice("bond_at", 0, kBondAtNames));                            // when bonds form
     st.bond_tolerance = g.number("bond_tolerance", 0.0, Bound::non_negative, "m");        // m
     st.run_time = g.number("run_time", 0.0, Bound::non_negative, "s");                    // s of model time
-    if (st.bond_at == "after_settle" && st.settle_time == 0)
+    if (st.bond_at == BondAt::after_settle && st.settle_time == 0)
         g.fail("bond_at", "\"start\" when stages.settle_time = 0 (there is no settling stage)");
 
     const Tab n = root.table("neighbour");
@@ -831,9 +833,9 @@ void read_fault_fold(const Tab& root, SceneSpec& s)
     const auto materials = names_of(s.materials);
     f.cover = t.text("cover", {});  // pregrowth material name
     require_name(t, "cover", f.cover, materials, "[[material]]");
-    f.growth = kGrowthNames[t.choice("growth", 1, kGrowthNames)];  // growth strata style
-    f.growth_material = t.text("growth_material", "");             // weak growth material
-    if (f.growth == "weak") {
+    f.growth = Growth(t.choice("growth", 1, kGrowthNames));  // growth strata style
+    f.growth_material = t.text("growth_material", "");       // weak growth material
+    if (f.growth == Growth::weak) {
         if (f.growth_material.empty()) t.fail("growth_material", "a [[material]] name when growth = \"weak\"");
         require_name(t, "growth_material", f.growth_material, materials, "[[material]]");
     }
@@ -873,8 +875,8 @@ void read_lab(const Tab& root, SceneSpec& s)
     l.radius_min = t.number("radius_min", d.radius_min, Bound::positive, "m at paper resolution");
     l.radius_max = t.number("radius_max", d.radius_max, Bound::positive, "m at paper resolution");
     if (l.radius_min > l.radius_max) t.fail("radius_min", "at most radius_max = " + num(l.radius_max));
-    l.radius_classes = int(t.integer("radius_classes", d.radius_classes, 0));         // count, 0 = continuous
-    l.packing = t.choice("packing", 0, {"deposit", "hex"}) == 0 ? "deposit" : "hex";  // sample generator
+    l.radius_classes = int(t.integer("radius_classes", d.radius_classes, 0));  // count, 0 = continuous
+    l.packing = LabPacking(t.choice("packing", 0, kPackingNames));             // sample generator
     l.bond_tolerance = t.number("bond_tolerance", d.bond_tolerance, Bound::non_negative, "m at paper resolution");
     l.preload = t.number("preload", d.preload, Bound::non_negative, "Pa");
     l.relax_time = t.number("relax_time", d.relax_time, Bound::non_negative, "s of model time");
@@ -898,10 +900,9 @@ void read_lab(const Tab& root, SceneSpec& s)
         t.number("repose_width_diameters", d.repose_width_diameters, Bound::positive, "mean element diameters");
     l.repose_aspect = t.number("repose_aspect", d.repose_aspect, Bound::positive, "height / width, dimensionless");
     if (l.repose_width_diameters * l.repose_width_diameters * l.repose_aspect > kMaxParticles)
-        t.fail("repose_width_diameters", "a column of at most " + num(kMaxParticles) +
-                                             " elements (repose_width_diameters^2 * repose_aspect = " +
-                                             num(l.repose_width_diameters * l.repose_width_diameters * l.repose_aspect) +
-                                             " here)");
+        t.fail("repose_width_diameters",
+               "a column of at most " + num(kMaxParticles) + " elements (repose_width_diameters^2 * repose_aspect = " +
+                   num(l.repose_width_diameters * l.repose_width_diameters * l.repose_aspect) + " here)");
     l.repose_time = t.number("repose_time", d.repose_time, Bound::positive, "s of model time");
     l.repose_max_speed = t.number("repose_max_speed", d.repose_max_speed, Bound::positive, "m/s");
 }
@@ -1117,7 +1118,7 @@ std::string to_toml(const SceneSpec& s)
         w.put("radius_classes", whole(f.radius_classes));
         w.put("layer_thickness", num(f.layer_thickness));
         w.put("cover", str(f.cover));
-        w.put("growth", str(f.growth));
+        w.put("growth", str(kGrowthNames[std::size_t(f.growth)]));
         w.put("growth_material", str(f.growth_material));
         w.put("growth_interval", num(f.growth_interval));
         w.put("sea_level_offset", num(f.sea_level_offset));
@@ -1142,7 +1143,7 @@ std::string to_toml(const SceneSpec& s)
         w.put("radius_min", num(l.radius_min));
         w.put("radius_max", num(l.radius_max));
         w.put("radius_classes", whole(l.radius_classes));
-        w.put("packing", str(l.packing));
+        w.put("packing", str(kPackingNames[std::size_t(l.packing)]));
         w.put("bond_tolerance", num(l.bond_tolerance));
         w.put("preload", num(l.preload));
         w.put("relax_time", num(l.relax_time));
@@ -1210,12 +1211,12 @@ std::string to_toml(const SceneSpec& s)
     w.put("min_coordination", whole(s.time.min_coordination));
     // written only when not the default: resolved configs (and so the checkpoints of runs made before
     // the key existed, which resume only under the same text) stay as they were for "global"
-    if (s.time.estimate != kEstimateNames[0]) w.put("estimate", str(s.time.estimate));
+    if (s.time.estimate != StepEstimate::global) w.put("estimate", str(kEstimateNames[std::size_t(s.time.estimate)]));
     if (!s.fault_fold.enabled && !s.lab.enabled) {
         w.section("[stages]");
         w.put("settle_time", num(s.stages.settle_time));
         w.put("settle_max_speed", num(s.stages.settle_max_speed));
-        w.put("bond_at", str(s.stages.bond_at));
+        w.put("bond_at", str(kBondAtNames[std::size_t(s.stages.bond_at)]));
         w.put("bond_tolerance", num(s.stages.bond_tolerance));
         w.put("run_time", num(s.stages.run_time));
     }

@@ -2,6 +2,7 @@
 //! \file scene_spec.hpp  The typed, validated description of a scene (SI units, defaults filled).
 //! Produced by read_scene() from a TOML file; consumed by build_scene(). Every field names its unit.
 #include "lab_spec.hpp"
+#include "step_estimate.hpp"
 #include "vec2.hpp"
 
 #include <cstdint>
@@ -101,21 +102,26 @@ struct KinematicSpec {
     double x0 = 0, y0 = 0, x1 = 0, y1 = 0;  //!< selection box, m
 };
 
+//! stages.bond_at: bonds form at the start, or after the settling stage (names "start", "after_settle").
+enum class BondAt { start = 0, after_settle = 1 };
+//! fault_fold.growth (names "none", "weak", "lithified").
+enum class Growth { none = 0, weak = 1, lithified = 2 };
+
 struct TimeSpec {
     bool dt_auto = true;
-    double dt = 0;                    //!< s, used when dt_auto is false; refused above the critical step
-    double safety = 0.35;             //!< dt = safety * critical step when auto
-    int min_coordination = 6;         //!< coordination assumed at least, for the global critical-step estimate
-    std::string estimate = "global";  //!< critical-step estimate: "global" or "local" (kernels/time_step.hpp)
+    double dt = 0;             //!< s, used when dt_auto is false; refused above the critical step
+    double safety = 0.35;      //!< dt = safety * critical step when auto
+    int min_coordination = 6;  //!< coordination assumed at least, for the global critical-step estimate
+    StepEstimate estimate = StepEstimate::global;  //!< critical-step estimate (core/step_estimate.hpp)
 };
 
 //! The run: optional settling (bodies paused), bond creation, then the loading stage.
 struct StagesSpec {
-    double settle_time = 0;         //!< s of model time; 0 = no settling stage
-    double settle_max_speed = 0;    //!< m/s; settling ends early when every particle is slower; 0 = never early
-    std::string bond_at = "start";  //!< "start" or "after_settle" (only for scenes with bonding materials)
-    double bond_tolerance = 0;      //!< m; pairs with r - (r_i+r_j) < tolerance bond
-    double run_time = 0;            //!< s of model time with the bodies moving
+    double settle_time = 0;          //!< s of model time; 0 = no settling stage
+    double settle_max_speed = 0;     //!< m/s; settling ends early when every particle is slower; 0 = never early
+    BondAt bond_at = BondAt::start;  //!< when bonds form (only for scenes with bonding materials)
+    double bond_tolerance = 0;       //!< m; pairs with r - (r_i+r_j) < tolerance bond
+    double run_time = 0;             //!< s of model time with the bodies moving
 };
 
 struct NeighbourSpec {
@@ -160,7 +166,7 @@ struct FaultFoldSpec {
     int radius_classes = 4;          //!< equally spaced radius sizes
     double layer_thickness = 55.0;   //!< m at paper resolution (about 3 elements)
     std::string cover;               //!< material of the pregrowth cover (required)
-    std::string growth = "weak";     //!< "none" | "weak" | "lithified"
+    Growth growth = Growth::weak;    //!< growth strata: none, weak (unbonded growth_material), lithified (the cover's)
     std::string growth_material;     //!< material of weak growth strata (required when growth = "weak")
     double growth_interval = 58.5;   //!< m of slip between depositions at paper resolution, scaled with
                                      //!< the radii (55 m / sin 70: one growth layer as thick as a cover layer)

@@ -160,9 +160,15 @@ void write_snapshot(const std::string& path, const Frame& f, const Provenance& p
             write_dataset(g, "id", f.id, 0, w);
             write_dataset(g, "vertex", vertex, 0, w);
             // units of every dataset (docs/output-format.md); "1": a count, an index or a flag
-            for (const auto& [name, units] : {std::pair{"position", "m"}, {"velocity", "m/s"}, {"radius", "m"},
-                                              {"material", "1"}, {"layer", "1"}, {"package", "1"}, {"body", "1"},
-                                              {"id", "1"}, {"vertex", "1"}})
+            for (const auto& [name, units] : {std::pair{"position", "m"},
+                                              {"velocity", "m/s"},
+                                              {"radius", "m"},
+                                              {"material", "1"},
+                                              {"layer", "1"},
+                                              {"package", "1"},
+                                              {"body", "1"},
+                                              {"id", "1"},
+                                              {"vertex", "1"}})
                 write_units(g, name, units, w);
         }
         {
@@ -268,7 +274,8 @@ void write_xdmf(const std::string& xdmf_path, const std::vector<XdmfEntry>& entr
         x << "      <Grid Name=\"" << h5 << "\" GridType=\"Collection\" CollectionType=\"Spatial\">\n"
           << "        <Time Value=\"" << exact_decimal(slip_as_time ? e.slip : e.time) << "\"/>\n"
           << "        <Grid Name=\"particles\" GridType=\"Uniform\">\n"
-          << "          <Topology TopologyType=\"Polyvertex\" NodesPerElement=\"1\" NumberOfElements=\"" << n << "\">\n";
+          << "          <Topology TopologyType=\"Polyvertex\" NodesPerElement=\"1\" NumberOfElements=\"" << n
+          << "\">\n";
         item(n, "/particles/vertex", "", "Int", 8);  // explicit connectivity 0..N-1 (XDMF 3 readers need it)
         x << "          </Topology>\n";
         geometry();

@@ -29,20 +29,20 @@ inline constexpr const char* snapshot_format = "stratadem-snapshot-1";
 //! Host-side copy of the state at one instant. All per-particle vectors have the same length N,
 //! all per-bond vectors the same length B.
 struct Frame {
-    std::int64_t step = 0;                     //!< time step index
-    double time = 0.0;                         //!< simulated time, s
-    double slip = 0.0;                         //!< fault slip, m (0 if there is no fault)
-    std::string label;                         //!< free text, e.g. "end of early growth"
+    std::int64_t step = 0;                                        //!< time step index
+    double time = 0.0;                                            //!< simulated time, s
+    double slip = 0.0;                                            //!< fault slip, m (0 if there is no fault)
+    std::string label;                                            //!< free text, e.g. "end of early growth"
     double sea_level = std::numeric_limits<double>::quiet_NaN();  //!< m (fault-fold runs; NaN: none)
-    std::vector<double> x, y, vx, vy, radius;  //!< m, m, m/s, m/s, m
-    std::vector<int> material;                 //!< material index into material_names
-    std::vector<int> layer;                    //!< layer id
-    std::vector<int> package;                  //!< growth package: 0 pregrowth, 1 early, 2 late
-    std::vector<int> body;                     //!< -1 free, else kinematic body index
-    std::vector<std::int64_t> id;              //!< stable particle id
-    std::vector<std::int64_t> bond_a, bond_b;  //!< bonded particle ids
-    std::vector<std::uint8_t> bond_broken;     //!< 1 if the bond has broken
-    std::vector<std::string> material_names;   //!< name of each material index
+    std::vector<double> x, y, vx, vy, radius;                     //!< m, m, m/s, m/s, m
+    std::vector<int> material;                                    //!< material index into material_names
+    std::vector<int> layer;                                       //!< layer id
+    std::vector<int> package;                                     //!< growth package: 0 pregrowth, 1 early, 2 late
+    std::vector<int> body;                                        //!< -1 free, else kinematic body index
+    std::vector<std::int64_t> id;                                 //!< stable particle id
+    std::vector<std::int64_t> bond_a, bond_b;                     //!< bonded particle ids
+    std::vector<std::uint8_t> bond_broken;                        //!< 1 if the bond has broken
+    std::vector<std::string> material_names;                      //!< name of each material index
 };
 
 //! Writes `frame` and `prov` to the HDF5 file `path` via a temp file and an atomic rename, so that `path`
@@ -59,10 +59,10 @@ Provenance read_provenance(const std::string& path);
 
 //! What the XDMF index needs of one snapshot or light frame file.
 struct XdmfEntry {
-    std::string file;             //!< the file's name relative to the directory of the XDMF file
-    double time = 0, slip = 0;    //!< s of model time, m of slip
-    std::int64_t particles = 0;   //!< N
-    std::int64_t bonds = 0;       //!< M
+    std::string file;            //!< the file's name relative to the directory of the XDMF file
+    double time = 0, slip = 0;   //!< s of model time, m of slip
+    std::int64_t particles = 0;  //!< N
+    std::int64_t bonds = 0;      //!< M
 };
 
 //! The XdmfEntry of the snapshot `path` (read from its attributes and dataset sizes only), named `file`.

@@ -9,11 +9,6 @@
 
 namespace stratadem {
 
-const char* step_estimate_name(StepEstimate e)
-{
-    return e == StepEstimate::local ? "local" : "global";
-}
-
 std::string describe(const CriticalStep& c)
 {
     std::ostringstream os;

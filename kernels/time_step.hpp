@@ -29,12 +29,9 @@
 #include <string>
 #include <vector>
 
-namespace stratadem {
+#include "core/step_estimate.hpp"
 
-//! Which estimate (scene key time.estimate).
-enum class StepEstimate { global = 0, local = 1 };
-//! "global" or "local".
-const char* step_estimate_name(StepEstimate e);
+namespace stratadem {
 
 struct CriticalStep {
     double dt = 0;  //!< s

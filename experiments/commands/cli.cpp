@@ -31,8 +31,8 @@ CLI::Option* add_repeatable(CLI::App* cmd, const std::string& name, std::vector<
 }
 
 //! A path that must not be the empty string (`--out ""` would write into the current folder).
-const CLI::Validator kNonEmpty(
-    [](std::string& s) { return s.empty() ? std::string("must not be empty") : std::string(); }, "PATH");
+const CLI::Validator
+    kNonEmpty([](std::string& s) { return s.empty() ? std::string("must not be empty") : std::string(); }, "PATH");
 
 //! A seed as typed: digits only, at most 2^63 - 1 (scene.seed's range), named in the message as typed
 //! (a uint64 option would take "-5" as 18446744073709551611).
@@ -108,8 +108,9 @@ ExitStatus parse_and_run(int argc_all, char** argv_all)
     run_cmd->add_option("--out", run.out, "Run directory to create (default runs/<name>-seed<seed>); must not exist")
         ->check(kNonEmpty);
     run_cmd->add_flag("--quiet", run.quiet, "No progress lines");
-    run_cmd->add_option("--resume", run.resume,
-                        "Continue the run in this run directory from its newest good checkpoint (no scene file)")
+    run_cmd
+        ->add_option("--resume", run.resume,
+                     "Continue the run in this run directory from its newest good checkpoint (no scene file)")
         ->check(kNonEmpty);
 
     RenderCommandOptions render;
@@ -123,7 +124,8 @@ ExitStatus parse_and_run(int argc_all, char** argv_all)
     render_cmd->add_option("--out", render.out, "Folder of the figures (default RUN_DIR/figures; created if missing)")
         ->check(kNonEmpty);
     render_cmd->add_flag("--sea-level", render.sea_level, "Draw the sea level (fault-fold runs), dashed");
-    render_cmd->add_flag("--fault-trace", render.fault_trace, "Draw the basement fault trace (fault-fold runs), dashed");
+    render_cmd->add_flag("--fault-trace", render.fault_trace,
+                         "Draw the basement fault trace (fault-fold runs), dashed");
     bool no_legend = false;
     render_cmd->add_flag("--no-legend", no_legend, "No legend of the packages under the section");
 
@@ -148,8 +150,8 @@ ExitStatus parse_and_run(int argc_all, char** argv_all)
     ensemble_cmd->add_option("--first-seed", ensemble.first_seed, "First seed S (default 1)")->check(kSeed);
     ensemble_cmd->add_option("-j,--jobs", ensemble.jobs, "Members run at a time (default 1; per rank under mpirun)");
     add_repeatable(ensemble_cmd, "--set", ensemble.overrides, "Override a key for every member (repeatable)");
-    ensemble_cmd->add_option("--out", ensemble.out,
-                             "Ensemble directory (default runs/<name>-ensemble); reused to resume")
+    ensemble_cmd
+        ->add_option("--out", ensemble.out, "Ensemble directory (default runs/<name>-ensemble); reused to resume")
         ->check(kNonEmpty);
     ensemble_cmd->add_option("--wait-timeout", ensemble.wait_timeout_s,
                              "Under mpirun: seconds rank 0 waits for the other ranks (default 172800)");
@@ -170,7 +172,7 @@ ExitStatus parse_and_run(int argc_all, char** argv_all)
             c->add_option("--seed", lab_seed, "First packing seed (replaces scene.seed)")->check(kSeed));
         c->add_option("--seeds", lab.seeds, "Number of packing seeds (default 1; calibrate: 3)");
         c->add_option("--out", lab.out, "Output directory (default runs/lab-<name>-<test>); must not exist")
-        ->check(kNonEmpty);
+            ->check(kNonEmpty);
         c->add_flag("--quiet", lab.quiet, "No progress lines");
         c->callback([&lab, name] { lab.test = name; });
         return c;
@@ -193,14 +195,14 @@ ExitStatus parse_and_run(int argc_all, char** argv_all)
     study_cmd->require_subcommand(1);
     auto* stability_cmd =
         study_cmd->add_subcommand("stability", "Stiff and extreme cases, each checked against its expected outcome");
-    stability_cmd->add_option("--out", stability.out,
-                              "Output folder: stability.md, .json, .csv, cases/ (default runs/stability-study)")
+    stability_cmd
+        ->add_option("--out", stability.out,
+                     "Output folder: stability.md, .json, .csv, cases/ (default runs/stability-study)")
         ->check(kNonEmpty);
-    stability_cmd->add_option("--doc", stability.doc,
-                              "Also write the table into this Markdown file, between its marker lines")
+    stability_cmd
+        ->add_option("--doc", stability.doc, "Also write the table into this Markdown file, between its marker lines")
         ->check(kNonEmpty);
-    stability_cmd->add_option("--scenes", stability.scenes,
-                              "Folder of the case scenes (default experiments/stability)")
+    stability_cmd->add_option("--scenes", stability.scenes, "Folder of the case scenes (default experiments/stability)")
         ->check(kNonEmpty);
     add_repeatable(stability_cmd, "--only", stability.only, "Run only these cases (repeatable)");
     stability_cmd->add_flag("--list", stability.list, "List the cases and their expected outcomes");
@@ -231,11 +233,11 @@ ExitStatus parse_and_run(int argc_all, char** argv_all)
     error_time_cmd->add_option("--tolerance", error_time.tolerance,
                                "Also allow this fraction of |reference mean| (default 0: noise floor only)");
     error_time_cmd->add_option("--noise-factor", error_time.noise_factor, "Allowance in reference sds (default 1)");
-    error_time_cmd->add_option("--out", error_time.out,
-                               "Study folder (default runs/<name>-error-vs-time); reused to resume")
+    error_time_cmd
+        ->add_option("--out", error_time.out, "Study folder (default runs/<name>-error-vs-time); reused to resume")
         ->check(kNonEmpty);
-    error_time_cmd->add_option("--doc", error_time.doc,
-                               "Also write the tables into this Markdown file, between its marker lines")
+    error_time_cmd
+        ->add_option("--doc", error_time.doc, "Also write the tables into this Markdown file, between its marker lines")
         ->check(kNonEmpty);
     error_time_cmd->add_flag("--report-only", error_time.report_only,
                              "Run nothing: compare the ensembles already in --out");

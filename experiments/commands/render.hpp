@@ -10,7 +10,7 @@ namespace stratadem {
 
 struct RenderCommandOptions {
     std::string run_dir;
-    std::string out;  //!< folder of the figures ("" = RUN_DIR/figures); created if missing
+    std::string out;           //!< folder of the figures ("" = RUN_DIR/figures); created if missing
     bool sea_level = false;    //!< draw the sea level (fault-fold runs)
     bool fault_trace = false;  //!< draw the basement fault trace (fault-fold runs)
     bool legend = true;

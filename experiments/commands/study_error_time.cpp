@@ -162,7 +162,7 @@ ExitStatus study_error_time_command(const StudyErrorTimeOptions& o)
         scene_name = spec.name;
         slip_end = spec.fault_fold.slip;
         scene_defaults.safety = spec.time.safety;
-        scene_defaults.estimate = spec.time.estimate;
+        scene_defaults.estimate = step_estimate_name(spec.time.estimate);
         scene_defaults.growth_settle_s = spec.fault_fold.deposit_settle_time;
         std::set<std::string> names;
         for (const std::string& t : o.levels) {

@@ -99,7 +99,7 @@ LabSample make_lab_sample(const SceneSpec& spec, bool lateral_walls)
     Random rng(spec.seed);
     const RadiusDraw draw(g.rmin, g.rmax, spec.lab.radius_classes);
     std::vector<Disc> pack;
-    if (spec.lab.packing == "hex") {
+    if (spec.lab.packing == LabPacking::hex) {
         // rows of touching discs along the loading axis (x and y of hex_block swapped), so that the
         // free sides are straight rows, as in tests/physics/test_hex_elasticity.cpp
         pack = hex_block(static_cast<int>(g.width / (std::sqrt(3.0) * g.rmax)) + 1,
@@ -123,7 +123,7 @@ LabSample make_lab_sample(const SceneSpec& spec, bool lateral_walls)
 
     out.width_for_stress = out.x1 - out.x0;
     // a hex block's rows (sqrt(3) r apart) each carry a strip sqrt(3) r wide
-    if (spec.lab.packing == "hex") {
+    if (spec.lab.packing == LabPacking::hex) {
         double xmin = 1e300, xmax = -1e300;
         for (const Disc& d : sample) xmin = std::min(xmin, d.x), xmax = std::max(xmax, d.x);
         out.width_for_stress = (std::round((xmax - xmin) / (std::sqrt(3.0) * g.rmax)) + 1) * std::sqrt(3.0) * g.rmax;

@@ -6,11 +6,11 @@
 namespace stratadem {
 
 enum class ExitStatus {
-    done = 0,         //!< finished as asked
-    failed = 1,       //!< failed while running (an output not written, a member or case failed, a test failed)
-    bad_input = 2,    //!< refused before running: options, scene, folder
-    guard = 3,        //!< stopped by the stability guard
-    not_reached = 4,  //!< `lab calibrate`: the targets were not reached within the tolerance
+    done = 0,           //!< finished as asked
+    failed = 1,         //!< failed while running (an output not written, a member or case failed, a test failed)
+    bad_input = 2,      //!< refused before running: options, scene, folder
+    guard = 3,          //!< stopped by the stability guard
+    not_reached = 4,    //!< `lab calibrate`: the targets were not reached within the tolerance
     interrupted = 130,  //!< `run`: stopped by SIGINT after writing a checkpoint (128 + 2, as a shell reports it)
     terminated = 143,   //!< `run`: stopped by SIGTERM after writing a checkpoint (128 + 15)
 };

@@ -78,8 +78,8 @@ void Progress::update(const std::string& stage, double done, double total, const
             std::snprintf(buf, sizeof buf, ", max speed %.3g m/s", s.max_speed);
             line += buf;
         }
-        if (s.bonds_total > 0) line += ", " + std::to_string(s.bonds_broken) + " of " +
-                                       std::to_string(s.bonds_total) + " bonds broken";
+        if (s.bonds_total > 0)
+            line += ", " + std::to_string(s.bonds_broken) + " of " + std::to_string(s.bonds_total) + " bonds broken";
     }
     line += ", elapsed " + clock(elapsed()) + ", ";
     line += run_started_ ? "stage ETA " : "ETA ";

@@ -21,7 +21,7 @@ double eta_at_steady_rate(double elapsed_s, double done_at_start, double done, d
 
 //! The model's state on a progress line. Read only when a line is printed.
 struct ProgressState {
-    double max_speed = -1;  //!< m/s; < 0: not shown
+    double max_speed = -1;                   //!< m/s; < 0: not shown
     long bonds_broken = 0, bonds_total = 0;  //!< shown when bonds_total > 0
 };
 

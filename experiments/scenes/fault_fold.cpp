@@ -217,7 +217,8 @@ public:
             next_layer_ = static_cast<int>(std::ceil(f_.height / g_.layer_thickness)) + 1;
             note("pregrowth: " + std::to_string(count_free()) + " elements, " + std::to_string(bonds) +
                  " bonds, sea level " + num(sea_level_) + " m, dt = " + num(scene_.dt) + " s (critical " +
-                 num(scene_.critical.dt) + " s, " + scene_.spec.time.estimate + "; " + both_estimates(scene_) + ")");
+                 num(scene_.critical.dt) + " s, " + step_estimate_name(scene_.spec.time.estimate) + "; " +
+                 both_estimates(scene_) + ")");
             note(bonded_blocks_line());
             snapshot();
             start_fault();
@@ -428,7 +429,7 @@ private:
         const RadiusDraw draw(g_.rmin, g_.rmax, f_.radius_classes);
         const std::vector<Disc> added = deposit(existing, lim, draw.sizes(), [&] { return draw.next(rng_); });
         if (added.empty()) return false;
-        const bool lithified = f_.growth == "lithified";
+        const bool lithified = f_.growth == Growth::lithified;
         const int mat = material_index(scene_.spec, lithified ? f_.cover : f_.growth_material);
         std::vector<double> density;
         for (const auto& m : scene_.spec.materials) density.push_back(m.density);
@@ -456,7 +457,7 @@ private:
         e_.set_bodies_moving(true);
         next_snap_ = f_.snapshot_every;
         next_frame_ = f_.frame_every;
-        next_growth_ = f_.growth == "none" ? 1e300 : g_.growth_interval;
+        next_growth_ = f_.growth == Growth::none ? 1e300 : g_.growth_interval;
         phase_ = Phase::fault;
     }
 

@@ -167,10 +167,10 @@ private:
             if (done < nsteps) maybe_checkpoint();
         }
         if (stop_speed > 0 && !ended_early)
-            note(name + ": ran to its bound of " + num(duration) + " s, not quasi-static: " +
-                 std::to_string(count_faster(e.state(), stop_speed)) + " of " + std::to_string(count_free(e.state())) +
-                 " free particles still faster than " + num(stop_speed) + " m/s (max " +
-                 num(fastest_particle(e.state()).speed) + " m/s)");
+            note(name + ": ran to its bound of " + num(duration) +
+                 " s, not quasi-static: " + std::to_string(count_faster(e.state(), stop_speed)) + " of " +
+                 std::to_string(count_free(e.state())) + " free particles still faster than " + num(stop_speed) +
+                 " m/s (max " + num(fastest_particle(e.state()).speed) + " m/s)");
         progress_.update(name, e.time() - t0, duration, "s", e.step_count(), model_state, true);
     }
 

@@ -148,7 +148,7 @@ Scene build_scene(const SceneSpec& spec)
 
     scene.engine =
         std::make_unique<Engine>(engine_params(spec), h, rules, static_cast<int>(spec.materials.size()), walls, bodies);
-    if (spec.stages.bond_at == "start") scene.engine->create_bonds(spec.stages.bond_tolerance);
+    if (spec.stages.bond_at == BondAt::start) scene.engine->create_bonds(spec.stages.bond_tolerance);
     choose_time_step(scene, "start");
     return scene;
 }
@@ -156,7 +156,7 @@ Scene build_scene(const SceneSpec& spec)
 void choose_time_step(Scene& scene, const std::string& when)
 {
     const TimeSpec& t = scene.spec.time;
-    const StepEstimate estimate = t.estimate == "local" ? StepEstimate::local : StepEstimate::global;
+    const StepEstimate estimate = t.estimate;
     scene.critical = scene.engine->critical_step(t.min_coordination, estimate);
     if (!(scene.critical.dt > 0) || !std::isfinite(scene.critical.dt)) {  // e.g. radii so small that r^2 underflows
         std::ostringstream os;
@@ -207,7 +207,7 @@ int finish_generic_settle(Scene& scene)
     const PackSpec& pack = spec.particles.pack;
     if (spec.particles.source == ParticleSource::pack && pack.layer_thickness > 0)
         assign_layers_by_height(*scene.engine, pack.y0, pack.layer_thickness);
-    if (spec.stages.bond_at != "after_settle") return -1;
+    if (spec.stages.bond_at != BondAt::after_settle) return -1;
     const int bonds = scene.engine->create_bonds(spec.stages.bond_tolerance);
     choose_time_step(scene, "after_settle");
     return bonds;

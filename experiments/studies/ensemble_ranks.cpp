@@ -82,7 +82,6 @@ EnsembleRank detect_mpi_rank()
     return r;
 }
 
-
 //! The task of a Slurm job array, if the environment names one.
 std::optional<EnsembleRank> slurm_array_task()
 {

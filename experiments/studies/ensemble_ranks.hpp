@@ -28,7 +28,6 @@ struct EnsembleRank {
 //! several ranks and a Slurm array are in the environment (one or the other shares the members).
 EnsembleRank detect_rank();
 
-
 //! DIR/ranks/rank-R.json.
 std::string rank_marker(const std::filesystem::path& dir, int rank);
 

@@ -25,7 +25,7 @@ using testing::TempDir;
 
 const std::string kScene = "tests/data/restart_block.toml";
 
-Scene make_scene(const std::string& estimate = "global")
+Scene make_scene(StepEstimate estimate = StepEstimate::global)
 {
     SceneSpec spec = read_scene(testing::source_path(kScene));
     spec.time.estimate = estimate;
@@ -103,7 +103,7 @@ struct TwoRuns {
     int rebuilds_at_n = 0, broken_at_n = 0;
 };
 
-TwoRuns two_runs(long n, const std::string& estimate = "global")
+TwoRuns two_runs(long n, StepEstimate estimate = StepEstimate::global)
 {
     TwoRuns r;
     r.whole = make_scene(estimate);
@@ -142,8 +142,8 @@ TEST(RestartEngine, TwoNStepsEqualNStepsCheckpointRestartNSteps)
 TEST(RestartEngine, LocalEstimateAndItsRebuildChecksRestartBitIdentically)
 {
     const long n = 1200;
-    const TwoRuns r = two_runs(n, "local");
-    Scene second = make_scene("local");
+    const TwoRuns r = two_runs(n, StepEstimate::local);
+    Scene second = make_scene(StepEstimate::local);
     second.engine->restore(r.at_n);
     second.engine->run(n);
     const Engine& whole = *r.whole.engine;

@@ -59,10 +59,10 @@ TEST(Cli, SetTakesOnePairPerFlagSoTheSceneMayFollowIt)
 {
     testing::TempDir tmp("stratadem-set");
     const fs::path out = tmp / "run";
-    auto [status, text] = testing::run_stratadem_capture(
-        {"run", "--set", "stages.run_time=0.01", "--set", "stages.settle_time=0.01", verify_scene("settling_column.toml"),
-         "--out", out.string(), "--quiet"},
-        tmp / "out.txt");
+    auto [status, text] =
+        testing::run_stratadem_capture({"run", "--set", "stages.run_time=0.01", "--set", "stages.settle_time=0.01",
+                                        verify_scene("settling_column.toml"), "--out", out.string(), "--quiet"},
+                                       tmp / "out.txt");
     EXPECT_EQ(status, 0) << text;
     const std::string config = testing::read_text_file((out / "config.resolved.toml").string());
     EXPECT_TRUE(testing::contains(config, "run_time = 0.01")) << config;
@@ -74,9 +74,8 @@ TEST(Cli, AnEmptyOutIsRefusedAndNothingIsWritten)
     testing::TempDir tmp("stratadem-empty-out");
     const fs::path cwd = fs::current_path();
     fs::current_path(tmp.path());
-    auto [status, text] =
-        testing::run_stratadem_capture({"run", verify_scene("settling_column.toml"), "--out", "", "--quiet"},
-                                       tmp / "out.txt");
+    auto [status, text] = testing::run_stratadem_capture(
+        {"run", verify_scene("settling_column.toml"), "--out", "", "--quiet"}, tmp / "out.txt");
     fs::current_path(cwd);
     EXPECT_EQ(status, 2) << text;
     EXPECT_TRUE(testing::contains(text, "--out: must not be empty")) << text;

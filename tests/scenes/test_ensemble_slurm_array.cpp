@@ -22,9 +22,9 @@ using testing::TempDir;
 
 std::vector<std::string> ensemble_args(const std::string& out)
 {
-    std::vector<std::string> args{"ensemble",
-                                  testing::source_path("experiments/fault_fold/flexural_slip_weak_growth.toml"),
-                                  "--seeds", "3", "-j", "1"};
+    std::vector<std::string> args{
+        "ensemble", testing::source_path("experiments/fault_fold/flexural_slip_weak_growth.toml"), "--seeds", "3", "-j",
+        "1"};
     for (const auto& o : testing::small_fault_fold_overrides()) args.insert(args.end(), {"--set", o});
     args.insert(args.end(), {"--out", out});
     return args;

@@ -11,10 +11,10 @@ namespace {
 std::string settle_log(const std::string& max_speed, testing::TempDir& tmp, const std::string& name)
 {
     const std::string out = tmp / name, log = tmp / (name + ".txt");
-    const int status = testing::run_stratadem(
-        {"run", testing::source_path("experiments/verify/settling_column.toml"), "--set", "stages.settle_time=1",
-         "--set", "stages.settle_max_speed=" + max_speed, "--out", out, "--quiet"},
-        log);
+    const int status = testing::run_stratadem({"run", testing::source_path("experiments/verify/settling_column.toml"),
+                                               "--set", "stages.settle_time=1", "--set",
+                                               "stages.settle_max_speed=" + max_speed, "--out", out, "--quiet"},
+                                              log);
     EXPECT_EQ(status, 0) << testing::read_text_file(log);
     return testing::read_text_file(out + "/log.txt");
 }

@@ -153,7 +153,8 @@ TEST(SceneInclude, IncludedFileHoldsOnlyMaterialsAndPairRules)
     expect_all(error_of([&] { read_scene(scene); }),
                {inc + ":3", "key 'time'", "allowed in an included file: material, pair_rule"});
     d.write("inc.toml", "include = [\"other.toml\"]\n[[material]]\nname = \"rock\"\n");  // one level only
-    expect_all(error_of([&] { read_scene(scene); }), {inc + ":1", "key 'include'", "allowed in an included file"});
+    expect_all(error_of([&] { read_scene(scene); }),
+               {inc + ":1", "key 'include'", "no include in an included file (includes do not nest)"});
     d.write("inc.toml", "# nothing yet\n");
     expect_all(error_of([&] { read_scene(scene); }),
                {inc + ": key 'material' = (missing)", "at least one [[material]] or [[pair_rule]]"});

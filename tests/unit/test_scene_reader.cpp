@@ -115,7 +115,7 @@ TEST(SceneReader, GoodSceneReads)
     ASSERT_EQ(s.kinematic.size(), 1u);
     EXPECT_EQ(s.kinematic[0].x1, 0.02);
     EXPECT_EQ(s.bodies[0].velocity.x, 0.01);
-    EXPECT_EQ(s.stages.bond_at, "after_settle");
+    EXPECT_EQ(s.stages.bond_at, BondAt::after_settle);
     EXPECT_EQ(s.stages.run_time, 2.0);
     EXPECT_EQ(s.source_file, kData + "good_scene.toml");
     EXPECT_FALSE(s.resolved_toml.empty());
@@ -139,10 +139,10 @@ TEST(SceneReader, DefaultsFilled)
     EXPECT_TRUE(s.time.dt_auto);
     EXPECT_EQ(s.time.safety, 0.35);
     EXPECT_EQ(s.time.min_coordination, 6);
-    EXPECT_EQ(s.time.estimate, "global");  // the documented ensembles' estimate
-    EXPECT_EQ(parse_scene(kMinimal, "minimal.toml", {"time.estimate=local"}).time.estimate, "local");
+    EXPECT_EQ(s.time.estimate, StepEstimate::global);  // the documented ensembles' estimate
+    EXPECT_EQ(parse_scene(kMinimal, "minimal.toml", {"time.estimate=local"}).time.estimate, StepEstimate::local);
     EXPECT_EQ(s.stages.settle_time, 0.0);
-    EXPECT_EQ(s.stages.bond_at, "start");
+    EXPECT_EQ(s.stages.bond_at, BondAt::start);
     EXPECT_EQ(s.neighbour.skin, 0.0);
     EXPECT_EQ(s.neighbour.reorder_every, 10);
     EXPECT_EQ(s.guard.max_speed, 1000.0);
@@ -337,9 +337,9 @@ const BadScene kBadScenes[] = {
     {"fault_fold_with_particles.toml", "particles", "{hex = "},
     {"missing_include.toml", "include", "\"include/no_such_materials.toml\""},
     {"include_directory.toml", "include", "\"include\""},
-    {"include_bad_key.toml", "time", "{dt = 1e-06}"},        // names include/with_time.toml, included by ...
-    {"include_bad_value.toml", "material[0].kn", "-2e+09"},  // names include/negative_kn.toml, included by ...
-    {"include_self.toml", "include", "[\"include_self.toml\"]"},       // "an include cycle"
+    {"include_bad_key.toml", "time", "{dt = 1e-06}"},             // names include/with_time.toml, included by ...
+    {"include_bad_value.toml", "material[0].kn", "-2e+09"},       // names include/negative_kn.toml, included by ...
+    {"include_self.toml", "include", "[\"include_self.toml\"]"},  // "an include cycle"
     {"include_cycle.toml", "include", "[\"../include_cycle.toml\"]"},  // names include/cycle_back.toml
     {"fault_fold_slip_huge.toml", "fault_fold.slip", "1e+09"},
     {"fault_fold_basement_huge.toml", "fault_fold.slip", "9000.0"},
