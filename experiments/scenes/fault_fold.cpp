@@ -208,10 +208,13 @@ public:
             int bonds = 0;
             {
                 const auto t = timed("bonding");
-                assign_layers_by_height(e_, 0.0, g_.layer_thickness);
-                if (f_.merge_top_sliver) merge_top_sliver();
-                bonds = e_.create_bonds(g_.bond_tolerance);
-                choose_time_step(scene_, "after bonding");
+                SettledBonding step;
+                step.layer_thickness = g_.layer_thickness;  // from the basement top, y = 0
+                if (f_.merge_top_sliver) step.adjust_layers = [this] { merge_top_sliver(); };
+                step.bond = true;
+                step.tolerance = g_.bond_tolerance;
+                step.label = "after bonding";
+                bonds = layer_and_bond(scene_, step);
             }
             sea_level_ = surface_height() + f_.sea_level_offset;
             next_layer_ = static_cast<int>(std::ceil(f_.height / g_.layer_thickness)) + 1;

@@ -201,16 +201,26 @@ void assign_layers_by_height(Engine& engine, double y0, double thickness)
     layers_by_height(engine.state(), y0, thickness);
 }
 
+int layer_and_bond(Scene& scene, const SettledBonding& step)
+{
+    if (step.layer_thickness > 0) assign_layers_by_height(*scene.engine, step.layer_y0, step.layer_thickness);
+    if (step.adjust_layers) step.adjust_layers();
+    if (!step.bond) return -1;
+    const int bonds = scene.engine->create_bonds(step.tolerance);
+    choose_time_step(scene, step.label);
+    return bonds;
+}
+
 int finish_generic_settle(Scene& scene)
 {
     const SceneSpec& spec = scene.spec;
     const PackSpec& pack = spec.particles.pack;
-    if (spec.particles.source == ParticleSource::pack && pack.layer_thickness > 0)
-        assign_layers_by_height(*scene.engine, pack.y0, pack.layer_thickness);
-    if (spec.stages.bond_at != BondAt::after_settle) return -1;
-    const int bonds = scene.engine->create_bonds(spec.stages.bond_tolerance);
-    choose_time_step(scene, "after_settle");
-    return bonds;
+    SettledBonding step;
+    if (spec.particles.source == ParticleSource::pack)
+        step.layer_y0 = pack.y0, step.layer_thickness = pack.layer_thickness;
+    step.bond = spec.stages.bond_at == BondAt::after_settle;
+    step.tolerance = spec.stages.bond_tolerance;
+    return layer_and_bond(scene, step);
 }
 
 Frame frame_of(const Scene& scene, const std::string& label)

@@ -6,6 +6,7 @@
 #include "kernels/engine.hpp"
 
 #include <memory>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -42,6 +43,22 @@ std::string both_estimates(const Scene& scene);
 
 //! Layer ids by height for a generated pack: floor((y - y0) / thickness) for free particles.
 void assign_layers_by_height(Engine& engine, double y0, double thickness);
+
+//! What follows a settle in every staged run (generic, stability cases, fault fold), in its one order:
+//! layer ids by height from `layer_y0` in layers `layer_thickness` thick (0: the layers stay as they
+//! are), the caller's own change to the layers (`adjust_layers`, may be empty: the fault fold's top-sliver
+//! merge), then, with `bond`, bonds between pairs closer than `tolerance` to touching and the time step
+//! chosen again (its check labelled `label`).
+struct SettledBonding {
+    double layer_y0 = 0, layer_thickness = 0;  //!< m
+    std::function<void()> adjust_layers;
+    bool bond = false;
+    double tolerance = 0;  //!< m
+    const char* label = "after_settle";
+};
+
+//! Returns the bonds made, or -1 without `bond` (none made, dt unchanged).
+int layer_and_bond(Scene& scene, const SettledBonding& step);
 
 //! The end of a generic scene's settle stage ([stages], docs/scenes.md), the one owner of its order: a
 //! generated pack with layer_thickness > 0 gets its layer ids by height; then, with bond_at = "after_settle",
