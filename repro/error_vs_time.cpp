@@ -143,10 +143,10 @@ std::size_t default_reference_level(const std::vector<ErrorLevel>& levels)
     std::size_t best = 0;
     for (std::size_t i = 1; i < levels.size(); ++i) {
         const ErrorLevel &a = levels[i], &b = levels[best];
-        const auto key_a = std::make_tuple(resolution_rank(a.resolution), a.slip_rate, a.safety, a.estimate == "local",
-                                           -a.growth_settle_s);
-        const auto key_b = std::make_tuple(resolution_rank(b.resolution), b.slip_rate, b.safety, b.estimate == "local",
-                                           -b.growth_settle_s);
+        const auto key_a = std::make_tuple(resolution_rank(a.resolution), a.slip_rate, a.safety,
+                                           a.estimate == StepEstimate::local, -a.growth_settle_s);
+        const auto key_b = std::make_tuple(resolution_rank(b.resolution), b.slip_rate, b.safety,
+                                           b.estimate == StepEstimate::local, -b.growth_settle_s);
         if (key_a < key_b) best = i;
     }
     return best;
@@ -177,7 +177,7 @@ json compare_error_levels(const std::vector<ErrorLevel>& levels, std::size_t ref
                       {"resolution", l.resolution},
                       {"slip_rate_m_s", l.slip_rate},
                       {"safety", l.safety},
-                      {"estimate", l.estimate},
+                      {"estimate", step_estimate_name(l.estimate)},
                       {"growth_settle_s", l.growth_settle_s},
                       {"members", l.wall_s.size()},
                       {"wall_s", l.wall_s},

@@ -10,6 +10,8 @@
 //! order given; nothing depends on the machine except the wall times that are passed in.
 #include <nlohmann/json.hpp>
 
+#include "core/step_estimate.hpp"
+
 #include <string>
 #include <vector>
 
@@ -17,15 +19,15 @@ namespace stratadem {
 
 //! One level of the study and what its ensemble gave.
 struct ErrorLevel {
-    std::string name;                   //!< "coarse:0.25:0.35"
-    std::string resolution;             //!< coarse | medium | paper
-    double slip_rate = 0;               //!< m/s
-    double safety = 0;                  //!< time-step safety factor (dt = safety x critical step)
-    std::string estimate = "global";    //!< time.estimate: critical-step estimate, "global" | "local"
-    double growth_settle_s = 20;        //!< fault_fold.deposit_settle_time: bound of each growth settle, s
-    nlohmann::json ensemble;            //!< its ensemble.json (repro/ensemble.hpp), null when it has none
-    std::vector<double> wall_s;         //!< wall time of each finished member's run, s (log.txt's done line)
-    std::vector<double> element_steps;  //!< elements x steps of each finished member (a machine-free cost)
+    std::string name;                              //!< "coarse:0.25:0.35"
+    std::string resolution;                        //!< coarse | medium | paper
+    double slip_rate = 0;                          //!< m/s
+    double safety = 0;                             //!< time-step safety factor (dt = safety x critical step)
+    StepEstimate estimate = StepEstimate::global;  //!< time.estimate: the critical-step estimate
+    double growth_settle_s = 20;                   //!< fault_fold.deposit_settle_time: bound of each growth settle, s
+    nlohmann::json ensemble;                       //!< its ensemble.json (repro/ensemble.hpp), null when it has none
+    std::vector<double> wall_s;                    //!< wall time of each finished member's run, s (log.txt's done line)
+    std::vector<double> element_steps;             //!< elements x steps of each finished member (a machine-free cost)
 };
 
 //! A metric of the comparison: an entry metric of ensemble.json at a target slip or at each member's

@@ -46,15 +46,15 @@ struct LevelSpec {
     std::string name, slug;  //!< "coarse:0.25:0.35", "coarse_0.25_0.35"; ":local:5", "_local_5" when set
     std::string resolution;
     double slip_rate = 0, safety = 0;
-    std::string estimate;           //!< time.estimate: "global" | "local"
-    double growth_settle_s = 0;     //!< fault_fold.deposit_settle_time, s of model time
-    std::vector<std::string> sets;  //!< the --set arguments that make the level
+    StepEstimate estimate = StepEstimate::global;  //!< time.estimate
+    double growth_settle_s = 0;                    //!< fault_fold.deposit_settle_time, s of model time
+    std::vector<std::string> sets;                 //!< the --set arguments that make the level
 };
 
 //! What a level leaves out: the scene's own values (after --set).
 struct LevelDefaults {
     double safety = 0;
-    std::string estimate;
+    StepEstimate estimate = StepEstimate::global;
     double growth_settle_s = 0;
 };
 
@@ -95,10 +95,11 @@ LevelSpec parse_level(const std::string& text, const LevelDefaults& scene)
     l.slip_rate = parse_field(parts[1], text, "slip rate (m/s)");
     l.safety = parts.size() >= 3 ? parse_field(parts[2], text, "time-step safety") : scene.safety;
     if (l.safety > 1) throw std::invalid_argument("level '" + text + "': time-step safety must be in (0, 1]");
-    l.estimate = parts.size() >= 4 ? parts[3] : scene.estimate;
-    if (l.estimate != "global" && l.estimate != "local")
-        throw std::invalid_argument("level '" + text + "': time-step estimate '" + l.estimate +
+    const std::string estimate = parts.size() >= 4 ? parts[3] : step_estimate_name(scene.estimate);
+    if (estimate != "global" && estimate != "local")
+        throw std::invalid_argument("level '" + text + "': time-step estimate '" + estimate +
                                     "' must be global or local");
+    l.estimate = estimate == "local" ? StepEstimate::local : StepEstimate::global;
     l.growth_settle_s =
         parts.size() >= 5 ? parse_field(parts[4], text, "growth settle (s)", true) : scene.growth_settle_s;
     l.name = l.resolution + ":" + g(l.slip_rate) + ":" + g(l.safety);
@@ -106,9 +107,9 @@ LevelSpec parse_level(const std::string& text, const LevelDefaults& scene)
     l.sets = {"fault_fold.resolution=" + l.resolution, "fault_fold.slip_rate=" + g(l.slip_rate),
               "time.safety=" + g(l.safety)};
     if (l.estimate != scene.estimate || l.growth_settle_s != scene.growth_settle_s) {
-        l.name += ":" + l.estimate + ":" + g(l.growth_settle_s);
-        l.slug += "_" + l.estimate + "_" + g(l.growth_settle_s);
-        l.sets.push_back("time.estimate=" + l.estimate);
+        l.name += ":" + estimate + ":" + g(l.growth_settle_s);
+        l.slug += "_" + estimate + "_" + g(l.growth_settle_s);
+        l.sets.push_back("time.estimate=" + estimate);
         l.sets.push_back("fault_fold.deposit_settle_time=" + g(l.growth_settle_s));
     }
     return l;
@@ -162,7 +163,7 @@ ExitStatus study_error_time_command(const StudyErrorTimeOptions& o)
         scene_name = spec.name;
         slip_end = spec.fault_fold.slip;
         scene_defaults.safety = spec.time.safety;
-        scene_defaults.estimate = step_estimate_name(spec.time.estimate);
+        scene_defaults.estimate = spec.time.estimate;
         scene_defaults.growth_settle_s = spec.fault_fold.deposit_settle_time;
         std::set<std::string> names;
         for (const std::string& t : o.levels) {
