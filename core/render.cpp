@@ -145,7 +145,7 @@ void draw_scale_bar(cairo_t* cr, const WorldToPixel& t, const Style& s)
     draw_text(cr, format_length(length), s.label_px, x0 + len_px + 0.6 * s.label_px, y_mid, 0.0);
 }
 
-//! A dashed line across the plot, with a label at its start.
+//! A dashed line from (x0, y0) to (x1, y1), pixels.
 void draw_dashed(cairo_t* cr, double x0, double y0, double x1, double y1, std::uint32_t colour, double width)
 {
     const double dash[] = {3.0 * width, 2.0 * width};
@@ -195,12 +195,8 @@ void draw_legend(cairo_t* cr, const Frame& f, const WorldToPixel& t, const Rende
     const double box = 0.9 * s.label_px, gap = 0.6 * s.label_px, y_mid = t.height - s.bottom_band / 2.0;
     double x = t.left + t.plot_width;  // right edge; entries are laid out from the last one leftwards
     for (auto e = entries.rbegin(); e != entries.rend(); ++e) {
-        cairo_text_extents_t ext;
-        cairo_set_font_size(cr, s.label_px);
-        cairo_text_extents(cr, e->name, &ext);
-        x -= ext.x_advance;
-        draw_text(cr, e->name, s.label_px, x, y_mid, 0.0);
-        x -= gap;
+        draw_text(cr, e->name, s.label_px, x, y_mid, 1.0);  // right edge at x
+        x -= text_width(cr, e->name, s.label_px) + gap;
         for (const std::uint32_t c : {e->b, e->a}) {
             x -= box;
             cairo_rectangle(cr, x, y_mid - box / 2, box, box);

@@ -27,12 +27,6 @@ int interrupt_signal()
     return g_signal;
 }
 
-void clear_interrupt()
-{
-    g_signal = 0;
-    catch_interrupts();
-}
-
 std::string signal_name(int signal)
 {
     if (signal == SIGINT) return "SIGINT";

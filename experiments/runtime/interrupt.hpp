@@ -13,9 +13,6 @@ void catch_interrupts();
 //! The signal that asked the run to stop (SIGINT or SIGTERM), or 0.
 int interrupt_signal();
 
-//! Forgets a signal received (tests).
-void clear_interrupt();
-
 //! "SIGINT", "SIGTERM", or "signal N".
 std::string signal_name(int signal);
 

@@ -340,7 +340,6 @@ private:
             e_.run(std::min(100L, nsteps - done));
             done += 100;
             thermo_.maybe_write(e_, name.c_str(), slip());
-            if (phase_ == Phase::fault) progress_.set_run_progress(slip(), f_.slip);  // growth settles
             progress_.update(name, e_.time() - t0, duration, "s", e_.step_count(), model_state());
             if (fastest_particle(e_.state()).speed < max_speed) break;
             if (resumable) maybe_checkpoint();
