@@ -45,7 +45,11 @@ struct MaterialSpec {
 //! Explicit rule for a pair of different materials (default: unbonded, weaker of the two).
 struct PairRuleSpec {
     std::string a, b;                                            //!< material names
-    double kn = 0.0, ks = 0.0, mu = 0.0, c0 = 0.0, eps_b = 0.0;  //!< as MaterialSpec (SI)
+    double kn = 0.0;      //!< N/m; the reader's default is the smaller kn of the two materials
+    double ks = 0.0;      //!< N/m
+    double mu = 0.0;      //!< dimensionless
+    double c0 = 0.0;      //!< N
+    double eps_b = 0.01;  //!< bond breaking strain, dimensionless (as MaterialSpec)
     bool bond = false;                                           //!< whether a-b pairs may bond
     bool within_layer = false;                                   //!< ... only within one layer
 };

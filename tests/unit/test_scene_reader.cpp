@@ -357,8 +357,9 @@ TEST_P(SceneReaderBad, MessageNamesFileKeyAndValue)
     EXPECT_NE(e.find(std::string("key '") + c.key + "'"), std::string::npos) << e;
     EXPECT_NE(e.find(std::string(" = ") + c.value), std::string::npos) << e;
     EXPECT_NE(e.find("expected"), std::string::npos) << e;
-    if (std::string(c.file) == "include_self.toml" || std::string(c.file) == "include_cycle.toml")
+    if (std::string(c.file) == "include_self.toml" || std::string(c.file) == "include_cycle.toml") {
         EXPECT_NE(e.find("an include cycle"), std::string::npos) << e;
+    }
 }
 
 INSTANTIATE_TEST_SUITE_P(SceneReader, SceneReaderBad, ::testing::ValuesIn(kBadScenes),
