@@ -22,45 +22,38 @@ namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
-//! A number (or a bool as 0/1) at j[key]; NaN when absent or null.
-double number(const json& j, const char* key)
-{
-    if (!j.is_object()) return kNaN;
-    const auto it = j.find(key);
-    if (it == j.end()) return kNaN;
-    if (it->is_number()) return it->get<double>();
-    if (it->is_boolean()) return it->get<bool>() ? 1.0 : 0.0;
-    return kNaN;
-}
-
 json num(double v)
 {
     return std::isfinite(v) ? json(v) : json(nullptr);
 }
 
-std::vector<const json*> pregrowth(const json& entry)
+std::vector<const HorizonRecord*> pregrowth(const MetricsEntry& entry)
 {
-    std::vector<const json*> out;
-    const auto it = entry.find("horizons");
-    if (it == entry.end() || !it->is_array()) return out;
-    for (const json& h : *it)
-        if (number(h, "package") == 0.0) out.push_back(&h);
+    std::vector<const HorizonRecord*> out;
+    for (const HorizonRecord& h : entry.horizons)
+        if (h.package == 0) out.push_back(&h);
     return out;
 }
 
-const json* top_pregrowth(const json& entry)
+const HorizonRecord* top_pregrowth(const MetricsEntry& entry)
 {
-    const double layer = number(entry, "top_pregrowth_layer");
-    for (const json* h : pregrowth(entry))
-        if (number(*h, "layer") == layer) return h;
+    for (const HorizonRecord* h : pregrowth(entry))
+        if (h->layer == entry.top_pregrowth_layer) return h;
     return nullptr;
 }
 
+//! A value of the top pregrowth horizon; NaN when there is none.
+double of_top(const MetricsEntry& entry, double HorizonRecord::*value)
+{
+    const HorizonRecord* h = top_pregrowth(entry);
+    return h ? h->*value : kNaN;
+}
+
 //! Max over the pregrowth horizons of f (NaN values skipped; NaN when none).
-double max_over_pregrowth(const json& entry, const std::function<double(const json&)>& f)
+double max_over_pregrowth(const MetricsEntry& entry, const std::function<double(const HorizonRecord&)>& f)
 {
     double best = kNaN;
-    for (const json* h : pregrowth(entry)) {
+    for (const HorizonRecord* h : pregrowth(entry)) {
         const double v = f(*h);
         if (std::isfinite(v) && !(v <= best)) best = v;
     }
@@ -68,34 +61,28 @@ double max_over_pregrowth(const json& entry, const std::function<double(const js
 }
 
 //! A tanh-fit value of a horizon, only for a significant fit.
-double tanh_value(const json& h, const char* key)
+double tanh_value(const HorizonRecord& h, double TanhFit::*value)
 {
-    const auto it = h.find("tanh_fit");
-    if (it == h.end() || !it->is_object() || number(*it, "significant") != 1.0) return kNaN;
-    return number(*it, key);
+    return h.tanh_fit && h.tanh_fit->significant ? *h.tanh_fit.*value : kNaN;
 }
 
-double growth_value(const json& entry, int package, const char* key)
+double growth_value(const MetricsEntry& entry, int package, double GrowthMetrics::*value)
 {
-    const auto it = entry.find("growth");
-    if (it == entry.end() || !it->is_array()) return kNaN;
-    for (const json& g : *it)
-        if (number(g, "package") == package) return number(g, key);
+    for (const GrowthMetrics& g : entry.growth)
+        if (g.package == package) return g.*value;
     return kNaN;
 }
 
 //! Median over the horizons of one package of a per-horizon value (NaN values skipped; NaN when none).
-double median_over_package(const json& entry, int package, const char* key)
+double median_over_package(const MetricsEntry& entry, int package, double HorizonRecord::*value)
 {
     std::vector<double> v;
-    const auto it = entry.find("horizons");
-    if (it != entry.end() && it->is_array())
-        for (const json& h : *it)
-            if (number(h, "package") == package) v.push_back(number(h, key));
+    for (const HorizonRecord& h : entry.horizons)
+        if (h.package == package) v.push_back(h.*value);
     return median_of(v);
 }
 
-using EntryFn = std::function<double(const json&)>;
+using EntryFn = std::function<double(const MetricsEntry&)>;
 
 struct EntryMetric {
     EnsembleMetricInfo info;
@@ -109,77 +96,59 @@ const std::vector<EntryMetric>& entry_table()
         auto add = [&](const char* key, const char* unit, const char* what, EntryFn f) {
             t.push_back({{key, unit, what}, std::move(f)});
         };
-        add("slip_m", "m", "slip of the entry used (nearest to the target slip)",
-            [](const json& e) { return number(e, "slip_m"); });
+        using E = const MetricsEntry&;
+        using H = const HorizonRecord&;
+        add("slip_m", "m", "slip of the entry used (nearest to the target slip)", [](E e) { return e.slip_m; });
         add("max_limb_dip_p95_deg", "deg", "max over pregrowth horizons of the 95th-percentile limb dip |θ − θ_r|",
-            [](const json& e) {
-                return max_over_pregrowth(e, [](const json& h) { return number(h, "limb_dip_p95_deg"); });
-            });
-        add("max_limb_dip_max_deg", "deg", "max over pregrowth horizons of the maximum limb dip", [](const json& e) {
-            return max_over_pregrowth(e, [](const json& h) { return number(h, "limb_dip_max_deg"); });
-        });
-        add("top_limb_dip_p95_deg", "deg", "95th-percentile limb dip of the top pregrowth horizon", [](const json& e) {
-            const json* h = top_pregrowth(e);
-            return h ? number(*h, "limb_dip_p95_deg") : kNaN;
-        });
+            [](E e) { return max_over_pregrowth(e, [](H h) { return h.limb_dip_p95_deg; }); });
+        add("max_limb_dip_max_deg", "deg", "max over pregrowth horizons of the maximum limb dip",
+            [](E e) { return max_over_pregrowth(e, [](H h) { return h.limb_dip_max_deg; }); });
+        add("top_limb_dip_p95_deg", "deg", "95th-percentile limb dip of the top pregrowth horizon",
+            [](E e) { return of_top(e, &HorizonRecord::limb_dip_p95_deg); });
         add("max_monocline_width_m", "m", "max over pregrowth horizons of the monocline zone width at θ_t",
-            [](const json& e) { return max_over_pregrowth(e, [](const json& h) { return number(h, "width_m"); }); });
+            [](E e) { return max_over_pregrowth(e, [](H h) { return h.width_m; }); });
         add("top_monocline_width_m", "m", "monocline zone width at θ_t of the top pregrowth horizon",
-            [](const json& e) {
-                const json* h = top_pregrowth(e);
-                return h ? number(*h, "width_m") : kNaN;
-            });
+            [](E e) { return of_top(e, &HorizonRecord::width_m); });
         add("max_tanh_width_m", "m", "max over significant tanh fits (pregrowth) of the model width at θ_t",
-            [](const json& e) {
-                return max_over_pregrowth(e, [](const json& h) { return tanh_value(h, "width_m"); });
-            });
+            [](E e) { return max_over_pregrowth(e, [](H h) { return tanh_value(h, &TanhFit::width_m); }); });
         add("max_tanh_limb_dip_deg", "deg", "max over significant tanh fits (pregrowth) of the model limb dip",
-            [](const json& e) {
-                return max_over_pregrowth(e, [](const json& h) { return tanh_value(h, "limb_dip_deg"); });
-            });
-        add("tip_height_m", "m", "fault-tip height from horizon continuity",
-            [](const json& e) { return number(e, "tip_height_m"); });
+            [](E e) { return max_over_pregrowth(e, [](H h) { return tanh_value(h, &TanhFit::limb_dip_deg); }); });
+        add("tip_height_m", "m", "fault-tip height from horizon continuity", [](E e) { return e.tip_height_m; });
         add("tip_height_envelope_m", "m", "running maximum of the tip height",
-            [](const json& e) { return number(e, "tip_height_envelope_m"); });
+            [](E e) { return e.tip_height_envelope_m; });
         add("top_pregrowth_offset", "0/1",
             "top pregrowth horizon offset (jumped or split, drapes included; not the breach criterion); mean = "
             "fraction of members",
-            [](const json& e) { return number(e, "top_pregrowth_offset"); });
-        add("top_pregrowth_z_m", "m", "regional height z_ref of the top pregrowth horizon", [](const json& e) {
-            const json* h = top_pregrowth(e);
-            return h ? number(*h, "z_ref_m") : kNaN;
+            [](E e) { return e.top_pregrowth_offset ? 1.0 : 0.0; });
+        add("top_pregrowth_z_m", "m", "regional height z_ref of the top pregrowth horizon",
+            [](E e) { return of_top(e, &HorizonRecord::z_ref_m); });
+        add("top_pregrowth_throw_m", "m", "throw across the fault of the top pregrowth horizon (offset only)", [](E e) {
+            const HorizonRecord* h = top_pregrowth(e);
+            return h && h->offset ? h->throw_m : kNaN;
         });
-        add("top_pregrowth_throw_m", "m", "throw across the fault of the top pregrowth horizon (offset only)",
-            [](const json& e) {
-                const json* h = top_pregrowth(e);
-                return h && number(*h, "offset") == 1.0 ? number(*h, "throw_m") : kNaN;
-            });
         add("max_syncline_width_m", "m", "max HW syncline width over offset pregrowth horizons",
-            [](const json& e) { return number(e, "max_syncline_width_m"); });
+            [](E e) { return e.max_syncline_width_m; });
         add("max_anticline_width_m", "m", "max FW anticline width over offset pregrowth horizons",
-            [](const json& e) { return number(e, "max_anticline_width_m"); });
+            [](E e) { return e.max_anticline_width_m; });
         add("widening_slope", "m/m", "upward widening: slope of zone width against height (pregrowth)",
-            [](const json& e) { return e.contains("widening") ? number(e["widening"], "slope") : kNaN; });
+            [](E e) { return e.widening.slope; });
         add("widening_fit_slope", "m/m", "upward widening of the significant tanh-fit widths",
-            [](const json& e) { return e.contains("widening_fit") ? number(e["widening_fit"], "slope") : kNaN; });
+            [](E e) { return e.widening_fit.slope; });
         add("top_pregrowth_hw_fault_dip_deg", "deg",
             "bed dip at the fault, HW side, of the top pregrowth horizon (+: upturn, −: turned down to the fault)",
-            [](const json& e) {
-                const json* h = top_pregrowth(e);
-                return h ? number(*h, "hw_fault_dip_deg") : kNaN;
-            });
+            [](E e) { return of_top(e, &HorizonRecord::hw_fault_dip_deg); });
         for (int p = 1; p <= 2; ++p) {
             const std::string g = "growth" + std::to_string(p) + "_";
             const std::string pkg = "growth package " + std::to_string(p) + ": ";
             t.push_back({{g + "t_min_ratio", "1", pkg + "T_min/T_ff over the HW fold window (thinning < 1)"},
-                         [p](const json& e) { return growth_value(e, p, "t_min_ratio"); }});
+                         [p](E e) { return growth_value(e, p, &GrowthMetrics::t_min_ratio); }});
             t.push_back({{g + "t_max_ratio", "1", pkg + "T_max/T_ff over the HW fold window (thickening > 1)"},
-                         [p](const json& e) { return growth_value(e, p, "t_max_ratio"); }});
+                         [p](E e) { return growth_value(e, p, &GrowthMetrics::t_max_ratio); }});
             t.push_back({{g + "expansion_index", "1", pkg + "expansion index T_HW/T_FW (> 1: thickening into the HW)"},
-                         [p](const json& e) { return growth_value(e, p, "expansion_index"); }});
+                         [p](E e) { return growth_value(e, p, &GrowthMetrics::expansion_index); }});
             t.push_back({{g + "hw_fault_dip_deg", "deg",
                           pkg + "median bed dip at the fault, HW side, of its horizons (+: upturn)"},
-                         [p](const json& e) { return median_over_package(e, p, "hw_fault_dip_deg"); }});
+                         [p](E e) { return median_over_package(e, p, &HorizonRecord::hw_fault_dip_deg); }});
         }
         return t;
     }();
@@ -188,66 +157,62 @@ const std::vector<EntryMetric>& entry_table()
 
 struct SummaryMetric {
     EnsembleMetricInfo info;
-    std::function<double(const json&)> f;  //!< of the whole metrics.json
+    std::function<double(const RunMetrics&)> f;  //!< of the whole metrics.json
 };
 
 const std::vector<SummaryMetric>& summary_table()
 {
     static const std::vector<SummaryMetric> table = [] {
         std::vector<SummaryMetric> t;
-        auto s = [](const json& m) -> const json& {
-            static const json empty = json::object();
-            const auto it = m.find("summary");
-            return it != m.end() && it->is_object() ? *it : empty;
-        };
-        auto add = [&](const char* key, const char* unit, const char* what, std::function<double(const json&)> f) {
+        auto add = [&](const char* key, const char* unit, const char* what,
+                       std::function<double(const RunMetrics&)> f) {
             t.push_back({{key, unit, what}, std::move(f)});
+        };
+        //! A value of the summary.
+        auto of = [](double RunSummary::*value) { return [value](const RunMetrics& m) { return m.summary.*value; }; };
+        //! A value of the noise floor; NaN when there is none.
+        auto noise = [](double NoiseFloor::*value) {
+            return
+                [value](const RunMetrics& m) { return m.summary.noise_floor ? *m.summary.noise_floor.*value : kNaN; };
         };
         add("breached", "0/1",
             "the breach criterion fires (a step of half a layer in the top pregrowth horizon, the cover torn through "
             "its top 200 m, persisting; docs/metrics.md); mean = fraction of members",
-            [s](const json& m) {
-                if (!m.contains("summary")) return kNaN;
-                return std::isfinite(number(s(m), "breach_slip_m")) ? 1.0 : 0.0;
-            });
+            [](const RunMetrics& m) { return std::isfinite(m.summary.breach_slip_m) ? 1.0 : 0.0; });
         add("breach_slip_m", "m", "breach slip: the first entry of the persisting breach (breached members)",
-            [s](const json& m) { return number(s(m), "breach_slip_m"); });
+            of(&RunSummary::breach_slip_m));
         add("breach_slip_snapshots_m", "m", "breach slip over snapshots only",
-            [s](const json& m) { return number(s(m), "breach_slip_snapshots_m"); });
+            of(&RunSummary::breach_slip_snapshots_m));
         add("bond_band_breached", "0/1",
             "cross-check: the broken-bond band reaches the top pregrowth horizon at some entry (bonded covers); "
             "mean = fraction of members",
-            [s](const json& m) {
-                const auto it = s(m).find("bond_band_available");
-                if (it == s(m).end() || !it->is_boolean() || !it->get<bool>()) return kNaN;
-                return std::isfinite(number(s(m), "bond_band_breach_slip_m")) ? 1.0 : 0.0;
+            [](const RunMetrics& m) {
+                if (!m.summary.bond_band_available) return kNaN;
+                return std::isfinite(m.summary.bond_band_breach_slip_m) ? 1.0 : 0.0;
             });
         add("bond_band_breach_slip_m", "m",
             "cross-check breach slip: the broken-bond band reaches the top pregrowth horizon",
-            [s](const json& m) { return number(s(m), "bond_band_breach_slip_m"); });
+            of(&RunSummary::bond_band_breach_slip_m));
         add("top_pregrowth_bonded_blocks_at_start", "1",
             "bonded blocks the top pregrowth horizon starts in (1: one piece; more: joints no bond crosses)",
-            [s](const json& m) { return number(s(m), "top_pregrowth_bonded_blocks_at_start"); });
-        add("propagation_to_slip", "1", "P/S: tip-height envelope against slip before breaching",
-            [s](const json& m) { return number(s(m), "propagation_to_slip"); });
-        add("max_syncline_width_after_breach_m", "m", "max HW syncline width from the breach on",
-            [s](const json& m) { return number(s(m), "max_syncline_width_after_breach_m"); });
-        add("max_anticline_width_after_breach_m", "m", "max FW anticline width from the breach on",
-            [s](const json& m) { return number(s(m), "max_anticline_width_after_breach_m"); });
-        add("noise_floor_median_limb_dip_p95_deg", "deg", "slip-0 median p95 limb dip (noise floor)",
-            [s](const json& m) {
-                return s(m).contains("noise_floor") ? number(s(m)["noise_floor"], "median_limb_dip_p95_deg") : kNaN;
+            [](const RunMetrics& m) {
+                const std::optional<int>& b = m.summary.top_pregrowth_bonded_blocks_at_start;
+                return b ? static_cast<double>(*b) : kNaN;
             });
-        add("noise_floor_max_limb_dip_p95_deg", "deg", "slip-0 max p95 limb dip (noise floor)", [s](const json& m) {
-            return s(m).contains("noise_floor") ? number(s(m)["noise_floor"], "max_limb_dip_p95_deg") : kNaN;
-        });
-        add("noise_floor_median_width_m", "m", "slip-0 median zone width (noise floor)", [s](const json& m) {
-            return s(m).contains("noise_floor") ? number(s(m)["noise_floor"], "median_width_m") : kNaN;
-        });
-        add("final_slip_m", "m", "slip of the last entry", [](const json& m) {
-            const auto it = m.find("entries");
-            return it != m.end() && it->is_array() && !it->empty() ? number(it->back(), "slip_m") : kNaN;
-        });
+        add("propagation_to_slip", "1", "P/S: tip-height envelope against slip before breaching",
+            of(&RunSummary::propagation_to_slip));
+        add("max_syncline_width_after_breach_m", "m", "max HW syncline width from the breach on",
+            of(&RunSummary::max_syncline_width_after_breach_m));
+        add("max_anticline_width_after_breach_m", "m", "max FW anticline width from the breach on",
+            of(&RunSummary::max_anticline_width_after_breach_m));
+        add("noise_floor_median_limb_dip_p95_deg", "deg", "slip-0 median p95 limb dip (noise floor)",
+            noise(&NoiseFloor::median_limb_dip_p95_deg));
+        add("noise_floor_max_limb_dip_p95_deg", "deg", "slip-0 max p95 limb dip (noise floor)",
+            noise(&NoiseFloor::max_limb_dip_p95_deg));
+        add("noise_floor_median_width_m", "m", "slip-0 median zone width (noise floor)",
+            noise(&NoiseFloor::median_width_m));
+        add("final_slip_m", "m", "slip of the last entry",
+            [](const RunMetrics& m) { return m.entries.empty() ? kNaN : m.entries.back().slip_m; });
         return t;
     }();
     return table;
@@ -273,7 +238,7 @@ json stats_json(const std::vector<double>& values, double confidence)
 }
 
 //! Per entry metric: values over the members of the entry chosen by `pick` (index into entries or -1).
-json entry_block(const std::vector<EnsembleMember>& members, const std::function<int(const json&)>& pick,
+json entry_block(const std::vector<EnsembleMember>& members, const std::function<int(const RunMetrics&)>& pick,
                  double confidence)
 {
     json block = json::object();
@@ -283,7 +248,7 @@ json entry_block(const std::vector<EnsembleMember>& members, const std::function
             double v = kNaN;
             if (mem.ok) {
                 const int i = pick(mem.metrics);
-                if (i >= 0) v = m.f(mem.metrics["entries"][static_cast<std::size_t>(i)]);
+                if (i >= 0) v = m.f(mem.metrics.entries[static_cast<std::size_t>(i)]);
             }
             values.push_back(v);
         }
@@ -338,7 +303,8 @@ MemberState member_state(const std::string& run_dir)
     if (!fs::exists(fs::symlink_status(run_dir, ec))) return MemberState::absent;
     if (!fs::is_directory(run_dir, ec)) return MemberState::incomplete;
     if (!log_ends_with_done((fs::path(run_dir) / "log.txt").string())) return MemberState::incomplete;
-    return fs::is_regular_file(fs::path(run_dir) / "metrics.json", ec) ? MemberState::analysed : MemberState::finished;
+    return fs::is_regular_file(fs::path(run_dir) / metrics_file_name, ec) ? MemberState::analysed
+                                                                          : MemberState::finished;
 }
 
 const char* to_string(MemberState s)
@@ -376,28 +342,26 @@ const std::vector<EnsembleMetricInfo>& ensemble_summary_metrics()
     return v;
 }
 
-double entry_metric(const json& entry, const std::string& key)
+double entry_metric(const MetricsEntry& entry, const std::string& key)
 {
     for (const auto& m : entry_table())
         if (m.info.key == key) return m.f(entry);
     return kNaN;
 }
 
-double summary_metric(const json& metrics, const std::string& key)
+double summary_metric(const RunMetrics& metrics, const std::string& key)
 {
     for (const auto& m : summary_table())
         if (m.info.key == key) return m.f(metrics);
     return kNaN;
 }
 
-int entry_near_slip(const json& metrics, double slip, double tolerance)
+int entry_near_slip(const RunMetrics& metrics, double slip, double tolerance)
 {
-    const auto it = metrics.find("entries");
-    if (it == metrics.end() || !it->is_array()) return -1;
     int best = -1;
     double best_d = tolerance;
-    for (std::size_t i = 0; i < it->size(); ++i) {
-        const double d = std::abs(number((*it)[i], "slip_m") - slip);
+    for (std::size_t i = 0; i < metrics.entries.size(); ++i) {
+        const double d = std::abs(metrics.entries[i].slip_m - slip);
         if (d <= best_d && (best < 0 || d < best_d)) {
             best = static_cast<int>(i);
             best_d = d;
@@ -452,18 +416,12 @@ json aggregate_ensemble(const EnsembleDescription& d, const std::vector<Ensemble
         json a;
         a["slip_m"] = slip;
         a["metrics"] = entry_block(
-            members, [&](const json& m) { return entry_near_slip(m, slip, d.slip_tolerance); }, d.confidence);
+            members, [&](const RunMetrics& m) { return entry_near_slip(m, slip, d.slip_tolerance); }, d.confidence);
         at.push_back(a);
     }
     out["at_slip"] = at;
     out["final"] = {{"metrics", entry_block(
-                                    members,
-                                    [](const json& m) {
-                                        const auto it = m.find("entries");
-                                        return it != m.end() && it->is_array() && !it->empty()
-                                                   ? static_cast<int>(it->size()) - 1
-                                                   : -1;
-                                    },
+                                    members, [](const RunMetrics& m) { return static_cast<int>(m.entries.size()) - 1; },
                                     d.confidence)}};
     json summary = json::object();
     for (const SummaryMetric& m : summary_table()) {

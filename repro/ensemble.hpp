@@ -1,12 +1,14 @@
 #pragma once
 //! \file ensemble.hpp  Ensembles of fault-fold runs that differ only in their random seed: the state of
 //! a member's run directory (for resuming), and the aggregation of the members' metrics.json
-//! (docs/metrics.md) into ensemble.json / ensemble.md (format below, at aggregate_ensemble). The
-//! processes that run the members are experiments/commands/ensemble.*.
+//! (docs/metrics.md; read as repro/metrics_file.hpp's RunMetrics) into ensemble.json / ensemble.md (format
+//! below, at aggregate_ensemble). The processes that run the members are experiments/commands/ensemble.*.
 //!
 //! Aggregation is deterministic: members are taken in seed order, every statistic is
 //! repro/statistics.hpp's describe_sample, and nothing that depends on the machine, the time, the
 //! output folder or the number of parallel jobs is written.
+#include "repro/metrics_file.hpp"
+
 #include <nlohmann/json.hpp>
 
 #include <cstdint>
@@ -38,7 +40,7 @@ struct EnsembleMember {
                               //!< (could not start, or exited 0 without a finished output)
     std::string failed_step;  //!< "run" or "analyse" when !ok
     std::string log;          //!< its stdout/stderr capture, relative to the ensemble folder
-    nlohmann::json metrics;   //!< the parsed metrics.json when ok
+    RunMetrics metrics;       //!< its metrics.json when ok (read_metrics_file)
 };
 
 //! What the ensemble was.
@@ -63,12 +65,11 @@ const std::vector<EnsembleMetricInfo>& ensemble_entry_metrics();
 const std::vector<EnsembleMetricInfo>& ensemble_summary_metrics();
 
 //! The value of an entry metric (ensemble_entry_metrics) in one metrics.json entry; NaN when undefined.
-double entry_metric(const nlohmann::json& entry, const std::string& key);
+double entry_metric(const MetricsEntry& entry, const std::string& key);
 //! The value of a summary metric in a whole metrics.json; NaN when undefined.
-double summary_metric(const nlohmann::json& metrics, const std::string& key);
-//! Index of the entry of metrics["entries"] nearest to `slip` (the first of equals) if within
-//! `tolerance`, else -1.
-int entry_near_slip(const nlohmann::json& metrics, double slip, double tolerance);
+double summary_metric(const RunMetrics& metrics, const std::string& key);
+//! Index of the entry of metrics.entries nearest to `slip` (the first of equals) if within `tolerance`, else -1.
+int entry_near_slip(const RunMetrics& metrics, double slip, double tolerance);
 
 //! ensemble.json (format "stratadem-ensemble-1"): the description, the members,
 //! metric definitions, and per metric {n, missing, mean, sd, min, max, median, ci95: [lo, hi],

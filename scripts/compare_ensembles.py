@@ -8,31 +8,32 @@ docs/results.md. Each --pair A:B (names from the arguments) adds a table of the 
 Welch's 95% confidence interval (unequal variances, Welch–Satterthwaite degrees of freedom) and, when A and
 B ran the same seeds, the paired interval over the seeds where both have a value (members with one seed
 share their pregrowth pack, so the paired interval is the sharper test of what B changes); each says
-whether it excludes 0. Only the Python standard library is used.
+whether it excludes 0. The rows are named by their keys, with units and descriptions from the files'
+"definitions" (a key that a file does not define is an error). Only the Python standard library is used.
 """
 import json
 import math
 import os
 import sys
 
-# (label, where, key, slip in m or None for the summary metrics)
+# the rows: (where, key, slip in m or None for the summary metrics); units and descriptions from the files
 ROWS = [
-    ("breach slip (m)", "summary", "breach_slip_m", None),
-    ("breached (fraction of members)", "summary", "breached", None),
-    ("p95 limb dip at 250 m (deg)", "at_slip", "max_limb_dip_p95_deg", 250),
-    ("p95 limb dip at 750 m (deg)", "at_slip", "max_limb_dip_p95_deg", 750),
-    ("tanh-fit width at 250 m (m)", "at_slip", "max_tanh_width_m", 250),
-    ("widening slope at 250 m (m/m)", "at_slip", "widening_fit_slope", 250),
-    ("widening slope at 750 m (m/m)", "at_slip", "widening_fit_slope", 750),
-    ("HW syncline, widest after breach (m)", "summary", "max_syncline_width_after_breach_m", None),
-    ("FW anticline, widest after breach (m)", "summary", "max_anticline_width_after_breach_m", None),
-    ("early growth T_min/T_ff at 250 m", "at_slip", "growth1_t_min_ratio", 250),
-    ("early growth T_max/T_ff at 750 m", "at_slip", "growth1_t_max_ratio", 750),
-    ("late growth T_min/T_ff at 1500 m", "at_slip", "growth2_t_min_ratio", 1500),
-    ("late growth T_max/T_ff at 1500 m", "at_slip", "growth2_t_max_ratio", 1500),
-    ("top pregrowth bed dip at the fault, 1500 m (deg, + upturn)", "at_slip", "top_pregrowth_hw_fault_dip_deg", 1500),
-    ("early growth bed dip at the fault, 1500 m (deg, + upturn)", "at_slip", "growth1_hw_fault_dip_deg", 1500),
-    ("late growth bed dip at the fault, 1500 m (deg, + upturn)", "at_slip", "growth2_hw_fault_dip_deg", 1500),
+    ("summary", "breach_slip_m", None),
+    ("summary", "breached", None),
+    ("at_slip", "max_limb_dip_p95_deg", 250),
+    ("at_slip", "max_limb_dip_p95_deg", 750),
+    ("at_slip", "max_tanh_width_m", 250),
+    ("at_slip", "widening_fit_slope", 250),
+    ("at_slip", "widening_fit_slope", 750),
+    ("summary", "max_syncline_width_after_breach_m", None),
+    ("summary", "max_anticline_width_after_breach_m", None),
+    ("at_slip", "growth1_t_min_ratio", 250),
+    ("at_slip", "growth1_t_max_ratio", 750),
+    ("at_slip", "growth2_t_min_ratio", 1500),
+    ("at_slip", "growth2_t_max_ratio", 1500),
+    ("at_slip", "top_pregrowth_hw_fault_dip_deg", 1500),
+    ("at_slip", "growth1_hw_fault_dip_deg", 1500),
+    ("at_slip", "growth2_hw_fault_dip_deg", 1500),
 ]
 
 
@@ -86,7 +87,15 @@ def load(spec):
         sys.exit(f"compare_ensembles: {path}: {e}")
     if data.get("format") != "stratadem-ensemble-1":
         sys.exit(f"compare_ensembles: {path}: format '{data.get('format')}', expected 'stratadem-ensemble-1'")
+    for _, key, _ in ROWS:
+        if key not in data.get("definitions", {}):
+            sys.exit(f"compare_ensembles: {path}: no definition of metric '{key}' (its \"definitions\" lack it)")
     return name, data
+
+
+def label(definitions, key, slip):
+    at = "" if slip is None else f" at {slip} m"
+    return f"{key}{at} ({definitions[key]['unit']})"
 
 
 def stats(data, where, key, slip):
@@ -160,10 +169,15 @@ def main(argv):
         sys.exit(__doc__)
     ensembles = dict(load(s) for s in specs)
     names = list(ensembles)
+    definitions = ensembles[names[0]]["definitions"]
     print("| metric | " + " | ".join(names) + " |")
     print("|---|" + "---|" * len(names))
-    for label, where, key, slip in ROWS:
-        print(f"| {label} | " + " | ".join(cell(stats(ensembles[n], where, key, slip)) for n in names) + " |")
+    for where, key, slip in ROWS:
+        print(f"| {label(definitions, key, slip)} | " +
+              " | ".join(cell(stats(ensembles[n], where, key, slip)) for n in names) + " |")
+    print()
+    for key in dict.fromkeys(key for _, key, _ in ROWS):
+        print(f"* `{key}` ({definitions[key]['unit']}): {definitions[key]['description']}")
     for pair in pairs:
         a, _, b = pair.partition(":")
         if a not in ensembles or b not in ensembles:
@@ -173,10 +187,10 @@ def main(argv):
         print(f"\nDifference {b} − {a}: mean and 95% CI, Welch" + (" and paired by seed" if same_seeds else "") + "\n")
         print("| metric | Welch: difference (95% CI) | excludes 0 |" + (" paired: difference (95% CI), pairs | excludes 0 |" if same_seeds else ""))
         print("|---|---|---|" + ("---|---|" if same_seeds else ""))
-        for label, where, key, slip in ROWS:
+        for where, key, slip in ROWS:
             sa, sb = stats(ea, where, key, slip), stats(eb, where, key, slip)
             text, excl = interval(welch(values(sa), values(sb)))
-            line = f"| {label} | {text} | {excl} |"
+            line = f"| {label(definitions, key, slip)} | {text} | {excl} |"
             if same_seeds:
                 p = paired((sa or {}).get("values", []), (sb or {}).get("values", []))
                 ptext, pexcl = interval(p)

@@ -6,42 +6,58 @@ usage: MPLBACKEND=Agg scripts/plot_ensemble.py ENSEMBLE_DIR|ENSEMBLE.json [OUT.p
 Reads ensemble.json (written by `stratadem ensemble`, format "stratadem-ensemble-1") and draws one panel
 per metric: a box plot of the members' values at each target slip (250, 500, ... m) and at each member's
 last entry ("final"), with the members as dots and the mean with its 95% confidence interval (Student t)
-as a red bar (the breached indicator is drawn as the fraction of members instead); the last panel shows
+as a red bar (a 0/1 indicator is drawn as the fraction of members instead); the last panel shows
 the breach slip over the members that breached. A panel without any
-value says so. Default output: figures/ensemble_boxplots.png next to ensemble.json.
+value says so. Titles and units are the file's own "definitions". Default output:
+figures/ensemble_boxplots.png next to ensemble.json.
 """
 import json
 import math
 import os
 import sys
+import textwrap
 
 import matplotlib
 
 matplotlib.use(os.environ.get("MPLBACKEND", "Agg"))
 import matplotlib.pyplot as plt  # noqa: E402
 
+# the metrics drawn, one panel each (their titles and units come from the file's "definitions")
 PANELS = [
-    ("max_limb_dip_p95_deg", "max p95 limb dip (deg)"),
-    ("max_tanh_limb_dip_deg", "max tanh-fit limb dip (deg)"),
-    ("max_monocline_width_m", "max monocline zone width (m)"),
-    ("max_tanh_width_m", "max tanh-fit width (m)"),
-    ("tip_height_envelope_m", "fault-tip height, envelope (m)"),
-    ("top_pregrowth_offset", "fraction with the top pregrowth horizon offset (drapes too)"),
-    ("max_syncline_width_m", "HW syncline width (m)"),
-    ("max_anticline_width_m", "FW anticline width (m)"),
-    ("growth1_t_min_ratio", "growth 1: T_min / T_ff"),
-    ("growth1_expansion_index", "growth 1: expansion index"),
-    ("widening_slope", "upward widening slope (m/m)"),
+    "max_limb_dip_p95_deg",
+    "max_tanh_limb_dip_deg",
+    "max_monocline_width_m",
+    "max_tanh_width_m",
+    "tip_height_envelope_m",
+    "top_pregrowth_offset",
+    "max_syncline_width_m",
+    "max_anticline_width_m",
+    "growth1_t_min_ratio",
+    "growth1_expansion_index",
+    "widening_slope",
 ]
+BREACH_KEYS = ["breach_slip_m", "breach_slip_snapshots_m"]
 
 
 def finite(values):
     return [float(v) for v in values if v is not None and math.isfinite(float(v))]
 
 
+def definition(e, path, key):
+    """The file's definition of metric `key`: {"unit": ..., "description": ...}."""
+    d = e.get("definitions", {}).get(key)
+    if not d:
+        sys.exit(f"plot_ensemble: {path}: no definition of metric '{key}' (its \"definitions\" lack it)")
+    return d
+
+
+def title_of(d, extra=""):
+    return "\n".join(textwrap.wrap(f"{d['description']} ({d['unit']}){extra}", 50))
+
+
 def draw_fraction(ax, groups, labels, title):
     """0/1 values: a bar per group with the fraction of members at 1."""
-    ax.set_title(title, fontsize=9)
+    ax.set_title(title, fontsize=8)
     pos, frac, names = [], [], []
     for k, ((vals, _), lab) in enumerate(zip(groups, labels)):
         v = finite(vals)
@@ -73,7 +89,7 @@ def draw(ax, groups, labels, title):
             data.append(v)
             stats.append(st)
             names.append(lab)
-    ax.set_title(title, fontsize=9)
+    ax.set_title(title, fontsize=8)
     if not data:
         ax.text(0.5, 0.5, "no member has a value", ha="center", va="center", transform=ax.transAxes, fontsize=8,
                 color="0.4")
@@ -118,20 +134,19 @@ def main(argv):
     n_panels = len(PANELS) + 1
     cols = 4
     rows = (n_panels + cols - 1) // cols
-    fig, axes = plt.subplots(rows, cols, figsize=(4.0 * cols, 3.0 * rows), squeeze=False)
+    defs = {key: definition(e, path, key) for key in PANELS + BREACH_KEYS}
+    fig, axes = plt.subplots(rows, cols, figsize=(4.0 * cols, 3.4 * rows), squeeze=False)
     flat = [ax for row in axes for ax in row]
-    for ax, (key, title) in zip(flat, PANELS):
+    for ax, key in zip(flat, PANELS):
         groups = [(a["metrics"][key]["values"], a["metrics"][key]) if key in a["metrics"] else ([], {}) for a in at]
         fin = e.get("final", {}).get("metrics", {}).get(key)
         groups.append((fin["values"], fin) if fin else ([], {}))
-        (draw_fraction if key == "top_pregrowth_offset" else draw)(ax, groups, labels, title)
+        (draw_fraction if defs[key]["unit"] == "0/1" else draw)(ax, groups, labels, title_of(defs[key]))
     s = e.get("summary", {})
-    summary_keys = [("breach_slip_m", "breach slip"), ("breach_slip_snapshots_m", "breach (snapshots)")]
-    groups = [(s[k]["values"], s[k]) if k in s else ([], {}) for k, _ in summary_keys]
-    breached = s.get("breached", {})
-    frac = breached.get("mean")
-    title = "breach slip (m)" + (f", {frac * 100:.0f}% of members breached" if frac is not None else "")
-    draw(flat[len(PANELS)], groups, [lab for _, lab in summary_keys], title)
+    groups = [(s[k]["values"], s[k]) if k in s else ([], {}) for k in BREACH_KEYS]
+    frac = s.get("breached", {}).get("mean")
+    title = title_of(defs[BREACH_KEYS[0]], f"; {frac * 100:.0f}% of members breached" if frac is not None else "")
+    draw(flat[len(PANELS)], groups, BREACH_KEYS, title)
     for ax in flat[n_panels:]:
         ax.axis("off")
     done = e.get("members_done", 0)

@@ -267,12 +267,13 @@ EnsembleMember member_of(const Ensemble& e, std::uint64_t seed, const EnsembleFa
     m.log = "logs/seed-" + std::to_string(seed) + ".txt";
     const std::string run_dir = e.member_dir(seed);
     if (member_state(run_dir) == MemberState::analysed) {
-        m.metrics = json::parse(read_text_file(fs::path(run_dir) / "metrics.json"), nullptr, false);
-        m.ok = m.metrics.is_object() && m.metrics.contains("entries");
-        if (!m.ok) {
-            m.failed_step = "read metrics.json";
-            std::fprintf(stderr, "stratadem ensemble: error: seed %llu: cannot parse %s/metrics.json\n",
-                         static_cast<unsigned long long>(seed), run_dir.c_str());
+        try {
+            m.metrics = read_metrics_file((fs::path(run_dir) / metrics_file_name).string());
+            m.ok = true;
+        } catch (const std::exception& err) {
+            m.failed_step = std::string("read ") + metrics_file_name;
+            std::fprintf(stderr, "stratadem ensemble: error: seed %llu: cannot parse %s/%s: %s\n",
+                         static_cast<unsigned long long>(seed), run_dir.c_str(), metrics_file_name, err.what());
         }
     } else if (const auto it = failures.find(seed); it != failures.end()) {
         m.failed_step = it->second.failed_step;
@@ -281,7 +282,6 @@ EnsembleMember member_of(const Ensemble& e, std::uint64_t seed, const EnsembleFa
     } else {
         m.failed_step = "unknown (no finished run, no failure reported)";
     }
-    if (!m.ok) m.metrics = json();
     return m;
 }
 

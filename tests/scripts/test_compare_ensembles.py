@@ -1,6 +1,7 @@
 #!/usr/bin/python3
 """Checks scripts/compare_ensembles.py: its Student t quantile against printed tables, its Welch interval
-against a hand calculation, and its table and errors on a small synthetic ensemble.json."""
+against a hand calculation, and its table (labels and units from the file's definitions) and errors on a
+small synthetic ensemble.json."""
 import importlib.util
 import json
 import os
@@ -21,7 +22,10 @@ def ensemble(breach_values):
     mean = sum(vals) / n
     sd = (sum((v - mean) ** 2 for v in vals) / (n - 1)) ** 0.5
     s = {"n": n, "mean": mean, "sd": sd, "ci95": [mean - 1, mean + 1], "values": breach_values}
-    return {"format": "stratadem-ensemble-1", "summary": {"breach_slip_m": s}, "at_slip": []}
+    definitions = {key: {"unit": "m" if key == "breach_slip_m" else "u", "description": f"what {key} is"}
+                   for _, key, _ in ce.ROWS}
+    return {"format": "stratadem-ensemble-1", "summary": {"breach_slip_m": s}, "at_slip": [],
+            "definitions": definitions}
 
 
 class CompareEnsembles(unittest.TestCase):
@@ -59,13 +63,23 @@ class CompareEnsembles(unittest.TestCase):
                 json.dump(ensemble([900, 1000, 1100]), f)
             out = subprocess.run([sys.executable, SCRIPT, "--pair", "A:B", "A=" + a, "B=" + b],
                                  capture_output=True, text=True, check=True).stdout
-            self.assertIn("| breach slip (m) | 600 ± 100 (599–601), n 3 | 1e+03 ± 100 (999–1e+03), n 3 |", out)
+            self.assertIn("| breach_slip_m (m) | 600 ± 100 (599–601), n 3 | 1e+03 ± 100 (999–1e+03), n 3 |", out)
+            self.assertIn("| max_limb_dip_p95_deg at 250 m (u) | – | – |", out)
+            self.assertIn("* `breach_slip_m` (m): what breach_slip_m is", out)
             # Welch only: the synthetic files carry no seeds, which count as the same; paired needs 2 pairs
-            self.assertRegex(out, r"\| breach slip \(m\) \| 400 \([0-9.]+–[0-9.]+\) \| yes \| 400 \([0-9.]+–[0-9.]+\), 2 \| yes \|")
+            self.assertRegex(out, r"\| breach_slip_m \(m\) \| 400 \([0-9.]+–[0-9.]+\) \| yes \| 400 \([0-9.]+–[0-9.]+\), 2 \| yes \|")
             bad = subprocess.run([sys.executable, SCRIPT, "--pair", "A:C", "A=" + a],
                                  capture_output=True, text=True)
             self.assertNotEqual(bad.returncode, 0)
             self.assertIn("A:C", bad.stderr)
+            lacking = ensemble([900, 1000])
+            del lacking["definitions"]["widening_fit_slope"]
+            with open(b, "w") as f:
+                json.dump(lacking, f)
+            bad = subprocess.run([sys.executable, SCRIPT, "A=" + a, "B=" + b], capture_output=True, text=True)
+            self.assertNotEqual(bad.returncode, 0)
+            self.assertIn(b, bad.stderr)
+            self.assertIn("'widening_fit_slope'", bad.stderr)
             with open(b, "w") as f:
                 json.dump({"format": "other"}, f)
             bad = subprocess.run([sys.executable, SCRIPT, "B=" + b], capture_output=True, text=True)

@@ -179,7 +179,7 @@ json entry(double slip, double scale, bool breached)
     return e;
 }
 
-json metrics(double scale, double breach_slip)
+RunMetrics metrics(double scale, double breach_slip)
 {
     json m;
     m["format"] = "stratadem-metrics-1";
@@ -188,17 +188,17 @@ json metrics(double scale, double breach_slip)
     m["summary"] = {{"breach_slip_m", std::isfinite(breach_slip) ? json(breach_slip) : json()},
                     {"propagation_to_slip", 2.0 * scale},
                     {"noise_floor", {{"median_limb_dip_p95_deg", 6.0}, {"median_width_m", 250.0}}}};
-    return m;
+    return metrics_from_json(m);
 }
 
 TEST(EnsembleAggregation, EntryMetricsAndNearestEntry)
 {
-    const json m = metrics(1.0, 500);
+    const RunMetrics m = metrics(1.0, 500);
     EXPECT_EQ(entry_near_slip(m, 250, 30), 2);
     EXPECT_EQ(entry_near_slip(m, 20, 30), 1);    // 25 is nearer than 0
     EXPECT_EQ(entry_near_slip(m, 750, 30), -1);  // nothing within 30 m
     EXPECT_EQ(entry_near_slip(m, 530, 30), 3);
-    const json& e = m["entries"][3];
+    const MetricsEntry& e = m.entries[3];
     EXPECT_EQ(entry_metric(e, "max_limb_dip_p95_deg"), 20.0);  // max over pregrowth (the growth 99 left out)
     EXPECT_EQ(entry_metric(e, "top_limb_dip_p95_deg"), 20.0);
     EXPECT_EQ(entry_metric(e, "max_monocline_width_m"), 400.0);

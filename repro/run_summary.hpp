@@ -1,0 +1,30 @@
+#pragma once
+//! \file run_summary.hpp  The content of a run's metrics.json (repro/metrics_file.hpp) from the metrics of its
+//! frames (repro/metrics.hpp): the record of each entry, and the summary over the entries (docs/metrics.md:
+//! the breach, the noise floor, the dip profiles at 250 and 750 m, the tip height against slip, the final
+//! state). `stratadem analyse` (experiments/commands/analyse.cpp) reads the frames and calls these.
+#include "repro/breach.hpp"
+#include "repro/metrics_file.hpp"
+
+#include <vector>
+
+namespace stratadem {
+
+struct FaultFoldSpec;  // core/scene_spec.hpp
+
+//! The section of a fault-fold scene; the canonical frame has the hanging wall on the right.
+RunGeometry run_geometry(const FaultFoldSpec& fault_fold);
+
+AnalysisSettings analysis_settings(const HorizonOptions& horizons, const MetricOptions& metrics,
+                                   double strain_window_m);
+
+//! Everything of one frame but what needs the others (the file, the tip-height envelope, the strain tip and
+//! map, the breach flags); `snapshot` entries carry each horizon's profile.
+MetricsEntry metrics_entry(const FrameMetrics& frame, bool snapshot);
+
+//! The summary over `entries` (in order of slip), whose tip_height_envelope_m, top_pregrowth_breach_evidence
+//! and breached it sets.
+RunSummary summarise_run(std::vector<MetricsEntry>& entries, const RunGeometry& geometry, double bin_width_m,
+                         double threshold_deg, const BreachCriterion& criterion);
+
+}  // namespace stratadem
