@@ -8,13 +8,16 @@
 #include "experiments/commands/run.hpp"
 #include "experiments/commands/study_error_time.hpp"
 #include "experiments/commands/study_stability.hpp"
+#include "experiments/commands/trishear.hpp"
 #include "experiments/runtime/child_process.hpp"
 #include "experiments/runtime/exit_status.hpp"
 #include "core/provenance.hpp"
 
 #include <CLI/CLI.hpp>
 #include <cstdio>
+#include <functional>
 #include <Kokkos_Core.hpp>
+#include <memory>
 
 namespace stratadem {
 namespace {
@@ -44,7 +47,7 @@ const CLI::Validator kSeed(
     },
     "SEED");
 
-const char* const kSubcommands[] = {"run", "render", "analyse", "ensemble", "lab", "study"};
+const char* const kSubcommands[] = {"run", "render", "analyse", "trishear", "ensemble", "lab", "study"};
 
 //! An unknown first word is named, with the subcommands there are (CLI11 would only say that one is required).
 bool known_subcommand_or_option(const char* word)
@@ -66,7 +69,197 @@ std::vector<char*> split_kokkos_options(int argc, char** argv, std::vector<char*
     return rest;
 }
 
-//! The options of every subcommand; runs the one given.
+//! A subcommand's CLI11 app and what runs it once the command line is parsed (its options live in the call).
+struct Subcommand {
+    CLI::App* app = nullptr;
+    std::function<ExitStatus()> run;
+};
+
+Subcommand add_run(CLI::App& app, const std::string& command_line)
+{
+    auto run = std::make_shared<RunOptions>();
+    auto seed = std::make_shared<std::uint64_t>(0);
+    run->command_line = command_line;
+    auto* cmd = app.add_subcommand("run", "Run a scene given in TOML (see docs/scenes.md)");
+    cmd->add_option("scene", run->scene_file, "Scene file (TOML); required unless --resume");
+    add_repeatable(cmd, "--set", run->overrides, "Override a key: --set time.safety=0.2 (repeatable)");
+    auto* seed_opt = cmd->add_option("--seed", *seed, "Random seed (replaces scene.seed)")->check(kSeed);
+    cmd->add_option("--out", run->out, "Run directory to create (default runs/<name>-seed<seed>); must not exist")
+        ->check(kNonEmpty);
+    cmd->add_flag("--quiet", run->quiet, "No progress lines");
+    cmd->add_option("--resume", run->resume,
+                    "Continue the run in this run directory from its newest good checkpoint (no scene file)")
+        ->check(kNonEmpty);
+    return {cmd, [run, seed, seed_opt] {
+                if (*seed_opt) run->seed = *seed;
+                if (run->scene_file.empty() && run->resume.empty()) {
+                    std::fprintf(stderr, "stratadem run: error: scene is required (a scene file, or --resume RUN_DIR)\n");
+                    return ExitStatus::bad_input;
+                }
+                return run_command(*run);
+            }};
+}
+
+Subcommand add_render(CLI::App& app)
+{
+    auto render = std::make_shared<RenderCommandOptions>();
+    auto hide_basement = std::make_shared<bool>(false), no_legend = std::make_shared<bool>(false);
+    auto* cmd = app.add_subcommand("render", "Re-render the figures of a run directory from its snapshots");
+    cmd->add_option("run_dir", render->run_dir, "Run directory (holds snapshots/)")->required();
+    cmd->add_flag("--svg", render->svg, "Also write SVG figures");
+    cmd->add_flag("--broken-bonds", render->broken_bonds, "Overlay broken bonds");
+    cmd->add_flag("--hide-basement", *hide_basement, "Do not draw the basement (kinematic) discs");
+    cmd->add_option("--width", render->width_px, "Figure width in pixels (default 1600)");
+    cmd->add_option("--out", render->out, "Folder of the figures (default RUN_DIR/figures; created if missing)")
+        ->check(kNonEmpty);
+    cmd->add_flag("--sea-level", render->sea_level, "Draw the sea level (fault-fold runs), dashed");
+    cmd->add_flag("--fault-trace", render->fault_trace, "Draw the basement fault trace (fault-fold runs), dashed");
+    cmd->add_flag("--no-legend", *no_legend, "No legend of the packages under the section");
+    return {cmd, [render, hide_basement, no_legend] {
+                render->basement = !*hide_basement;
+                render->legend = !*no_legend;
+                return render_run_directory(*render);
+            }};
+}
+
+Subcommand add_analyse(CLI::App& app)
+{
+    auto analyse = std::make_shared<AnalyseOptions>();
+    auto* cmd = app.add_subcommand("analyse", "Structural metrics of a fault-fold run (metrics.json, strain maps)");
+    cmd->add_option("run_dir", analyse->run_dir, "Run directory (holds frames/ and snapshots/)")->required();
+    cmd->add_option("--threshold", analyse->threshold_deg, "Monocline dip threshold, degrees (default 3)");
+    cmd->add_option("--breach-persist", analyse->breach_persist,
+                    "A breach must persist in this many following entries (default 2: 50 m of slip)");
+    cmd->add_option("--breach-min-offset", analyse->breach_min_offset_m,
+                    "Least step of the top pregrowth horizon for a breach, m (default: half a layer)");
+    cmd->add_option("--breach-torn-depth", analyse->breach_torn_depth_m,
+                    "A breach tears every pregrowth layer whose top is less than this below the top "
+                    "pregrowth horizon, m (default 200)");
+    return {cmd, [analyse] { return analyse_run_directory(*analyse); }};
+}
+
+Subcommand add_trishear(CLI::App& app)
+{
+    auto o = std::make_shared<TrishearOptions>();
+    auto* cmd = app.add_subcommand("trishear", "Fit the trishear model to the pregrowth horizons of an analysed "
+                                               "fault-fold run (trishear.json, figures; docs/trishear.md)");
+    cmd->add_option("run_dir", o->run_dir, "Run directory (holds metrics.json from `stratadem analyse`)")->required();
+    cmd->add_option("--at", o->at_slip_m, "Slips to fit, m, comma-separated (default 250,500,750)")->delimiter(',');
+    cmd->add_flag("--fix-dip", o->fix_dip, "Fix the fault dip to the basement's (default: searched in 60-80 deg)");
+    cmd->add_option("--step", o->step_m, "Restoration step during the search, m of slip (default 25)");
+    cmd->add_option("--out", o->out, "Folder of trishear.json and figures/ (default RUN_DIR)")->check(kNonEmpty);
+    cmd->add_flag("--quiet", o->quiet, "No progress lines");
+    return {cmd, [o] { return trishear_command(*o); }};
+}
+
+Subcommand add_ensemble(CLI::App& app)
+{
+    auto ensemble = std::make_shared<EnsembleOptions>();
+    auto* cmd = app.add_subcommand("ensemble",
+                                   "Run N seeds of a fault-fold scene, analyse them, and write ensemble statistics");
+    cmd->add_option("scene", ensemble->scene_file, "Scene file (TOML, with [fault_fold])")->required();
+    cmd->add_option("--seeds", ensemble->seeds, "Number of members N (seeds S .. S+N-1)")->required();
+    cmd->add_option("--first-seed", ensemble->first_seed, "First seed S (default 1)")->check(kSeed);
+    cmd->add_option("-j,--jobs", ensemble->jobs, "Members run at a time (default 1; per rank under mpirun)");
+    add_repeatable(cmd, "--set", ensemble->overrides, "Override a key for every member (repeatable)");
+    cmd->add_option("--out", ensemble->out, "Ensemble directory (default runs/<name>-ensemble); reused to resume")
+        ->check(kNonEmpty);
+    cmd->add_option("--wait-timeout", ensemble->wait_timeout_s,
+                    "Under mpirun: seconds rank 0 waits for the other ranks (default 172800)");
+    cmd->add_flag("--quiet", ensemble->quiet, "No progress lines");
+    return {cmd, [ensemble] { return ensemble_command(*ensemble); }};
+}
+
+Subcommand add_lab(CLI::App& app, const std::string& command_line)
+{
+    auto lab = std::make_shared<LabOptions>();
+    auto seed = std::make_shared<std::uint64_t>(0);
+    auto seed_opts = std::make_shared<std::vector<CLI::Option*>>();
+    lab->command_line = command_line;
+    auto* cmd =
+        app.add_subcommand("lab", "Virtual rock laboratory: tests of a material and calibration (docs/calibration.md)");
+    cmd->require_subcommand(1);
+    auto lab_test = [&](const char* name, const char* help) {
+        auto* c = cmd->add_subcommand(name, help);
+        c->add_option("scene", lab->scene_file, "Scene file with a [lab] table (TOML)")->required();
+        add_repeatable(c, "--set", lab->overrides, "Override a key: --set lab.resolution=coarse (repeatable)");
+        seed_opts->push_back(c->add_option("--seed", *seed, "First packing seed (replaces scene.seed)")->check(kSeed));
+        c->add_option("--seeds", lab->seeds, "Number of packing seeds (default 1; calibrate: 3)");
+        c->add_option("--out", lab->out, "Output directory (default runs/lab-<name>-<test>); must not exist")
+            ->check(kNonEmpty);
+        c->add_flag("--quiet", lab->quiet, "No progress lines");
+        c->callback([lab, name] { lab->test = name; });
+        return c;
+    };
+    lab_test("ucs", "Unconfined compression: stress-strain curve, Young's modulus, UCS, broken bonds");
+    lab_test("biaxial", "Biaxial tests at lab.confining stresses (servo walls) and their Mohr-Coulomb fit");
+    lab_test("repose", "Angle of repose of a collapsed column of the unbonded material");
+    auto* cal_cmd = lab_test("calibrate", "Search micro-parameters to hit bulk targets (mean over seeds; NLopt)");
+    cal_cmd->add_option("--material", lab->material, "Material to calibrate (default lab.material)");
+    add_repeatable(cal_cmd, "--target", lab->targets,
+                   "Bulk target key=value: E (Pa), ucs (Pa), phi (degrees), c (Pa); repeatable")
+        ->required();
+    add_repeatable(cal_cmd, "--vary", lab->vary,
+                   "Micro-parameter to search (kn, ks, eps_b, mu, c0; repeatable; default one per target)");
+    cal_cmd->add_option("--tolerance", lab->tolerance, "Relative error every target must reach (default 0.03)");
+    cal_cmd->add_option("--max-evals", lab->max_evals, "Evaluations at most (default 20)");
+    return {cmd, [lab, seed, seed_opts] {
+                for (auto* opt : *seed_opts)
+                    if (*opt) lab->seed = *seed;
+                return lab_command(*lab);
+            }};
+}
+
+Subcommand add_study_stability(CLI::App* study)
+{
+    auto stability = std::make_shared<StudyStabilityOptions>();
+    auto* cmd = study->add_subcommand("stability", "Stiff and extreme cases, each checked against its expected outcome");
+    cmd->add_option("--out", stability->out,
+                    "Output folder: stability.md, .json, .csv, cases/ (default runs/stability-study)")
+        ->check(kNonEmpty);
+    cmd->add_option("--doc", stability->doc, "Also write the table into this Markdown file, between its marker lines")
+        ->check(kNonEmpty);
+    cmd->add_option("--scenes", stability->scenes, "Folder of the case scenes (default experiments/stability)")
+        ->check(kNonEmpty);
+    add_repeatable(cmd, "--only", stability->only, "Run only these cases (repeatable)");
+    cmd->add_flag("--list", stability->list, "List the cases and their expected outcomes");
+    cmd->add_option("--time-scale", stability->time_scale, "Multiply every case's wall-time limit (default 1)");
+    cmd->add_option("--run-case", stability->run_case, "(internal) run one case in this process")->group("");
+    cmd->add_option("--case-dir", stability->case_dir, "(internal) folder of that case")->group("");
+    return {cmd, [stability] { return study_stability_command(*stability); }};
+}
+
+Subcommand add_study_error_time(CLI::App* study)
+{
+    auto e = std::make_shared<StudyErrorTimeOptions>();
+    auto* cmd = study->add_subcommand("error-vs-time", "Error of each resolution x slip rate x safety level against "
+                                                       "the finest, slowest, per wall time (docs/error-vs-time.md)");
+    cmd->add_option("scene", e->scene_file, "Scene file (TOML, with [fault_fold])")->required();
+    cmd->add_option("--levels", e->levels,
+                    "Levels RES:RATE[:SAFETY[:ESTIMATE[:SETTLE]]]: coarse|medium|paper, slip rate m/s, time-step "
+                    "safety, time.estimate global|local, growth settle s (each default the scene's)")
+        ->required()
+        ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
+    cmd->add_option("--reference", e->reference, "Reference level (default: finest, slowest, smallest safety)");
+    cmd->add_option("--seeds", e->seeds, "Members per level (default 3)");
+    cmd->add_option("--first-seed", e->first_seed, "First seed (default 1)")->check(kSeed);
+    cmd->add_option("-j,--jobs", e->jobs, "Members run at a time (default 1)");
+    add_repeatable(cmd, "--set", e->overrides,
+                   "Override a key for every member, e.g. fault_fold.slip=500 (m; repeatable)");
+    add_repeatable(cmd, "--metric", e->metrics, "Compare only these: KEY (summary) or KEY@SLIP (m; repeatable)");
+    cmd->add_option("--tolerance", e->tolerance,
+                    "Also allow this fraction of |reference mean| (default 0: noise floor only)");
+    cmd->add_option("--noise-factor", e->noise_factor, "Allowance in reference sds (default 1)");
+    cmd->add_option("--out", e->out, "Study folder (default runs/<name>-error-vs-time); reused to resume")
+        ->check(kNonEmpty);
+    cmd->add_option("--doc", e->doc, "Also write the tables into this Markdown file, between its marker lines")
+        ->check(kNonEmpty);
+    cmd->add_flag("--report-only", e->report_only, "Run nothing: compare the ensembles already in --out");
+    cmd->add_flag("--quiet", e->quiet, "No progress lines");
+    return {cmd, [e] { return study_error_time_command(*e); }};
+}
+
+//! Kokkos started with its own options; the subcommand given parsed and run.
 ExitStatus parse_and_run(int argc_all, char** argv_all)
 {
     std::string command_line;
@@ -97,179 +290,20 @@ ExitStatus parse_and_run(int argc_all, char** argv_all)
         app.set_version_flag("--version", "stratadem " + p.git_revision + ", Kokkos " + p.kokkos_version + " (" +
                                               p.kokkos_backend + ", threads: " + std::to_string(p.threads) + ")");
     }
-
-    RunOptions run;
-    run.command_line = command_line;
-    std::uint64_t seed = 0;
-    auto* run_cmd = app.add_subcommand("run", "Run a scene given in TOML (see docs/scenes.md)");
-    run_cmd->add_option("scene", run.scene_file, "Scene file (TOML); required unless --resume");
-    add_repeatable(run_cmd, "--set", run.overrides, "Override a key: --set time.safety=0.2 (repeatable)");
-    auto* seed_opt = run_cmd->add_option("--seed", seed, "Random seed (replaces scene.seed)")->check(kSeed);
-    run_cmd->add_option("--out", run.out, "Run directory to create (default runs/<name>-seed<seed>); must not exist")
-        ->check(kNonEmpty);
-    run_cmd->add_flag("--quiet", run.quiet, "No progress lines");
-    run_cmd
-        ->add_option("--resume", run.resume,
-                     "Continue the run in this run directory from its newest good checkpoint (no scene file)")
-        ->check(kNonEmpty);
-
-    RenderCommandOptions render;
-    auto* render_cmd = app.add_subcommand("render", "Re-render the figures of a run directory from its snapshots");
-    render_cmd->add_option("run_dir", render.run_dir, "Run directory (holds snapshots/)")->required();
-    render_cmd->add_flag("--svg", render.svg, "Also write SVG figures");
-    render_cmd->add_flag("--broken-bonds", render.broken_bonds, "Overlay broken bonds");
-    bool hide_basement = false;
-    render_cmd->add_flag("--hide-basement", hide_basement, "Do not draw the basement (kinematic) discs");
-    render_cmd->add_option("--width", render.width_px, "Figure width in pixels (default 1600)");
-    render_cmd->add_option("--out", render.out, "Folder of the figures (default RUN_DIR/figures; created if missing)")
-        ->check(kNonEmpty);
-    render_cmd->add_flag("--sea-level", render.sea_level, "Draw the sea level (fault-fold runs), dashed");
-    render_cmd->add_flag("--fault-trace", render.fault_trace,
-                         "Draw the basement fault trace (fault-fold runs), dashed");
-    bool no_legend = false;
-    render_cmd->add_flag("--no-legend", no_legend, "No legend of the packages under the section");
-
-    AnalyseOptions analyse;
-    auto* analyse_cmd =
-        app.add_subcommand("analyse", "Structural metrics of a fault-fold run (metrics.json, strain maps)");
-    analyse_cmd->add_option("run_dir", analyse.run_dir, "Run directory (holds frames/ and snapshots/)")->required();
-    analyse_cmd->add_option("--threshold", analyse.threshold_deg, "Monocline dip threshold, degrees (default 3)");
-    analyse_cmd->add_option("--breach-persist", analyse.breach_persist,
-                            "A breach must persist in this many following entries (default 2: 50 m of slip)");
-    analyse_cmd->add_option("--breach-min-offset", analyse.breach_min_offset_m,
-                            "Least step of the top pregrowth horizon for a breach, m (default: half a layer)");
-    analyse_cmd->add_option("--breach-torn-depth", analyse.breach_torn_depth_m,
-                            "A breach tears every pregrowth layer whose top is less than this below the top "
-                            "pregrowth horizon, m (default 200)");
-
-    EnsembleOptions ensemble;
-    auto* ensemble_cmd = app.add_subcommand(
-        "ensemble", "Run N seeds of a fault-fold scene, analyse them, and write ensemble statistics");
-    ensemble_cmd->add_option("scene", ensemble.scene_file, "Scene file (TOML, with [fault_fold])")->required();
-    ensemble_cmd->add_option("--seeds", ensemble.seeds, "Number of members N (seeds S .. S+N-1)")->required();
-    ensemble_cmd->add_option("--first-seed", ensemble.first_seed, "First seed S (default 1)")->check(kSeed);
-    ensemble_cmd->add_option("-j,--jobs", ensemble.jobs, "Members run at a time (default 1; per rank under mpirun)");
-    add_repeatable(ensemble_cmd, "--set", ensemble.overrides, "Override a key for every member (repeatable)");
-    ensemble_cmd
-        ->add_option("--out", ensemble.out, "Ensemble directory (default runs/<name>-ensemble); reused to resume")
-        ->check(kNonEmpty);
-    ensemble_cmd->add_option("--wait-timeout", ensemble.wait_timeout_s,
-                             "Under mpirun: seconds rank 0 waits for the other ranks (default 172800)");
-    ensemble_cmd->add_flag("--quiet", ensemble.quiet, "No progress lines");
-
-    LabOptions lab;
-    lab.command_line = command_line;
-    std::uint64_t lab_seed = 0;
-    auto* lab_cmd =
-        app.add_subcommand("lab", "Virtual rock laboratory: tests of a material and calibration (docs/calibration.md)");
-    lab_cmd->require_subcommand(1);
-    std::vector<CLI::Option*> lab_seed_opts;
-    auto lab_test = [&](const char* name, const char* help) {
-        auto* c = lab_cmd->add_subcommand(name, help);
-        c->add_option("scene", lab.scene_file, "Scene file with a [lab] table (TOML)")->required();
-        add_repeatable(c, "--set", lab.overrides, "Override a key: --set lab.resolution=coarse (repeatable)");
-        lab_seed_opts.push_back(
-            c->add_option("--seed", lab_seed, "First packing seed (replaces scene.seed)")->check(kSeed));
-        c->add_option("--seeds", lab.seeds, "Number of packing seeds (default 1; calibrate: 3)");
-        c->add_option("--out", lab.out, "Output directory (default runs/lab-<name>-<test>); must not exist")
-            ->check(kNonEmpty);
-        c->add_flag("--quiet", lab.quiet, "No progress lines");
-        c->callback([&lab, name] { lab.test = name; });
-        return c;
-    };
-    lab_test("ucs", "Unconfined compression: stress-strain curve, Young's modulus, UCS, broken bonds");
-    lab_test("biaxial", "Biaxial tests at lab.confining stresses (servo walls) and their Mohr-Coulomb fit");
-    lab_test("repose", "Angle of repose of a collapsed column of the unbonded material");
-    auto* cal_cmd = lab_test("calibrate", "Search micro-parameters to hit bulk targets (mean over seeds; NLopt)");
-    cal_cmd->add_option("--material", lab.material, "Material to calibrate (default lab.material)");
-    add_repeatable(cal_cmd, "--target", lab.targets,
-                   "Bulk target key=value: E (Pa), ucs (Pa), phi (degrees), c (Pa); repeatable")
-        ->required();
-    add_repeatable(cal_cmd, "--vary", lab.vary,
-                   "Micro-parameter to search (kn, ks, eps_b, mu, c0; repeatable; default one per target)");
-    cal_cmd->add_option("--tolerance", lab.tolerance, "Relative error every target must reach (default 0.03)");
-    cal_cmd->add_option("--max-evals", lab.max_evals, "Evaluations at most (default 20)");
-
-    StudyStabilityOptions stability;
-    auto* study_cmd = app.add_subcommand("study", "Studies of the engine itself (docs/stability.md)");
-    study_cmd->require_subcommand(1);
-    auto* stability_cmd =
-        study_cmd->add_subcommand("stability", "Stiff and extreme cases, each checked against its expected outcome");
-    stability_cmd
-        ->add_option("--out", stability.out,
-                     "Output folder: stability.md, .json, .csv, cases/ (default runs/stability-study)")
-        ->check(kNonEmpty);
-    stability_cmd
-        ->add_option("--doc", stability.doc, "Also write the table into this Markdown file, between its marker lines")
-        ->check(kNonEmpty);
-    stability_cmd->add_option("--scenes", stability.scenes, "Folder of the case scenes (default experiments/stability)")
-        ->check(kNonEmpty);
-    add_repeatable(stability_cmd, "--only", stability.only, "Run only these cases (repeatable)");
-    stability_cmd->add_flag("--list", stability.list, "List the cases and their expected outcomes");
-    stability_cmd->add_option("--time-scale", stability.time_scale,
-                              "Multiply every case's wall-time limit (default 1)");
-    stability_cmd->add_option("--run-case", stability.run_case, "(internal) run one case in this process")->group("");
-    stability_cmd->add_option("--case-dir", stability.case_dir, "(internal) folder of that case")->group("");
-    StudyErrorTimeOptions error_time;
-    auto* error_time_cmd =
-        study_cmd->add_subcommand("error-vs-time", "Error of each resolution x slip rate x safety level against the "
-                                                   "finest, slowest, per wall time (docs/error-vs-time.md)");
-    error_time_cmd->add_option("scene", error_time.scene_file, "Scene file (TOML, with [fault_fold])")->required();
-    error_time_cmd
-        ->add_option("--levels", error_time.levels,
-                     "Levels RES:RATE[:SAFETY[:ESTIMATE[:SETTLE]]]: coarse|medium|paper, slip rate m/s, time-step "
-                     "safety, time.estimate global|local, growth settle s (each default the scene's)")
-        ->required()
-        ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
-    error_time_cmd->add_option("--reference", error_time.reference,
-                               "Reference level (default: finest, slowest, smallest safety)");
-    error_time_cmd->add_option("--seeds", error_time.seeds, "Members per level (default 3)");
-    error_time_cmd->add_option("--first-seed", error_time.first_seed, "First seed (default 1)")->check(kSeed);
-    error_time_cmd->add_option("-j,--jobs", error_time.jobs, "Members run at a time (default 1)");
-    add_repeatable(error_time_cmd, "--set", error_time.overrides,
-                   "Override a key for every member, e.g. fault_fold.slip=500 (m; repeatable)");
-    add_repeatable(error_time_cmd, "--metric", error_time.metrics,
-                   "Compare only these: KEY (summary) or KEY@SLIP (m; repeatable)");
-    error_time_cmd->add_option("--tolerance", error_time.tolerance,
-                               "Also allow this fraction of |reference mean| (default 0: noise floor only)");
-    error_time_cmd->add_option("--noise-factor", error_time.noise_factor, "Allowance in reference sds (default 1)");
-    error_time_cmd
-        ->add_option("--out", error_time.out, "Study folder (default runs/<name>-error-vs-time); reused to resume")
-        ->check(kNonEmpty);
-    error_time_cmd
-        ->add_option("--doc", error_time.doc, "Also write the tables into this Markdown file, between its marker lines")
-        ->check(kNonEmpty);
-    error_time_cmd->add_flag("--report-only", error_time.report_only,
-                             "Run nothing: compare the ensembles already in --out");
-    error_time_cmd->add_flag("--quiet", error_time.quiet, "No progress lines");
+    std::vector<Subcommand> subcommands{add_run(app, command_line), add_render(app), add_analyse(app),
+                                        add_trishear(app), add_ensemble(app), add_lab(app, command_line)};
+    auto* study = app.add_subcommand("study", "Studies of the engine itself (docs/stability.md)");
+    study->require_subcommand(1);
+    subcommands.push_back(add_study_stability(study));
+    subcommands.push_back(add_study_error_time(study));
 
     try {
         app.parse(argc, argv);
     } catch (const CLI::ParseError& e) {
         return app.exit(e) == 0 ? ExitStatus::done : ExitStatus::bad_input;
     }
-    if (*seed_opt) run.seed = seed;
-    if (*run_cmd) {
-        if (run.scene_file.empty() && run.resume.empty()) {
-            std::fprintf(stderr, "stratadem run: error: scene is required (a scene file, or --resume RUN_DIR)\n");
-            return ExitStatus::bad_input;
-        }
-        return run_command(run);
-    }
-    if (*render_cmd) {
-        render.basement = !hide_basement;
-        render.legend = !no_legend;
-        return render_run_directory(render);
-    }
-    if (*analyse_cmd) return analyse_run_directory(analyse);
-    if (*ensemble_cmd) return ensemble_command(ensemble);
-    if (*stability_cmd) return study_stability_command(stability);
-    if (*error_time_cmd) return study_error_time_command(error_time);
-    if (*lab_cmd) {
-        for (auto* opt : lab_seed_opts)
-            if (*opt) lab.seed = lab_seed;
-        return lab_command(lab);
-    }
+    for (const Subcommand& s : subcommands)
+        if (*s.app) return s.run();
     return ExitStatus::bad_input;
 }
 
