@@ -155,6 +155,42 @@ const std::vector<EntryMetric>& entry_table()
     return table;
 }
 
+struct TrishearMetric {
+    EnsembleMetricInfo info;
+    double TrishearFitSummary::*value;
+};
+
+const std::vector<TrishearMetric>& trishear_table()
+{
+    static const std::vector<TrishearMetric> table{
+        {{"trishear_ps", "1",
+          "trishear fit of the pregrowth horizons (stratadem trishear, docs/trishear.md) at the snapshot nearest "
+          "the slip: P/S of the best fit"},
+         &TrishearFitSummary::ps},
+        {{"trishear_apical_deg", "deg", "trishear fit: apical angle of the best fit"}, &TrishearFitSummary::apical_deg},
+        {{"trishear_dip_deg", "deg", "trishear fit: fault dip of the best fit (the basement's when fixed)"},
+         &TrishearFitSummary::dip_deg},
+        {{"trishear_misfit_m", "m", "trishear fit: RMS distance of the restored horizons to their straight lines"},
+         &TrishearFitSummary::misfit_m},
+    };
+    return table;
+}
+
+//! Index of the item nearest `slip` (the first of equals) if within `tolerance`, else -1.
+int nearest_within(std::size_t n, const std::function<double(std::size_t)>& slip_of, double slip, double tolerance)
+{
+    int best = -1;
+    double best_d = tolerance;
+    for (std::size_t i = 0; i < n; ++i) {
+        const double d = std::abs(slip_of(i) - slip);
+        if (d <= best_d && (best < 0 || d < best_d)) {
+            best = static_cast<int>(i);
+            best_d = d;
+        }
+    }
+    return best;
+}
+
 struct SummaryMetric {
     EnsembleMetricInfo info;
     std::function<double(const RunMetrics&)> f;  //!< of the whole metrics.json
@@ -199,8 +235,21 @@ const std::vector<SummaryMetric>& summary_table()
                 const std::optional<int>& b = m.summary.top_pregrowth_bonded_blocks_at_start;
                 return b ? static_cast<double>(*b) : kNaN;
             });
-        add("propagation_to_slip", "1", "P/S: tip-height envelope against slip before breaching",
+        add("propagation_to_slip", "m/m",
+            "vertical slope of the tip-height envelope against slip before breaching, with an intercept (older; "
+            "not a P/S: see ps_tip_height)",
             of(&RunSummary::propagation_to_slip));
+        auto ps = [](double PropagationToSlip::*value) {
+            return [value](const RunMetrics& m) { return m.summary.ps.*value; };
+        };
+        add("ps_tip_height", "1", "P/S: tip-height envelope along the fault against slip, fit through 0, to the breach",
+            ps(&PropagationToSlip::tip_height));
+        add("ps_strain_tip", "1", "P/S: strain-tip height along the fault against slip, fit through 0, to the breach",
+            ps(&PropagationToSlip::strain_tip));
+        add("ps_bond_band", "1", "P/S: broken-bond band top along the fault against slip, fit through 0, to the breach",
+            ps(&PropagationToSlip::bond_band));
+        add("ps_breach", "1", "P/S implied by the breach: top pregrowth height / sin(dip) / breach slip",
+            ps(&PropagationToSlip::breach));
         add("max_syncline_width_after_breach_m", "m", "max HW syncline width from the breach on",
             of(&RunSummary::max_syncline_width_after_breach_m));
         add("max_anticline_width_after_breach_m", "m", "max FW anticline width from the breach on",
@@ -255,6 +304,24 @@ json entry_block(const std::vector<EnsembleMember>& members, const std::function
         block[m.info.key] = stats_json(values, confidence);
     }
     return block;
+}
+
+//! Per trishear metric: values over the members of the fit nearest `slip` (within `tolerance`).
+void add_trishear_block(json& block, const std::vector<EnsembleMember>& members, double slip, double tolerance,
+                        double confidence)
+{
+    for (const TrishearMetric& m : trishear_table()) {
+        std::vector<double> values;
+        for (const EnsembleMember& mem : members) {
+            double v = kNaN;
+            if (mem.ok) {
+                const int i = trishear_fit_near_slip(mem.trishear, slip, tolerance);
+                if (i >= 0) v = mem.trishear[static_cast<std::size_t>(i)].*m.value;
+            }
+            values.push_back(v);
+        }
+        block[m.info.key] = stats_json(values, confidence);
+    }
 }
 
 std::string fmt(const json& v)
@@ -342,6 +409,23 @@ const std::vector<EnsembleMetricInfo>& ensemble_summary_metrics()
     return v;
 }
 
+const std::vector<EnsembleMetricInfo>& ensemble_trishear_metrics()
+{
+    static const std::vector<EnsembleMetricInfo> v = [] {
+        std::vector<EnsembleMetricInfo> out;
+        for (const auto& m : trishear_table()) out.push_back(m.info);
+        return out;
+    }();
+    return v;
+}
+
+double trishear_metric(const TrishearFitSummary& fit, const std::string& key)
+{
+    for (const auto& m : trishear_table())
+        if (m.info.key == key) return fit.*m.value;
+    return kNaN;
+}
+
 double entry_metric(const MetricsEntry& entry, const std::string& key)
 {
     for (const auto& m : entry_table())
@@ -358,16 +442,14 @@ double summary_metric(const RunMetrics& metrics, const std::string& key)
 
 int entry_near_slip(const RunMetrics& metrics, double slip, double tolerance)
 {
-    int best = -1;
-    double best_d = tolerance;
-    for (std::size_t i = 0; i < metrics.entries.size(); ++i) {
-        const double d = std::abs(metrics.entries[i].slip_m - slip);
-        if (d <= best_d && (best < 0 || d < best_d)) {
-            best = static_cast<int>(i);
-            best_d = d;
-        }
-    }
-    return best;
+    return nearest_within(
+        metrics.entries.size(), [&](std::size_t i) { return metrics.entries[i].slip_m; }, slip, tolerance);
+}
+
+int trishear_fit_near_slip(const std::vector<TrishearFitSummary>& fits, double slip, double tolerance)
+{
+    return nearest_within(
+        fits.size(), [&](std::size_t i) { return fits[i].slip_m; }, slip, tolerance);
 }
 
 json aggregate_ensemble(const EnsembleDescription& d, const std::vector<EnsembleMember>& members)
@@ -405,10 +487,16 @@ json aggregate_ensemble(const EnsembleDescription& d, const std::vector<Ensemble
          "order"},
         {"slip_tolerance_m", d.slip_tolerance},
     };
+    // the trishear rows only where some member has a fit: an ensemble without them keeps its bytes
+    bool trishear = false;
+    for (const EnsembleMember& m : members) trishear = trishear || (m.ok && !m.trishear.empty());
     json defs = json::object();
     for (const auto& m : entry_table()) defs[m.info.key] = {{"unit", m.info.unit}, {"description", m.info.description}};
     for (const auto& m : summary_table())
         defs[m.info.key] = {{"unit", m.info.unit}, {"description", m.info.description}};
+    if (trishear)
+        for (const auto& m : trishear_table())
+            defs[m.info.key] = {{"unit", m.info.unit}, {"description", m.info.description}};
     out["definitions"] = defs;
 
     json at = json::array();
@@ -417,6 +505,7 @@ json aggregate_ensemble(const EnsembleDescription& d, const std::vector<Ensemble
         a["slip_m"] = slip;
         a["metrics"] = entry_block(
             members, [&](const RunMetrics& m) { return entry_near_slip(m, slip, d.slip_tolerance); }, d.confidence);
+        if (trishear) add_trishear_block(a["metrics"], members, slip, d.slip_tolerance, d.confidence);
         at.push_back(a);
     }
     out["at_slip"] = at;
@@ -463,10 +552,12 @@ std::string ensemble_markdown(const json& e)
           "Student's t with n − 1 degrees of freedom.\n\n";
     os << "## Summary metrics\n\n";
     markdown_table(os, e.value("summary", json::object()), ensemble_summary_metrics());
+    std::vector<EnsembleMetricInfo> at_slip_keys = ensemble_entry_metrics();
+    at_slip_keys.insert(at_slip_keys.end(), ensemble_trishear_metrics().begin(), ensemble_trishear_metrics().end());
     if (e.contains("at_slip"))
         for (const auto& a : e["at_slip"]) {
             os << "## At " << fmt(a["slip_m"]) << " m of slip\n\n";
-            markdown_table(os, a["metrics"], ensemble_entry_metrics());
+            markdown_table(os, a["metrics"], at_slip_keys);  // keys a block lacks are left out
         }
     if (e.contains("final")) {
         os << "## Last entry of each member\n\n";
@@ -476,6 +567,9 @@ std::string ensemble_markdown(const json& e)
     for (const auto* list : {&ensemble_summary_metrics(), &ensemble_entry_metrics()})
         for (const EnsembleMetricInfo& k : *list)
             os << "* `" << k.key << "` (" << k.unit << "): " << k.description << "\n";
+    const json& defs = e.contains("definitions") ? e["definitions"] : json::object();
+    for (const EnsembleMetricInfo& k : ensemble_trishear_metrics())
+        if (defs.contains(k.key)) os << "* `" << k.key << "` (" << k.unit << "): " << k.description << "\n";
     return os.str();
 }
 

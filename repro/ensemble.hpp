@@ -8,6 +8,7 @@
 //! repro/statistics.hpp's describe_sample, and nothing that depends on the machine, the time, the
 //! output folder or the number of parallel jobs is written.
 #include "repro/metrics_file.hpp"
+#include "repro/trishear_fit.hpp"
 
 #include <nlohmann/json.hpp>
 
@@ -41,6 +42,7 @@ struct EnsembleMember {
     std::string failed_step;  //!< "run" or "analyse" when !ok
     std::string log;          //!< its stdout/stderr capture, relative to the ensemble folder
     RunMetrics metrics;       //!< its metrics.json when ok (read_metrics_file)
+    std::vector<TrishearFitSummary> trishear;  //!< its trishear.json's fits (read_trishear_file); none: no file
 };
 
 //! What the ensemble was.
@@ -63,23 +65,36 @@ struct EnsembleMetricInfo {
 const std::vector<EnsembleMetricInfo>& ensemble_entry_metrics();
 //! Quantities taken from a metrics.json summary (one value per member).
 const std::vector<EnsembleMetricInfo>& ensemble_summary_metrics();
+//! Quantities taken from a member's trishear.json (its fit nearest each target slip): trishear_ps,
+//! trishear_apical_deg, trishear_dip_deg, trishear_misfit_m.
+const std::vector<EnsembleMetricInfo>& ensemble_trishear_metrics();
 
 //! The value of an entry metric (ensemble_entry_metrics) in one metrics.json entry; NaN when undefined.
 double entry_metric(const MetricsEntry& entry, const std::string& key);
 //! The value of a summary metric in a whole metrics.json; NaN when undefined.
 double summary_metric(const RunMetrics& metrics, const std::string& key);
+//! The value of a trishear metric (ensemble_trishear_metrics) of one fit; NaN when undefined.
+double trishear_metric(const TrishearFitSummary& fit, const std::string& key);
 //! Index of the entry of metrics.entries nearest to `slip` (the first of equals) if within `tolerance`, else -1.
 int entry_near_slip(const RunMetrics& metrics, double slip, double tolerance);
+//! Index of the fit whose entry's slip (TrishearFitSummary::slip_m) is nearest to `slip` (the first of equals)
+//! if within `tolerance`, else -1: the fit that stands for a target slip, as entry_near_slip's entry does.
+int trishear_fit_near_slip(const std::vector<TrishearFitSummary>& fits, double slip, double tolerance);
 
 //! ensemble.json (format "stratadem-ensemble-1"): the description, the members,
 //! metric definitions, and per metric {n, missing, mean, sd, min, max, median, ci95: [lo, hi],
 //! ci95_half_width, values (per member in seed order, null when undefined or the member failed)} at every
 //! target slip ("at_slip"), at each member's last entry ("final") and for the summary metrics ("summary").
+//! When some member that is ok has trishear fits, every "at_slip" block also has the trishear metrics
+//! (ensemble_trishear_metrics; a member without a fit within slip_tolerance of the target slip, or without
+//! trishear.json, gives null) and "definitions" defines them; otherwise neither has them, so an ensemble
+//! without trishear.json files gives the same bytes as before they existed.
 //! `members` must be in seed order; failed members appear in "members" and as nulls in "values" only.
 nlohmann::json aggregate_ensemble(const EnsembleDescription& description, const std::vector<EnsembleMember>& members);
 
 //! A Markdown summary of an ensemble.json: members, the summary metrics, and one table per target slip
-//! and for the final entries (metrics with n = 0 left out).
+//! (the trishear metrics after the entry metrics) and for the final entries (metrics with n = 0 left out);
+//! the definitions of the trishear metrics only when the file defines them.
 std::string ensemble_markdown(const nlohmann::json& ensemble);
 
 }  // namespace stratadem

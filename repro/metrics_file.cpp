@@ -41,6 +41,7 @@ template <class Io> void fields(Io& io, NoiseFloor& n);
 template <class Io> void fields(Io& io, DipProfileAt& d);
 template <class Io> void fields(Io& io, GrowthAtSlip& g);
 template <class Io> void fields(Io& io, FinalEntry& f);
+template <class Io> void fields(Io& io, PropagationToSlip& p);
 template <class Io> void fields(Io& io, RunSummary& s);
 template <class Io> void fields(Io& io, AnalysisSettings& o);
 template <class Io> void fields(Io& io, RunMetrics& m);
@@ -393,6 +394,14 @@ template <class Io> void fields(Io& io, FinalEntry& f)
     io(widening_fit_key, f.widening_fit);
 }
 
+template <class Io> void fields(Io& io, PropagationToSlip& p)
+{
+    io("tip_height", p.tip_height);
+    io("strain_tip", p.strain_tip);
+    io("bond_band", p.bond_band);
+    io("breach", p.breach);
+}
+
 template <class Io> void fields(Io& io, RunSummary& s)
 {
     io("geometry", s.geometry);
@@ -411,6 +420,7 @@ template <class Io> void fields(Io& io, RunSummary& s)
     io("strain_tip_height_vs_slip", s.strain_tip_height_vs_slip);
     io("bond_band_height_vs_slip", s.bond_band_height_vs_slip);
     io("propagation_to_slip", s.propagation_to_slip);
+    io("ps", s.ps);
     io("max_syncline_width_after_breach_m", s.max_syncline_width_after_breach_m);
     io("max_anticline_width_after_breach_m", s.max_anticline_width_after_breach_m);
     io.unless_empty("final", s.final_entry);

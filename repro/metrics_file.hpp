@@ -129,6 +129,15 @@ struct FinalEntry : GrowthAtSlip {
 
 using SlipSeries = std::vector<std::array<double, 2>>;  //!< [slip m, value] per entry
 
+//! Propagation-to-slip ratios P/S (docs/metrics.md, "P/S"): the advance of a tip along the fault per m of slip,
+//! tip heights above the basement top divided by sin(dip); each NaN where its series is empty.
+struct PropagationToSlip {
+    double tip_height = metrics_nan;  //!< least-squares slope through the origin of the tip-height envelope
+    double strain_tip = metrics_nan;  //!< ... of the strain tip's height (its running maximum)
+    double bond_band = metrics_nan;   //!< ... of the broken-bond band's highest point (its running maximum)
+    double breach = metrics_nan;      //!< the top pregrowth horizon's height / sin(dip) / the breach slip
+};
+
 struct RunSummary {
     RunGeometry geometry;
     double bin_width_m = 0.0, threshold_deg = 0.0;
@@ -140,7 +149,8 @@ struct RunSummary {
     std::optional<int> top_pregrowth_bonded_blocks_at_start;
     std::optional<DipProfileAt> at_250m, at_750m;
     SlipSeries tip_height_vs_slip, strain_tip_height_vs_slip, bond_band_height_vs_slip;
-    double propagation_to_slip = metrics_nan;
+    double propagation_to_slip = metrics_nan;  //!< the vertical slope of the envelope, with an intercept (older)
+    PropagationToSlip ps;
     double max_syncline_width_after_breach_m = metrics_nan, max_anticline_width_after_breach_m = metrics_nan;
     std::optional<FinalEntry> final_entry;  //!< "final"; not written when none (no entries)
     std::vector<GrowthAtSlip> growth_at_snapshots;

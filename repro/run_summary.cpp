@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace stratadem {
 namespace {
@@ -193,6 +194,49 @@ MetricsEntry metrics_entry(const FrameMetrics& fm, bool snapshot)
     return e;
 }
 
+namespace {
+
+//! P/S of a tip-height series: the least-squares slope through the origin of the advance along the fault,
+//! running max(height) / sin(dip), against slip, over the entries with 0 < slip <= `until`; NaN without one.
+double ps_through_origin(const SlipSeries& heights, double dip_deg, double until)
+{
+    double sh = 0.0, ss = 0.0, envelope = 0.0;
+    for (const auto& [slip, height] : heights) {
+        envelope = std::max(envelope, height);
+        if (!(slip > 0) || slip > until) continue;
+        sh += slip * envelope / std::sin(dip_deg * M_PI / 180);
+        ss += slip * slip;
+    }
+    return ss > 0 ? sh / ss : metrics_nan;
+}
+
+//! The P/S ratios of docs/metrics.md: from the offset tip, the strain tip and the broken-bond band up to the
+//! breach (`breach`; NaN: every entry), and the one a breach implies (the top pregrowth horizon's height at
+//! the breach entry, along the fault, over the breach slip).
+PropagationToSlip propagation_to_slip(const std::vector<MetricsEntry>& entries, double dip_deg, double breach)
+{
+    PropagationToSlip p;
+    const double until = std::isfinite(breach) ? breach : std::numeric_limits<double>::infinity();
+    SlipSeries offset, strain, band;
+    for (const MetricsEntry& e : entries) {
+        offset.push_back({e.slip_m, e.tip_height_m});
+        if (e.strain_tip && e.strain_tip->tip.found) strain.push_back({e.slip_m, e.strain_tip->tip.y});
+        if (std::isfinite(e.bond_band.y)) band.push_back({e.slip_m, e.bond_band.y});
+    }
+    p.tip_height = ps_through_origin(offset, dip_deg, until);
+    p.strain_tip = ps_through_origin(strain, dip_deg, until);
+    p.bond_band = ps_through_origin(band, dip_deg, until);
+    if (std::isfinite(breach) && breach > 0)
+        for (const MetricsEntry& e : entries)
+            if (e.slip_m == breach)
+                for (const HorizonRecord& h : e.horizons)
+                    if (h.layer == e.top_pregrowth_layer && std::isfinite(h.z_ref_m))
+                        p.breach = h.z_ref_m / std::sin(dip_deg * M_PI / 180) / breach;
+    return p;
+}
+
+}  // namespace
+
 RunSummary summarise_run(std::vector<MetricsEntry>& entries, const RunGeometry& geometry, double bin_width_m,
                          double threshold_deg, const BreachCriterion& bc)
 {
@@ -236,6 +280,7 @@ RunSummary summarise_run(std::vector<MetricsEntry>& entries, const RunGeometry& 
         if (!breached || e.slip_m < breach) xs.push_back(e.slip_m), ys.push_back(e.tip_height_envelope_m);
     }
     s.propagation_to_slip = fit_line(xs, ys).slope;  // slope of the tip-height envelope vs slip before breaching
+    s.ps = propagation_to_slip(entries, geometry.dip_deg, breached ? breach : metrics_nan);
 
     // HW syncline / FW anticline after breaching; the final state
     double syn = -1, anti = -1;

@@ -1,26 +1,91 @@
 //! \file trishear_fit.cpp  Trishear fitted to a run's pregrowth horizons (trishear_fit.hpp).
 #include "repro/trishear_fit.hpp"
 
+#include "core/atomic_file.hpp"
+#include "core/text_file.hpp"
+
 #include <Eigen/Eigenvalues>
 
+#include <chrono>
 #include <cmath>
+#include <cstdio>
+#include <filesystem>
 #include <limits>
 #include <stdexcept>
 
 namespace stratadem {
 namespace {
 
-//! The snapshot entry with horizon profiles nearest `target`, or nullptr.
+namespace fs = std::filesystem;
+
+//! The keys of trishear.json, for its writer (trishear_fit_json, trishear_document) and its reader
+//! (trishear_summaries_from_json) alike.
+namespace key {
+constexpr char format[] = "format", format_name[] = "stratadem-trishear-1", run_dir[] = "run_dir",
+               fix_dip[] = "fix_dip", fits[] = "fits";
+// a fit
+constexpr char target_slip[] = "target_slip_m", slip[] = "slip_m", layers[] = "layers", best[] = "best",
+               misfit[] = "misfit_m", evaluations[] = "evaluations", spread[] = "spread", search[] = "search",
+               zone_edges[] = "zone_edges", horizons[] = "horizons";
+// best, spread and search
+constexpr char tip_x[] = "tip_x_m", tip_y[] = "tip_y_m", final_tip_x[] = "final_tip_x_m",
+               final_tip_y[] = "final_tip_y_m", dip[] = "dip_deg", apical[] = "apical_deg",
+               hw_fraction[] = "hw_fraction", ps[] = "ps", exponent[] = "exponent", threshold[] = "threshold_m",
+               samples[] = "samples", step[] = "step_m";
+// a horizon
+constexpr char layer[] = "layer", dem[] = "dem", restored[] = "restored", modelled[] = "modelled";
+}  // namespace key
+
+//! Whether an entry has horizon profiles (snapshot entries have them).
+bool has_profiles(const MetricsEntry& e)
+{
+    for (const HorizonRecord& h : e.horizons)
+        if (h.profile) return true;
+    return false;
+}
+
+//! The snapshot entry with horizon profiles nearest `target` (the first of equals), or nullptr.
 const MetricsEntry* entry_near(const RunMetrics& m, double target)
 {
     const MetricsEntry* best = nullptr;
     for (const MetricsEntry& e : m.entries) {
-        bool profiles = false;
-        for (const HorizonRecord& h : e.horizons) profiles = profiles || h.profile.has_value();
-        if (!profiles) continue;
+        if (!has_profiles(e)) continue;
         if (!best || std::fabs(e.slip_m - target) < std::fabs(best->slip_m - target)) best = &e;
     }
     return best;
+}
+
+//! "250 m", "12.5 m", "250.02 m": a slip as a note writes it.
+std::string slip_text(double m)
+{
+    char b[48];
+    std::snprintf(b, sizeof b, "%.6g m", std::round(m * 100) / 100);
+    return b;
+}
+
+const nlohmann::json& member(const nlohmann::json& j, const char* name)
+{
+    static const nlohmann::json none;
+    if (!j.is_object()) return none;
+    const auto it = j.find(name);
+    return it == j.end() ? none : *it;
+}
+
+double number(const nlohmann::json& j, const char* name)
+{
+    const nlohmann::json& v = member(j, name);
+    return v.is_number() ? v.get<double>() : metrics_nan;
+}
+
+TrishearRange range_of(const nlohmann::json& j, const char* name)
+{
+    const nlohmann::json& v = member(j, name);
+    TrishearRange r;
+    if (v.is_array() && v.size() == 2) {
+        r.min = v[0].is_number() ? v[0].get<double>() : metrics_nan;
+        r.max = v[1].is_number() ? v[1].get<double>() : metrics_nan;
+    }
+    return r;
 }
 
 //! The valid bins of a profile, evenly subsampled (by index, both ends kept) to at most `most` points.
@@ -130,43 +195,188 @@ nlohmann::json trishear_fit_json(const TrishearFit& f)
 {
     const TrishearInversionResult& r = f.result;
     const TrishearParams& b = r.best;
+    const TrishearInversionOptions& o = f.options;
     nlohmann::json j;
-    j["target_slip_m"] = f.target_slip_m;
-    j["slip_m"] = f.slip_m;
-    j["layers"] = f.layers;
-    j["best"] = {{"tip_x_m", b.tip_x},
-                 {"tip_y_m", b.tip_y},
-                 {"final_tip_x_m", r.best_final_tip.x()},
-                 {"final_tip_y_m", r.best_final_tip.y()},
-                 {"dip_deg", b.dip_deg},
-                 {"apical_deg", b.apical_deg},
-                 {"hw_fraction", b.hw_fraction},
-                 {"ps", b.ps},
-                 {"slip_m", b.slip},
-                 {"exponent", b.exponent}};
-    j["misfit_m"] = r.misfit;
-    j["evaluations"] = r.evaluations;
-    j["spread"] = {{"threshold_m", r.spread_threshold},     {"samples", r.spread_samples},
-                   {"final_tip_x_m", range_json(r.tip_x)}, {"final_tip_y_m", range_json(r.tip_y)},
-                   {"dip_deg", range_json(r.dip_deg)},     {"apical_deg", range_json(r.apical_deg)},
-                   {"ps", range_json(r.ps)},               {"slip_m", range_json(r.slip)}};
-    j["search"] = {{"step_m", f.options.step_m},
-                   {"tip_x_m", {f.options.tip_x.min, f.options.tip_x.max}},
-                   {"tip_y_m", {f.options.tip_y.min, f.options.tip_y.max}},
-                   {"dip_deg", {f.options.dip_deg.min, f.options.dip_deg.max}},
-                   {"apical_deg", {f.options.apical_deg.min, f.options.apical_deg.max}},
-                   {"ps", {f.options.ps.min, f.options.ps.max}},
-                   {"slip_m", {f.options.slip.min, f.options.slip.max}}};
-    j["zone_edges"] = {points_json({r.best_final_tip, f.zone_edges[0]}),
-                       points_json({r.best_final_tip, f.zone_edges[1]})};
+    j[key::target_slip] = f.target_slip_m;
+    j[key::slip] = f.slip_m;
+    j[key::layers] = f.layers;
+    j[key::best] = {{key::tip_x, b.tip_x},
+                    {key::tip_y, b.tip_y},
+                    {key::final_tip_x, r.best_final_tip.x()},
+                    {key::final_tip_y, r.best_final_tip.y()},
+                    {key::dip, b.dip_deg},
+                    {key::apical, b.apical_deg},
+                    {key::hw_fraction, b.hw_fraction},
+                    {key::ps, b.ps},
+                    {key::slip, b.slip},
+                    {key::exponent, b.exponent}};
+    j[key::misfit] = r.misfit;
+    j[key::evaluations] = r.evaluations;
+    j[key::spread] = {{key::threshold, r.spread_threshold},
+                      {key::samples, r.spread_samples},
+                      {key::final_tip_x, range_json(r.tip_x)},
+                      {key::final_tip_y, range_json(r.tip_y)},
+                      {key::dip, range_json(r.dip_deg)},
+                      {key::apical, range_json(r.apical_deg)},
+                      {key::ps, range_json(r.ps)},
+                      {key::slip, range_json(r.slip)}};
+    j[key::search] = {{key::step, o.step_m},
+                      {key::tip_x, {o.tip_x.min, o.tip_x.max}},
+                      {key::tip_y, {o.tip_y.min, o.tip_y.max}},
+                      {key::dip, {o.dip_deg.min, o.dip_deg.max}},
+                      {key::apical, {o.apical_deg.min, o.apical_deg.max}},
+                      {key::ps, {o.ps.min, o.ps.max}},
+                      {key::slip, {o.slip.min, o.slip.max}}};
+    j[key::zone_edges] = {points_json({r.best_final_tip, f.zone_edges[0]}),
+                          points_json({r.best_final_tip, f.zone_edges[1]})};
     nlohmann::json hs = nlohmann::json::array();
     for (std::size_t i = 0; i < f.dem.size(); ++i)
-        hs.push_back({{"layer", f.layers[i]},
-                      {"dem", points_json(f.dem[i])},
-                      {"restored", points_json(f.restored[i])},
-                      {"modelled", points_json(f.modelled[i])}});
-    j["horizons"] = hs;
+        hs.push_back({{key::layer, f.layers[i]},
+                      {key::dem, points_json(f.dem[i])},
+                      {key::restored, points_json(f.restored[i])},
+                      {key::modelled, points_json(f.modelled[i])}});
+    j[key::horizons] = hs;
     return j;
+}
+
+nlohmann::json trishear_document(const std::string& run_dir, bool fix_dip, const std::vector<TrishearFit>& fits)
+{
+    nlohmann::json doc;
+    doc[key::format] = key::format_name;
+    doc[key::run_dir] = run_dir;
+    doc[key::fix_dip] = fix_dip;
+    doc[key::fits] = nlohmann::json::array();
+    for (const TrishearFit& f : fits) doc[key::fits].push_back(trishear_fit_json(f));
+    return doc;
+}
+
+const std::vector<double>& default_trishear_slips()
+{
+    static const std::vector<double> slips{250.0, 500.0, 750.0};
+    return slips;
+}
+
+TrishearTargets plan_trishear_targets(const RunMetrics& m, const std::vector<double>& targets)
+{
+    TrishearTargets t;
+    for (const MetricsEntry& e : m.entries)
+        if (has_profiles(e)) t.last_snapshot_slip_m = e.slip_m;  // entries are in order of slip
+    // the entry of each fitted target
+    std::vector<const MetricsEntry*> used;
+    for (const double target : targets) {
+        const MetricsEntry* e = entry_near(m, target);
+        if (!e) {
+            t.notes.push_back("target " + slip_text(target) + ": no entry has horizon profiles: skipped");
+            continue;
+        }
+        if (target > t.last_snapshot_slip_m + trishear_target_reach_m) {
+            t.notes.push_back("target " + slip_text(target) + " is beyond the run: its last snapshot entry is at " +
+                              slip_text(t.last_snapshot_slip_m) + " of slip, more than " +
+                              slip_text(trishear_target_reach_m) + " short of it: skipped");
+            continue;
+        }
+        if (!(e->slip_m > 0)) {
+            t.notes.push_back("target " + slip_text(target) + ": the snapshot entry nearest it has no slip: skipped");
+            continue;
+        }
+        bool merged = false;
+        for (std::size_t k = 0; k < used.size() && !merged; ++k)
+            if (used[k] == e) {
+                t.notes.push_back("target " + slip_text(target) + " maps to the same snapshot entry (slip " +
+                                  slip_text(e->slip_m) + ") as target " + slip_text(t.fitted[k]) + ": fitted once");
+                merged = true;
+            }
+        if (merged) continue;
+        used.push_back(e);
+        t.fitted.push_back(target);
+    }
+    return t;
+}
+
+TrishearRunResult fit_run_trishear(const TrishearRunRequest& r)
+{
+    std::error_code ec;
+    if (!fs::is_directory(r.run_dir, ec)) throw TrishearInputError("run directory '" + r.run_dir + "' does not exist");
+    const fs::path metrics_path = fs::path(r.run_dir) / metrics_file_name;
+    if (!fs::is_regular_file(metrics_path, ec))
+        throw TrishearInputError(metrics_path.string() + " does not exist: run `stratadem analyse " + r.run_dir +
+                                 "` first");
+    if (r.at_slip_m.empty()) throw TrishearInputError("no target slip (at least one, m)");
+    for (const double s : r.at_slip_m)
+        if (!(s > 0)) throw TrishearInputError("every target slip must be a number of m > 0");
+    if (!(r.settings.step_m > 0 && r.settings.step_m <= 100))
+        throw TrishearInputError("the restoration step must be in (0, 100] m of slip");
+    RunMetrics metrics;
+    try {
+        metrics = read_metrics_file(metrics_path.string());
+    } catch (const std::exception& e) {
+        throw TrishearInputError(metrics_path.string() + ": " + e.what());
+    }
+    const TrishearTargets plan = plan_trishear_targets(metrics, r.at_slip_m);
+    if (r.note)
+        for (const std::string& n : plan.notes) r.note(n);
+    if (plan.fitted.empty()) {
+        std::string asked;
+        for (const double s : r.at_slip_m) asked += (asked.empty() ? "" : ", ") + slip_text(s);
+        throw TrishearInputError(
+            std::isfinite(plan.last_snapshot_slip_m)
+                ? metrics_path.string() + ": no target slip to fit (asked: " + asked +
+                      "): the run's last snapshot entry is at " + slip_text(plan.last_snapshot_slip_m) +
+                      " of slip, and a target may lie at most " + slip_text(trishear_target_reach_m) + " beyond it"
+                : metrics_path.string() + ": no entry has horizon profiles (snapshot entries have them)");
+    }
+    TrishearRunResult out;
+    for (const double target : plan.fitted) {
+        const auto t0 = std::chrono::steady_clock::now();
+        try {
+            out.fits.push_back(fit_trishear(metrics, target, r.settings));
+        } catch (const std::invalid_argument& e) {
+            throw TrishearInputError(metrics_path.string() + ": " + e.what());
+        }
+        if (r.fitted)
+            r.fitted(out.fits.back(), std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+    }
+    const fs::path dir = r.out_dir.empty() ? fs::path(r.run_dir) : fs::path(r.out_dir);
+    fs::create_directories(dir, ec);
+    if (ec) throw std::runtime_error("cannot create '" + dir.string() + "': " + ec.message());
+    out.path = (dir / trishear_file_name).string();
+    const nlohmann::json doc =
+        trishear_document(fs::absolute(r.run_dir).lexically_normal().string(), r.settings.fix_dip, out.fits);
+    write_file_atomically(out.path, doc.dump(1) + "\n");
+    return out;
+}
+
+std::vector<TrishearFitSummary> trishear_summaries_from_json(const nlohmann::json& j)
+{
+    if (!j.is_object() || j.value(key::format, std::string()) != key::format_name)
+        throw std::invalid_argument(std::string("not a trishear file: no \"") + key::format + "\": \"" +
+                                    key::format_name + "\"");
+    const auto fits = j.find(key::fits);
+    if (fits == j.end() || !fits->is_array())
+        throw std::invalid_argument(std::string("not a trishear file: no array \"") + key::fits + "\"");
+    std::vector<TrishearFitSummary> out;
+    for (const nlohmann::json& f : *fits) {
+        const nlohmann::json& best = member(f, key::best);
+        const nlohmann::json& spread = member(f, key::spread);
+        TrishearFitSummary s;
+        s.target_slip_m = number(f, key::target_slip);
+        s.slip_m = number(f, key::slip);
+        s.misfit_m = number(f, key::misfit);
+        s.ps = number(best, key::ps);
+        s.apical_deg = number(best, key::apical);
+        s.dip_deg = number(best, key::dip);
+        s.trishear_slip_m = number(best, key::slip);
+        s.ps_spread = range_of(spread, key::ps);
+        s.apical_spread = range_of(spread, key::apical);
+        s.dip_spread = range_of(spread, key::dip);
+        out.push_back(s);
+    }
+    return out;
+}
+
+std::vector<TrishearFitSummary> read_trishear_file(const std::string& path)
+{
+    return trishear_summaries_from_json(nlohmann::json::parse(read_text_file(path)));
 }
 
 }  // namespace stratadem

@@ -144,7 +144,10 @@ Subcommand add_trishear(CLI::App& app)
     auto* cmd = app.add_subcommand("trishear", "Fit the trishear model to the pregrowth horizons of an analysed "
                                                "fault-fold run (trishear.json, figures; docs/trishear.md)");
     cmd->add_option("run_dir", o->run_dir, "Run directory (holds metrics.json from `stratadem analyse`)")->required();
-    cmd->add_option("--at", o->at_slip_m, "Slips to fit, m, comma-separated (default 250,500,750)")->delimiter(',');
+    cmd->add_option("--at", o->at_slip_m,
+                    "Slips to fit, m, comma-separated (default 250,500,750): each at the snapshot nearest it; "
+                    "one more than 12.5 m beyond the run's last snapshot is skipped")
+        ->delimiter(',');
     cmd->add_flag("--fix-dip", o->fix_dip, "Fix the fault dip to the basement's (default: searched in 60-80 deg)");
     cmd->add_option("--step", o->step_m, "Restoration step during the search, m of slip (default 25)");
     cmd->add_option("--out", o->out, "Folder of trishear.json and figures/ (default RUN_DIR)")->check(kNonEmpty);
@@ -167,7 +170,14 @@ Subcommand add_ensemble(CLI::App& app)
     cmd->add_option("--wait-timeout", ensemble->wait_timeout_s,
                     "Under mpirun: seconds rank 0 waits for the other ranks (default 172800)");
     cmd->add_flag("--quiet", ensemble->quiet, "No progress lines");
-    return {cmd, [ensemble] { return ensemble_command(*ensemble); }};
+    auto no_trishear = std::make_shared<bool>(false);
+    cmd->add_flag("--no-trishear", *no_trishear,
+                  "Do not fit the trishear model to the members (default: each analysed member without "
+                  "trishear.json is fitted at 250, 500, 750 m of slip where reached; docs/ensembles.md)");
+    return {cmd, [ensemble, no_trishear] {
+                ensemble->trishear = !*no_trishear;
+                return ensemble_command(*ensemble);
+            }};
 }
 
 Subcommand add_lab(CLI::App& app, const std::string& command_line)

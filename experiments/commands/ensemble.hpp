@@ -1,9 +1,9 @@
 #pragma once
 //! \file ensemble.hpp  `stratadem ensemble SCENE.toml --seeds N [--first-seed S] [-j J] [--set k=v]...
-//! [--out DIR] [--wait-timeout SECONDS] [--quiet]`: N runs of a fault-fold scene that differ only in their
-//! seed, their metrics, and the ensemble statistics. The options are an EnsembleRequest
-//! (experiments/studies/ensemble_runner.hpp, which says what the ensemble writes, how it resumes, runs
-//! under mpirun, and its exit status).
+//! [--out DIR] [--wait-timeout SECONDS] [--quiet] [--no-trishear]`: N runs of a fault-fold scene that differ
+//! only in their seed, their metrics and trishear fits, and the ensemble statistics. The options are an
+//! EnsembleRequest (experiments/studies/ensemble_runner.hpp, which says what the ensemble writes, how it
+//! resumes, runs under mpirun, and its exit status).
 #include "experiments/studies/ensemble_runner.hpp"
 
 namespace stratadem {

@@ -11,10 +11,12 @@
 #include "experiments/studies/ensemble_ranks.hpp"
 #include "experiments/studies/ensemble_scheduler.hpp"
 #include "repro/ensemble.hpp"
+#include "repro/trishear_fit.hpp"
 
 #include <nlohmann/json.hpp>
 
 #include <cerrno>
+#include <chrono>
 #include <cstdio>
 #include <cstring>
 #include <ctime>
@@ -275,6 +277,16 @@ EnsembleMember member_of(const Ensemble& e, std::uint64_t seed, const EnsembleFa
             std::fprintf(stderr, "stratadem ensemble: error: seed %llu: cannot parse %s/%s: %s\n",
                          static_cast<unsigned long long>(seed), run_dir.c_str(), metrics_file_name, err.what());
         }
+        std::error_code ec;
+        const fs::path trishear = fs::path(run_dir) / trishear_file_name;
+        if (m.ok && fs::is_regular_file(trishear, ec)) {
+            try {
+                m.trishear = read_trishear_file(trishear.string());
+            } catch (const std::exception& err) {  // its metrics still count; its trishear rows are missing
+                std::fprintf(stderr, "stratadem ensemble: warning: seed %llu: cannot read %s: %s\n",
+                             static_cast<unsigned long long>(seed), trishear.c_str(), err.what());
+            }
+        }
     } else if (const auto it = failures.find(seed); it != failures.end()) {
         m.failed_step = it->second.failed_step;
         m.exit_status = it->second.exit_status;
@@ -283,6 +295,47 @@ EnsembleMember member_of(const Ensemble& e, std::uint64_t seed, const EnsembleFa
         m.failed_step = "unknown (no finished run, no failure reported)";
     }
     return m;
+}
+
+//! The trishear fit (fit_run_trishear, as `stratadem trishear` without figures) of each of this rank's
+//! analysed members that has no trishear.json yet, one after another. A member that cannot be fitted is
+//! noted; a trishear.json that cannot be written is warned about; neither fails the member.
+void fit_trishear_members(const Ensemble& e, const std::vector<Job>& jobs)
+{
+    std::error_code ec;
+    for (const Job& j : jobs) {
+        if (j.step != Job::done || member_state(j.dir) != MemberState::analysed ||
+            fs::exists(fs::path(j.dir) / trishear_file_name, ec))
+            continue;
+        const auto seed = static_cast<unsigned long long>(j.seed);
+        TrishearRunRequest r;
+        r.run_dir = j.dir;
+        if (!e.o.quiet)
+            r.note = [seed](const std::string& line) {
+                std::fprintf(stderr, "ensemble: seed %llu: trishear: note: %s\n", seed, line.c_str());
+            };
+        const auto t0 = std::chrono::steady_clock::now();
+        try {
+            const TrishearRunResult fit = fit_run_trishear(r);
+            if (!e.o.quiet) {
+                std::string slips;
+                for (const TrishearFit& f : fit.fits) {
+                    char b[96];
+                    std::snprintf(b, sizeof b, "%s%.0f m (P/S %.2f, apical %.1f deg)", slips.empty() ? "" : ", ",
+                                  f.slip_m, f.result.best.ps, f.result.best.apical_deg);
+                    slips += b;
+                }
+                std::fprintf(stderr, "ensemble: seed %llu: trishear fit at %s in %.0f s\n", seed, slips.c_str(),
+                             std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+            }
+        } catch (const TrishearInputError& err) {
+            if (!e.o.quiet) std::fprintf(stderr, "ensemble: seed %llu: no trishear fit: %s\n", seed, err.what());
+        } catch (const std::exception& err) {
+            std::fprintf(stderr, "stratadem ensemble: warning: seed %llu: trishear fit not written: %s\n", seed,
+                         err.what());
+        }
+        std::fflush(stderr);
+    }
 }
 
 void run_plot(const Ensemble& e)
@@ -373,6 +426,7 @@ ExitStatus run_ensemble(const EnsembleRequest& o)
 
     EnsembleScheduler sched(o, e.binary, static_cast<int>(jobs.size()), reused);
     sched.run(jobs);
+    if (o.trishear) fit_trishear_members(e, jobs);
     EnsembleFailures failures = failures_of(jobs);  // own, then (rank 0) the other ranks'
     std::printf("ensemble: ran %d, analysed %d, reused %d of %zu members%s\n", sched.ran(), sched.analysed(), reused,
                 jobs.size(), e.mpi ? (" (rank " + std::to_string(e.rank.rank) + ")").c_str() : "");

@@ -167,6 +167,7 @@ RunMetrics run()
     s.strain_tip_height_vs_slip = {{250, 350}};
     s.bond_band_height_vs_slip = {{250, metrics_nan}};
     s.propagation_to_slip = 1.6;
+    s.ps = PropagationToSlip{2.1, 3.2, 2.8, 2.9};
     s.max_syncline_width_after_breach_m = 500;
     s.max_anticline_width_after_breach_m = 450;
     s.final_entry = FinalEntry{{500, {growth(1)}}, 500, 450, widening(0.3), widening(0.2)};

@@ -273,4 +273,84 @@ TEST(EnsembleAggregation, AggregatesMembersInSeedOrder)
     EXPECT_NE(md.find("**incomplete**"), std::string::npos);
 }
 
+//! A fit of trishear.json as the ensemble reads it.
+TrishearFitSummary trishear_fit(double slip, double ps, double apical, double dip, double misfit)
+{
+    TrishearFitSummary f;
+    f.target_slip_m = std::round(slip);
+    f.slip_m = slip;
+    f.ps = ps;
+    f.apical_deg = apical;
+    f.dip_deg = dip;
+    f.misfit_m = misfit;
+    return f;
+}
+
+TEST(EnsembleAggregation, TrishearRowsAtEachTargetSlip)
+{
+    // seeds 7, 8: fits at 250 and 500 m (the entries' slips); seed 9: no trishear.json; seed 10 failed (its
+    // fits never count)
+    std::vector<EnsembleMember> members(4);
+    for (int i = 0; i < 4; ++i) {
+        members[i].seed = 7 + i;
+        members[i].dir = "members/seed-" + std::to_string(7 + i);
+        members[i].ok = i != 3;
+        if (members[i].ok) members[i].metrics = metrics(1.0 + i, kNaN);
+    }
+    members[0].trishear = {trishear_fit(250.0002, 2.0, 60, 70, 1.5), trishear_fit(500.01, 3.0, 50, 68, 2.5)};
+    members[1].trishear = {trishear_fit(250.0002, 4.0, 40, 72, 3.5), trishear_fit(500.01, 5.0, 45, 66, 4.5)};
+    members[3].trishear = {trishear_fit(250.0002, 99, 99, 99, 99)};
+    members[3].failed_step = "run";
+    EnsembleDescription d;
+    d.scene = "scene.toml";
+    d.scene_name = "test";
+    d.first_seed = 7;
+    d.seeds = 4;
+    const json e = aggregate_ensemble(d, members);
+    for (const EnsembleMetricInfo& k : ensemble_trishear_metrics()) EXPECT_TRUE(e["definitions"].contains(k.key));
+    EXPECT_EQ(e["definitions"]["trishear_ps"]["unit"], "1");
+    EXPECT_EQ(e["definitions"]["trishear_apical_deg"]["unit"], "deg");
+    const json& at250 = e["at_slip"][0]["metrics"];
+    const struct {
+        const char* key;
+        double a, b;
+    } rows250[] = {{"trishear_ps", 2, 4},
+                   {"trishear_apical_deg", 60, 40},
+                   {"trishear_dip_deg", 70, 72},
+                   {"trishear_misfit_m", 1.5, 3.5}};
+    for (const auto& r : rows250) {
+        const json& st = at250[r.key];
+        EXPECT_EQ(st["n"], 2) << r.key;
+        EXPECT_EQ(st["missing"], 2) << r.key;
+        EXPECT_EQ(st["values"], json::array({r.a, r.b, nullptr, nullptr})) << r.key;
+        EXPECT_DOUBLE_EQ(st["mean"].get<double>(), (r.a + r.b) / 2) << r.key;
+        EXPECT_NEAR(st["sd"].get<double>(), std::abs(r.a - r.b) / std::sqrt(2.0), 1e-12) << r.key;
+        // the same statistics as the entry metrics: describe_sample over the members' values
+        const SampleStatistics s = describe_sample({r.a, r.b, kNaN, kNaN});
+        EXPECT_EQ(st["ci95_half_width"].get<double>(), s.ci_half_width) << r.key;
+    }
+    const json& at500 = e["at_slip"][1]["metrics"];
+    EXPECT_DOUBLE_EQ(at500["trishear_ps"]["mean"].get<double>(), 4.0);
+    EXPECT_NEAR(at500["trishear_ps"]["sd"].get<double>(), std::sqrt(2.0), 1e-12);
+    EXPECT_DOUBLE_EQ(at500["trishear_misfit_m"]["mean"].get<double>(), 3.5);
+    EXPECT_EQ(e["at_slip"][2]["metrics"]["trishear_ps"]["n"], 0);  // 750 m: no fit within 30 m
+    // per target slip only
+    EXPECT_FALSE(e["final"]["metrics"].contains("trishear_ps"));
+    EXPECT_EQ(trishear_fit_near_slip(members[0].trishear, 520, 30), 1);
+    EXPECT_EQ(trishear_fit_near_slip(members[0].trishear, 540, 30), -1);
+    EXPECT_EQ(trishear_metric(members[1].trishear[0], "trishear_dip_deg"), 72.0);
+    EXPECT_TRUE(std::isnan(trishear_metric(members[1].trishear[0], "no_such_key")));
+    const std::string md = ensemble_markdown(e);
+    EXPECT_NE(md.find("| trishear_ps | 1 | 2 | 3 | 1.414 |"), std::string::npos) << md;
+    EXPECT_NE(md.find("| trishear_apical_deg | deg | 2 | 50 |"), std::string::npos) << md;
+    EXPECT_NE(md.find("* `trishear_misfit_m` (m): "), std::string::npos) << md;
+
+    // without trishear.json in any member that is ok: no trishear key anywhere, the bytes of before
+    for (auto& m : members)
+        if (m.ok) m.trishear.clear();
+    const json plain = aggregate_ensemble(d, members);
+    EXPECT_EQ(plain.dump().find("trishear"), std::string::npos);
+    EXPECT_EQ(ensemble_markdown(plain).find("trishear"), std::string::npos);
+}
+
 }  // namespace
