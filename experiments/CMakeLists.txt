@@ -22,7 +22,7 @@ target_link_libraries(stratadem_rocklab PUBLIC stratadem_scenes nlohmann_json::n
 # studies/: the stability study's cases and runs; the ensemble runner (members, ranks, statistics)
 add_library(stratadem_studies STATIC
   studies/ensemble_ranks.cpp studies/ensemble_runner.cpp studies/ensemble_scheduler.cpp studies/stability_cases.cpp
-  studies/stability_run.cpp)
+  studies/error_time_study.cpp studies/stability_run.cpp)
 target_link_libraries(stratadem_studies PUBLIC stratadem_scenes nlohmann_json::nlohmann_json)
 
 # commands/: one file per subcommand, and the CLI that dispatches them

@@ -4,7 +4,8 @@
 //! finest, slowest one): per metric the error of the level's ensemble mean against the reference's, the
 //! reference's ensemble sd (the noise floor), and the level's wall time; and the recommendation (the
 //! cheapest level whose errors are within the noise floor, or within a stated tolerance).
-//! docs/error-vs-time.md defines every number; the command is experiments/commands/study_error_time.*.
+//! docs/error-vs-time.md defines every number; the study that runs the levels is
+//! experiments/studies/error_time_study.*, its command experiments/commands/study_error_time.*.
 //!
 //! Deterministic: rows in a fixed order (metric list x target slip, then summary metrics), levels in the
 //! order given; nothing depends on the machine except the wall times that are passed in.

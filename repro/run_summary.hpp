@@ -2,7 +2,7 @@
 //! \file run_summary.hpp  The content of a run's metrics.json (repro/metrics_file.hpp) from the metrics of its
 //! frames (repro/metrics.hpp): the record of each entry, and the summary over the entries (docs/metrics.md:
 //! the breach, the noise floor, the dip profiles at 250 and 750 m, the tip height against slip, the final
-//! state). `stratadem analyse` (experiments/commands/analyse.cpp) reads the frames and calls these.
+//! state). repro/run_analysis.cpp reads a run's frames and calls these (for `stratadem analyse`).
 #include "repro/breach.hpp"
 #include "repro/metrics_file.hpp"
 

@@ -1,20 +1,16 @@
 #pragma once
 //! \file analyse.hpp  `stratadem analyse RUN_DIR [--threshold DEG]`: structural metrics of every
 //! frame and snapshot of a fault-fold run directory (docs/metrics.md), written to RUN_DIR/metrics.json,
-//! with strain maps RUN_DIR/figures/strain_NNNN.png between consecutive snapshots.
+//! with strain maps RUN_DIR/figures/strain_NNNN.png between consecutive snapshots. The options are a
+//! RunAnalysisRequest (repro/run_analysis.hpp, the analysis itself).
 #include "experiments/runtime/exit_status.hpp"
+#include "repro/run_analysis.hpp"
 
 #include <string>
 
 namespace stratadem {
 
-struct AnalyseOptions {
-    std::string run_dir;
-    double threshold_deg = 3.0;        //!< θ_t of the monocline and fold-zone widths
-    int breach_persist = 2;            //!< a breach must persist in this many following entries (frames, 25 m apart)
-    double breach_min_offset_m = -1;   //!< m: least step of a breach; < 0: half the layer thickness
-    double breach_torn_depth_m = 200;  //!< m of cover below the top pregrowth horizon a breach must have torn
-};
+using AnalyseOptions = RunAnalysisRequest;
 
 //! Reads RUN_DIR/config.resolved.toml (the [fault_fold] geometry), then every frames/frame_NNNN.h5 and
 //! snapshots/snap_NNNN.h5 in order of slip (a frame at the slip of a snapshot is skipped: the snapshot

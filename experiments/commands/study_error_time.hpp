@@ -4,46 +4,20 @@
 //! time-step safety) as a seeded ensemble (`stratadem ensemble` as a child process: resumable, members already finished
 //! are reused), reads each member's wall time, and compares every level's ensemble means against the reference level
 //! (repro/error_vs_time.hpp); writes error-vs-time.json / .md and a log-log plot of error against wall
-//! time (scripts/plot_error_time.py), and prints the recommended level. docs/error-vs-time.md.
-//!
-//! Layout of OUT (default runs/<scene name>-error-vs-time):
-//!   levels/RES_RATE_SAFETY/   the level's ensemble folder (members/, ensemble.json, ...)
-//!   logs/RES_RATE_SAFETY.txt  the ensemble's stdout and stderr
-//!   error-vs-time.json, error-vs-time.md, figures/error_vs_time.png
-#include "experiments/runtime/exit_status.hpp"
-
-#include <cstdint>
-#include <string>
-#include <vector>
+//! time (scripts/plot_error_time.py), and prints the recommended level. docs/error-vs-time.md. The options are an
+//! ErrorTimeStudyRequest (experiments/studies/error_time_study.hpp, the study itself and the layout of OUT).
+#include "experiments/studies/error_time_study.hpp"
 
 namespace stratadem {
 
-struct StudyErrorTimeOptions {
-    std::string scene_file;
-    std::vector<std::string> levels;     //!< "RES:RATE[:SAFETY[:ESTIMATE[:SETTLE]]]": coarse|medium|paper, m/s, (0, 1],
-                                         //!< global|local, s >= 0 (default: the scene's)
-    std::string reference;               //!< a level as in `levels`; "" = finest, slowest, smallest safety
-    int seeds = 3;                       //!< members per level (seeds S .. S+N-1)
-    std::uint64_t first_seed = 1;        //!< S
-    int jobs = 1;                        //!< members run at a time (passed to each ensemble as -j)
-    std::vector<std::string> overrides;  //!< "key=value" for every member (e.g. fault_fold.slip=500)
-    std::vector<std::string> metrics;    //!< "KEY" or "KEY@SLIP"; empty = default_error_metrics
-    double tolerance = 0;                //!< relative tolerance (0: the noise floor only)
-    double noise_factor = 1;             //!< multiplies the reference's sd in the allowance
-    std::string out;                     //!< "" = runs/<scene name>-error-vs-time
-    std::string doc;                     //!< "" = none; else the Markdown file whose marked block gets the table
-    bool report_only = false;            //!< run nothing: compare the ensembles already in OUT
-    bool quiet = false;
-    std::string binary;  //!< the stratadem binary for the ensembles ("" = /proc/self/exe)
-};
+using StudyErrorTimeOptions = ErrorTimeStudyRequest;
 
-//! Exit status: done (0) every level complete and the report written; failed (1) a level's ensemble failed
-//! or is incomplete (the report of what there is is still written), or an output could not be written;
-//! bad_input (2: scene, level, reference, metric, option, or an ensemble refusing its folder).
+//! Refuses (bad_input) --seeds or -j below 1, a --tolerance not a number >= 0, a --noise-factor not a
+//! number > 0, a missing scene file, and a --set of a key that each level sets; else runs the study
+//! (run_error_time_study). Exit status: done (0) every level complete and the report written; failed (1) a
+//! level's ensemble failed or is incomplete (the report of what there is is still written), or an output
+//! could not be written; bad_input (2: scene, level, reference, metric, option, or an ensemble refusing its
+//! folder).
 ExitStatus study_error_time_command(const StudyErrorTimeOptions& options);
-
-inline const char* const kErrorTimeTableBegin =
-    "<!-- error-vs-time:begin (written by stratadem study error-vs-time) -->";
-inline const char* const kErrorTimeTableEnd = "<!-- error-vs-time:end -->";
 
 }  // namespace stratadem
