@@ -314,6 +314,10 @@ void fit_trishear_members(const Ensemble& e, const std::vector<Job>& jobs)
             r.note = [seed](const std::string& line) {
                 std::fprintf(stderr, "ensemble: seed %llu: trishear: note: %s\n", seed, line.c_str());
             };
+        if (!e.o.quiet) {  // a fit takes seconds (coarse) to minutes (paper resolution)
+            std::fprintf(stderr, "ensemble: seed %llu: trishear fit of its pregrowth horizons ...\n", seed);
+            std::fflush(stderr);
+        }
         const auto t0 = std::chrono::steady_clock::now();
         try {
             const TrishearRunResult fit = fit_run_trishear(r);

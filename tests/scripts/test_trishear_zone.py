@@ -1,0 +1,53 @@
+#!/usr/bin/python3
+"""Checks scripts/trishear_zone.py on synthetic runs: a trishear zone equal to the DEM's monocline zone gives an
+overlap of 1 and a width ratio of 1, a disjoint one 0, and a horizon below the final tip is not counted."""
+import importlib.util
+import json
+import os
+import tempfile
+import unittest
+
+SCRIPT = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "scripts", "trishear_zone.py")
+spec = importlib.util.spec_from_file_location("trishear_zone", SCRIPT)
+tz = importlib.util.module_from_spec(spec)
+spec.loader.exec_module(tz)
+
+
+def run_dir(zones, tip_z=100.0):
+    """A run whose entry at 250 m has one pregrowth horizon per (z_ref, [x0, x1]) of `zones`; the trishear zone
+    widens upward from (3000, tip_z): its edges reach x = 3000 -/+ (z - tip_z) / 2."""
+    d = tempfile.mkdtemp()
+    horizons = [{"package": 0, "z_ref_m": z, "zone_m": zone} for z, zone in zones]
+    horizons.append({"package": 1, "z_ref_m": 900.0, "zone_m": [0.0, 1.0]})  # growth: never counted
+    with open(os.path.join(d, "metrics.json"), "w") as f:
+        json.dump({"entries": [{"slip_m": 250.0, "horizons": horizons}]}, f)
+    top = 2100.0
+    fit = {"target_slip_m": 250.0, "slip_m": 250.0, "best": {"final_tip_y_m": tip_z},
+           "zone_edges": [[[3000.0, tip_z], [3000.0 + (top - tip_z) / 2, top]],
+                          [[3000.0, tip_z], [3000.0 - (top - tip_z) / 2, top]]]}
+    with open(os.path.join(d, "trishear.json"), "w") as f:
+        json.dump({"fits": [fit]}, f)
+    return d
+
+
+class TrishearZone(unittest.TestCase):
+    def test_the_same_zone_overlaps_fully(self):
+        rows = tz.rows_of(run_dir([(1100.0, [2500.0, 3500.0])]))  # the trishear zone at 1100 m: 2500 ... 3500
+        (overlap, ratio), = rows[250]
+        self.assertAlmostEqual(overlap, 1.0)
+        self.assertAlmostEqual(ratio, 1.0)
+
+    def test_a_disjoint_zone_does_not_overlap_and_half_a_zone_gives_half(self):
+        rows = tz.rows_of(run_dir([(1100.0, [4000.0, 4500.0]), (1100.0, [2500.0, 3000.0])]))
+        self.assertAlmostEqual(rows[250][0][0], 0.0)
+        self.assertAlmostEqual(rows[250][1][0], 0.5)
+        self.assertAlmostEqual(rows[250][1][1], 2.0)
+
+    def test_a_horizon_below_the_final_tip_is_not_counted(self):
+        rows = tz.rows_of(run_dir([(50.0, [2900.0, 3100.0]), (600.0, [2750.0, 3250.0])]))
+        self.assertEqual(len(rows[250]), 1)
+        self.assertAlmostEqual(rows[250][0][0], 1.0)
+
+
+if __name__ == "__main__":
+    unittest.main()
