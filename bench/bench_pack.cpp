@@ -1,8 +1,8 @@
 //! \file bench_pack.cpp  Building, settling and caching the benchmark pack.
 #include "bench/bench_pack.hpp"
 
-#include "core/atomic_file.hpp"
-#include "core/random.hpp"
+#include "core/io/atomic_file.hpp"
+#include "core/geometry/random.hpp"
 #include "experiments/runtime/child_process.hpp"
 #include "kernels/diagnostics.hpp"
 #include "kernels/particles.hpp"

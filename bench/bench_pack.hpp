@@ -8,7 +8,7 @@
 //! until the fastest disc is slower than
 //! `settled_speed` (light drag while the pack falls, heavier drag once it has landed). A pack of more than
 //! 100k discs (1M) is instead copies of the settled 50k pack, each in its own box, side by side, r_max apart.
-#include "core/packing.hpp"
+#include "core/geometry/packing.hpp"
 #include "kernels/contact_law.hpp"
 #include "kernels/engine.hpp"
 

@@ -19,7 +19,7 @@
 #include "bench/kernel_profile.hpp"
 #include "bench/step_timer.hpp"
 
-#include "core/provenance.hpp"
+#include "core/io/provenance.hpp"
 #include "kernels/diagnostics.hpp"
 
 #include <Kokkos_Core.hpp>

@@ -1,8 +1,8 @@
 //! \file fault_fold_state.cpp  Making and restoring the cached start of a fault stage.
 #include "bench/fault_fold_state.hpp"
 
-#include "core/scene_reader.hpp"
-#include "core/text_file.hpp"
+#include "core/scene/scene_reader.hpp"
+#include "core/io/text_file.hpp"
 #include "experiments/scenes/fault_fold.hpp"
 #include "experiments/scenes/run_checkpoint.hpp"
 #include "experiments/scenes/scene_run.hpp"

@@ -1,7 +1,7 @@
 #pragma once
 //! \file engine.hpp  The stepper: owns the state, neighbour list, bonds, walls and bodies, and
 //! advances them with velocity-Verlet. Host code; every per-particle or per-pair loop is a kernel.
-#include "core/checkpoint_io.hpp"
+#include "core/io/checkpoint_io.hpp"
 #include "kernels/bonds.hpp"
 #include "kernels/contact_law.hpp"
 #include "kernels/guard_domain.hpp"

@@ -1,7 +1,7 @@
 //! \file lammps_export.cpp  Writing a state for LAMMPS (see lammps_export.hpp).
 #include "kernels/lammps_export.hpp"
 
-#include "core/atomic_file.hpp"
+#include "core/io/atomic_file.hpp"
 
 #include <algorithm>
 #include <cmath>

@@ -1,6 +1,6 @@
 #pragma once
 //! \file particles.hpp  Turning host-side disc lists into particle state, and relabelling it.
-#include "core/packing.hpp"
+#include "core/geometry/packing.hpp"
 #include "kernels/state.hpp"
 
 #include <vector>

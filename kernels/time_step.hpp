@@ -29,7 +29,7 @@
 #include <string>
 #include <vector>
 
-#include "core/step_estimate.hpp"
+#include "core/spec/step_estimate.hpp"
 
 namespace stratadem {
 

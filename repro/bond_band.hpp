@@ -7,7 +7,7 @@
 //! layer or of a sliver merged into it) at most `surface_depth` below that horizon's surface. Unlike the
 //! offset criterion it sees only what broke: a layer that parts along a joint it was never bonded across
 //! has no broken bond there. A cover without bonds between its elements has no band.
-#include "core/snapshot_io.hpp"
+#include "core/io/snapshot_io.hpp"
 #include "repro/horizons.hpp"
 
 #include <vector>

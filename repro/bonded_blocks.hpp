@@ -4,7 +4,7 @@
 //! bonded in one piece is one block. Bonds form only between elements closer than the bond tolerance, so
 //! a loosely packed layer can come out of bonding as several blocks, joined across "joints" by contacts
 //! alone; such a joint parts without breaking a bond (docs/metrics.md, "The bonded blocks of a layer").
-#include "core/snapshot_io.hpp"
+#include "core/io/snapshot_io.hpp"
 
 #include <string>
 #include <vector>

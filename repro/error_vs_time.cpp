@@ -1,7 +1,7 @@
 //! \file error_vs_time.cpp  Levels of an error-vs-time study against their reference (see error_vs_time.hpp).
 #include "repro/error_vs_time.hpp"
 
-#include "core/resolution.hpp"
+#include "core/spec/resolution.hpp"
 
 #include "repro/ensemble.hpp"
 #include "repro/statistics.hpp"
@@ -84,7 +84,7 @@ std::string fmt_j(const json& v, const char* f = "%.3g")
     return v.is_number() ? fmt(v.get<double>(), f) : "–";
 }
 
-//! paper < medium < coarse (the order of core/resolution.hpp); an unknown name last.
+//! paper < medium < coarse (the order of core/spec/resolution.hpp); an unknown name last.
 int resolution_rank(const std::string& r)
 {
     const auto& names = resolution_names();

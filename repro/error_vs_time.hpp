@@ -11,7 +11,7 @@
 //! order given; nothing depends on the machine except the wall times that are passed in.
 #include <nlohmann/json.hpp>
 
-#include "core/step_estimate.hpp"
+#include "core/spec/step_estimate.hpp"
 
 #include <string>
 #include <vector>

@@ -1,7 +1,7 @@
 //! \file horizons.cpp  Horizon extraction: binning, running median, fault window, offset and split.
 #include "repro/horizons.hpp"
 
-#include "core/cell_key.hpp"
+#include "core/geometry/cell_key.hpp"
 
 #include "repro/disjoint_sets.hpp"
 

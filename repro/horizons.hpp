@@ -10,7 +10,7 @@
 //! highest top in that bin form the top row, and z_raw = median of their y + r. Bins with fewer than
 //! `min_elements` elements of the layer are dropped (NaN). z = running median of z_raw over `smooth_bins`
 //! bins, computed separately on each side of the fault once the horizon is offset.
-#include "core/snapshot_io.hpp"
+#include "core/io/snapshot_io.hpp"
 
 #include <cstdint>
 #include <limits>

@@ -1,7 +1,7 @@
 //! \file metrics.cpp  Dips, fold zones, widths, breaching, growth thickness and particle strain.
 #include "repro/metrics.hpp"
 
-#include "core/cell_key.hpp"
+#include "core/geometry/cell_key.hpp"
 
 #include "repro/fault_band.hpp"
 

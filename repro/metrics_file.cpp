@@ -2,8 +2,8 @@
 //! function that names its keys; the writer and the reader both go through it, so the two cannot drift.
 #include "repro/metrics_file.hpp"
 
-#include "core/atomic_file.hpp"
-#include "core/text_file.hpp"
+#include "core/io/atomic_file.hpp"
+#include "core/io/text_file.hpp"
 
 #include <cmath>
 #include <cstdio>

@@ -178,7 +178,7 @@ nlohmann::json metrics_json(const RunMetrics& metrics);
 //! Throws std::invalid_argument unless `j` is an object with "entries".
 RunMetrics metrics_from_json(const nlohmann::json& j);
 
-//! metrics_json, indented by one space, written atomically (core/atomic_file.hpp); throws std::runtime_error.
+//! metrics_json, indented by one space, written atomically (core/io/atomic_file.hpp); throws std::runtime_error.
 void write_metrics_file(const std::string& path, const RunMetrics& metrics);
 //! Throws std::exception when the file cannot be read or parsed, or has no "entries".
 RunMetrics read_metrics_file(const std::string& path);

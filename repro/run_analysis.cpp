@@ -1,9 +1,9 @@
 //! \file run_analysis.cpp  The analysis of a fault-fold run directory (see run_analysis.hpp).
 #include "repro/run_analysis.hpp"
 
-#include "core/scene_reader.hpp"
-#include "core/snapshot_io.hpp"
-#include "core/strain_map.hpp"
+#include "core/scene/scene_reader.hpp"
+#include "core/io/snapshot_io.hpp"
+#include "core/render/strain_map.hpp"
 #include "repro/run_summary.hpp"
 
 #include <algorithm>

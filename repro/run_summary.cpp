@@ -1,7 +1,7 @@
 //! \file run_summary.cpp  Entries and the summary of a run's metrics (see run_summary.hpp).
 #include "repro/run_summary.hpp"
 
-#include "core/scene_spec.hpp"
+#include "core/spec/scene_spec.hpp"
 
 #include <algorithm>
 #include <cmath>

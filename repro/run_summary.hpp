@@ -10,7 +10,7 @@
 
 namespace stratadem {
 
-struct FaultFoldSpec;  // core/scene_spec.hpp
+struct FaultFoldSpec;  // core/spec/scene_spec.hpp
 
 //! The section of a fault-fold scene; the canonical frame has the hanging wall on the right.
 RunGeometry run_geometry(const FaultFoldSpec& fault_fold);

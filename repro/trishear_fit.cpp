@@ -1,8 +1,8 @@
 //! \file trishear_fit.cpp  Trishear fitted to a run's pregrowth horizons (trishear_fit.hpp).
 #include "repro/trishear_fit.hpp"
 
-#include "core/atomic_file.hpp"
-#include "core/text_file.hpp"
+#include "core/io/atomic_file.hpp"
+#include "core/io/text_file.hpp"
 
 #include <Eigen/Eigenvalues>
 
@@ -140,6 +140,10 @@ TrishearInversionOptions trishear_options_for(const RunGeometry& g, double slip_
     o.tip_y = TrishearAxis::range(0.0, g.height_m, 5);
     o.dip_deg = s.fix_dip ? TrishearAxis::fixed(g.dip_deg) : TrishearAxis::range(60.0, 80.0, 3);
     o.slip = TrishearAxis::range(0.8 * slip_m, 1.2 * slip_m, 3);
+    // wider than invert_trishear's defaults: the DEM's early folds need P/S above 6 (a bonded cover's strain
+    // tip runs ahead at 5-6) and apical angles below 20 degrees
+    o.ps = TrishearAxis::range(0.0, 10.0, 21);
+    o.apical_deg = TrishearAxis::range(10.0, 120.0, 12);
     o.step_m = s.step_m;
     o.max_points_per_horizon = 0;  // subsampled here, per horizon
     o.normal = true;

@@ -45,8 +45,8 @@ struct TrishearFit {
 };
 
 //! The search a DEM section gets: the final tip within the cover (x from the basement tip to its up-dip
-//! projection at the top, ± 300 m; y from 0 to the cover's height), slip within ± 20 % of the run's, P/S 0–6,
-//! apical angle 20–120°, the dip the basement's or 60–80°.
+//! projection at the top, ± 300 m; y from 0 to the cover's height), slip within ± 20 % of the run's, P/S 0–10,
+//! apical angle 10–120°, the dip the basement's or 60–80°.
 TrishearInversionOptions trishear_options_for(const RunGeometry& g, double slip_m, const TrishearFitSettings& s);
 
 //! Fits the pregrowth horizons of the snapshot entry of `m` nearest `target_slip_m`. Throws

@@ -22,7 +22,7 @@ matplotlib.use(os.environ.get("MPLBACKEND", "Agg"))
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
-PREGROWTH = ("#f2d16b", "#c8553d")  # core/render.cpp: layers 0, 1 the first colour, 2, 3 the second, ...
+PREGROWTH = ("#f2d16b", "#c8553d")  # core/render/render.cpp: layers 0, 1 the first colour, 2, 3 the second, ...
 
 
 def fail(msg):

@@ -11,7 +11,7 @@
 #include "experiments/commands/trishear.hpp"
 #include "experiments/runtime/child_process.hpp"
 #include "experiments/runtime/exit_status.hpp"
-#include "core/provenance.hpp"
+#include "core/io/provenance.hpp"
 
 #include <CLI/CLI.hpp>
 #include <cstdio>

@@ -1,8 +1,8 @@
 #include "experiments/commands/lab.hpp"
 
-#include "core/config_error.hpp"
-#include "core/provenance.hpp"
-#include "core/scene_reader.hpp"
+#include "core/spec/config_error.hpp"
+#include "core/io/provenance.hpp"
+#include "core/scene/scene_reader.hpp"
 #include "experiments/rocklab/calibrate.hpp"
 #include "experiments/rocklab/repose.hpp"
 #include "experiments/rocklab/report.hpp"

@@ -1,9 +1,9 @@
 //! \file render.cpp  Re-renders the snapshots of a run directory.
 #include "experiments/commands/render.hpp"
 
-#include "core/render.hpp"
-#include "core/scene_reader.hpp"
-#include "core/snapshot_io.hpp"
+#include "core/render/render.hpp"
+#include "core/scene/scene_reader.hpp"
+#include "core/io/snapshot_io.hpp"
 #include "experiments/scenes/fault_fold.hpp"
 
 #include <algorithm>

@@ -1,6 +1,6 @@
 #include "experiments/rocklab/calibrate.hpp"
 
-#include "core/config_error.hpp"
+#include "core/spec/config_error.hpp"
 #include "experiments/rocklab/report.hpp"
 #include "experiments/runtime/run_directory.hpp"
 #include "experiments/scenes/scene_builder.hpp"

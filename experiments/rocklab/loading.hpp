@@ -2,7 +2,7 @@
 //! \file loading.hpp  Loading a lab sample between rigid platens at a constant strain rate (with
 //! a ramp), with free sides (unconfined) or with the lateral walls servo-controlled to a constant
 //! confining stress (biaxial), recording the stress-strain curve. SCIENCE.md §6.
-#include "core/lab_fit.hpp"
+#include "core/lab/lab_fit.hpp"
 #include "experiments/rocklab/sample.hpp"
 
 #include <functional>

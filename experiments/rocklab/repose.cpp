@@ -1,7 +1,7 @@
 #include "experiments/rocklab/repose.hpp"
 
-#include "core/config_error.hpp"
-#include "core/deposition.hpp"
+#include "core/spec/config_error.hpp"
+#include "core/geometry/deposition.hpp"
 #include "experiments/rocklab/report.hpp"
 #include "experiments/rocklab/sample.hpp"
 #include "kernels/diagnostics.hpp"

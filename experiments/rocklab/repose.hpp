@@ -4,7 +4,7 @@
 //! a rough floor (a fixed row of the smallest
 //! discs), collapses under gravity when its right side is released; once at rest, a line is fitted
 //! to the free surface between the crest (above 80% of the pile height) and the toe (below 20%).
-#include "core/scene_spec.hpp"
+#include "core/spec/scene_spec.hpp"
 #include "experiments/rocklab/tests.hpp"
 
 #include <nlohmann/json.hpp>

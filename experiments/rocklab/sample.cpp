@@ -1,7 +1,7 @@
 #include "experiments/rocklab/sample.hpp"
 
-#include "core/deposition.hpp"
-#include "core/packing.hpp"
+#include "core/geometry/deposition.hpp"
+#include "core/geometry/packing.hpp"
 #include "experiments/rocklab/walls.hpp"
 #include "kernels/diagnostics.hpp"
 #include "kernels/energy.hpp"
@@ -28,7 +28,7 @@ LabGeometry lab_geometry(const SceneSpec& spec)
 std::vector<PairRule> lab_pair_rules(const SceneSpec& spec)
 {
     std::vector<PairRule> rules = pair_rule_table(spec);
-    for (PairRule& r : rules) r.c0 *= cohesion_scale(spec.lab.resolution);  // core/resolution.hpp
+    for (PairRule& r : rules) r.c0 *= cohesion_scale(spec.lab.resolution);  // core/spec/resolution.hpp
     return rules;
 }
 

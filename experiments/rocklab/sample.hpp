@@ -5,8 +5,8 @@
 //!
 //! Walls (and their bodies, same index): 0 bottom platen, 1 top platen, 2 left, 3 right. Compressive
 //! stresses are positive.
-#include "core/packing.hpp"
-#include "core/scene_spec.hpp"
+#include "core/geometry/packing.hpp"
+#include "core/spec/scene_spec.hpp"
 #include "experiments/scenes/scene_builder.hpp"
 
 #include <vector>

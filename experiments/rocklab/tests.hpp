@@ -1,7 +1,7 @@
 #pragma once
 //! \file tests.hpp  The unconfined (UCS) and biaxial tests of a material at the scene's seed, and
 //! the bulk properties they give (SCIENCE.md §6). Stresses compressive positive, Pa.
-#include "core/lab_fit.hpp"
+#include "core/lab/lab_fit.hpp"
 #include "experiments/rocklab/loading.hpp"
 
 #include <functional>

@@ -1,7 +1,7 @@
 #pragma once
 //! \file walls.hpp  The four walls of a lab sample: where they are, the stress on each, and a
 //! servo that drives them to a target stress. Stresses compressive positive, Pa.
-#include "core/lab_spec.hpp"
+#include "core/spec/lab_spec.hpp"
 #include "experiments/rocklab/sample.hpp"
 
 namespace stratadem {

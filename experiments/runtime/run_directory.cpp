@@ -1,6 +1,6 @@
 #include "experiments/runtime/run_directory.hpp"
 
-#include "core/atomic_file.hpp"
+#include "core/io/atomic_file.hpp"
 
 #include <algorithm>
 #include <cerrno>

@@ -1,9 +1,9 @@
 #pragma once
 //! \file run_directory.hpp  The output folder of one run: created only once the scene has been
 //! validated and built, filled through atomic writes, so nothing half-written is ever left behind.
-#include "core/checkpoint_io.hpp"
-#include "core/provenance.hpp"
-#include "core/snapshot_io.hpp"
+#include "core/io/checkpoint_io.hpp"
+#include "core/io/provenance.hpp"
+#include "core/io/snapshot_io.hpp"
 
 #include <cstdio>
 #include <string>

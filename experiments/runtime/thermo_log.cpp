@@ -1,8 +1,8 @@
 //! \file thermo_log.cpp  thermo.csv (see thermo_log.hpp).
 #include "experiments/runtime/thermo_log.hpp"
 
-#include "core/atomic_file.hpp"
-#include "core/text_file.hpp"
+#include "core/io/atomic_file.hpp"
+#include "core/io/text_file.hpp"
 #include "kernels/bonds.hpp"
 #include "kernels/diagnostics.hpp"
 #include "kernels/energy_budget.hpp"

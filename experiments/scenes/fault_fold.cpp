@@ -1,10 +1,10 @@
 #include "experiments/scenes/fault_fold.hpp"
 
-#include "core/config_error.hpp"
-#include "core/deposition.hpp"
-#include "core/packing.hpp"
-#include "core/provenance.hpp"
-#include "core/render.hpp"
+#include "core/spec/config_error.hpp"
+#include "core/geometry/deposition.hpp"
+#include "core/geometry/packing.hpp"
+#include "core/io/provenance.hpp"
+#include "core/render/render.hpp"
 #include "experiments/runtime/engine_progress.hpp"
 #include "experiments/runtime/interrupt.hpp"
 #include "experiments/runtime/progress.hpp"
@@ -147,7 +147,7 @@ Scene build_fault_fold(const SceneSpec& spec)
             PairRule r;
             if (a < nm && b < nm) {
                 r = base[static_cast<std::size_t>(a) * nm + b];
-                r.c0 *= cohesion_scale(f.resolution);  // core/resolution.hpp
+                r.c0 *= cohesion_scale(f.resolution);  // core/spec/resolution.hpp
             } else {
                 const int other = a < nm ? a : b;
                 r.kn = spec.materials[other < nm ? other : 0].kn;

@@ -7,9 +7,9 @@
 //! `dip` towards the hanging wall. The footwall is fixed; the hanging-wall block and the right side
 //! wall translate by s (cos dip, -sin dip). The basement is rows of kinematic discs bonded to the
 //! lowest cover elements (the cover grips it); the side walls are smooth.
-#include "core/checkpoint_io.hpp"
-#include "core/scene_spec.hpp"
-#include "core/render.hpp"
+#include "core/io/checkpoint_io.hpp"
+#include "core/spec/scene_spec.hpp"
+#include "core/render/render.hpp"
 #include "experiments/scenes/scene_builder.hpp"
 
 namespace stratadem {

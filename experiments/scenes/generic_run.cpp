@@ -1,7 +1,7 @@
 //! \file generic_run.cpp  The stages of a generic scene (see generic_run.hpp).
 #include "experiments/scenes/generic_run.hpp"
 
-#include "core/provenance.hpp"
+#include "core/io/provenance.hpp"
 #include "experiments/runtime/engine_progress.hpp"
 #include "experiments/runtime/interrupt.hpp"
 #include "experiments/runtime/progress.hpp"

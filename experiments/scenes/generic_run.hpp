@@ -2,7 +2,7 @@
 //! \file generic_run.hpp  A generic scene's stages (docs/scenes.md, [stages]): settle with the bodies
 //! paused, layers by height, bonds and a new time step after settling, then the run; snapshots every
 //! output.snapshot_every, thermo.csv, and restart checkpoints. Fault-fold scenes run through fault_fold.hpp.
-#include "core/checkpoint_io.hpp"
+#include "core/io/checkpoint_io.hpp"
 #include "experiments/scenes/scene_builder.hpp"
 
 namespace stratadem {

@@ -1,7 +1,7 @@
 #pragma once
 //! \file run_checkpoint.hpp  Restart checkpoints of a running scene: when one is due, what goes in
 //! besides the runner's own schedule ("run.*" entries), and the newest good one to resume from.
-#include "core/checkpoint_io.hpp"
+#include "core/io/checkpoint_io.hpp"
 #include "experiments/scenes/scene_builder.hpp"
 
 #include <chrono>

@@ -1,8 +1,8 @@
 #include "experiments/scenes/scene_builder.hpp"
 
-#include "core/config_error.hpp"
-#include "core/packing.hpp"
-#include "core/particle_file.hpp"
+#include "core/spec/config_error.hpp"
+#include "core/geometry/packing.hpp"
+#include "core/scene/particle_file.hpp"
 #include "kernels/particles.hpp"
 
 #include <algorithm>

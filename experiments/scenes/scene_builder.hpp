@@ -1,8 +1,8 @@
 #pragma once
 //! \file scene_builder.hpp  SceneSpec -> a ready Engine: particles, materials and pair rules,
 //! walls, bodies, kinematic particles, and the time step (auto, or checked against the critical one).
-#include "core/scene_spec.hpp"
-#include "core/snapshot_io.hpp"
+#include "core/spec/scene_spec.hpp"
+#include "core/io/snapshot_io.hpp"
 #include "kernels/engine.hpp"
 
 #include <memory>

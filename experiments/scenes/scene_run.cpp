@@ -1,9 +1,9 @@
 //! \file scene_run.cpp  One run of a scene (see scene_run.hpp).
 #include "experiments/scenes/scene_run.hpp"
 
-#include "core/config_error.hpp"
-#include "core/provenance.hpp"
-#include "core/scene_reader.hpp"
+#include "core/spec/config_error.hpp"
+#include "core/io/provenance.hpp"
+#include "core/scene/scene_reader.hpp"
 #include "experiments/scenes/fault_fold.hpp"
 #include "experiments/scenes/generic_run.hpp"
 #include "experiments/runtime/interrupt.hpp"

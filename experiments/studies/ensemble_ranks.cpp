@@ -1,8 +1,8 @@
 //! \file ensemble_ranks.cpp  An ensemble's MPI ranks by environment (see ensemble_ranks.hpp).
 #include "experiments/studies/ensemble_ranks.hpp"
 
-#include "core/atomic_file.hpp"
-#include "core/text_file.hpp"
+#include "core/io/atomic_file.hpp"
+#include "core/io/text_file.hpp"
 #include "experiments/runtime/progress.hpp"
 #include "experiments/studies/ensemble_runner.hpp"
 

@@ -2,9 +2,9 @@
 //! the MPI ranks' markers, the statistics and their box plots (see ensemble_runner.hpp).
 #include "experiments/studies/ensemble_runner.hpp"
 
-#include "core/atomic_file.hpp"
-#include "core/scene_reader.hpp"
-#include "core/text_file.hpp"
+#include "core/io/atomic_file.hpp"
+#include "core/scene/scene_reader.hpp"
+#include "core/io/text_file.hpp"
 #include "experiments/runtime/child_process.hpp"
 #include "experiments/runtime/python_script.hpp"
 #include "experiments/runtime/run_directory.hpp"

@@ -1,10 +1,10 @@
 //! \file error_time_study.cpp  The error-vs-time study (see error_time_study.hpp).
 #include "experiments/studies/error_time_study.hpp"
 
-#include "core/atomic_file.hpp"
-#include "core/resolution.hpp"
-#include "core/scene_reader.hpp"
-#include "core/text_file.hpp"
+#include "core/io/atomic_file.hpp"
+#include "core/spec/resolution.hpp"
+#include "core/scene/scene_reader.hpp"
+#include "core/io/text_file.hpp"
 #include "experiments/runtime/child_process.hpp"
 #include "experiments/runtime/progress.hpp"
 #include "experiments/runtime/python_script.hpp"

@@ -1,8 +1,8 @@
 #include "experiments/studies/stability_run.hpp"
 
-#include "core/config_error.hpp"
-#include "core/scene_reader.hpp"
-#include "core/snapshot_io.hpp"
+#include "core/spec/config_error.hpp"
+#include "core/scene/scene_reader.hpp"
+#include "core/io/snapshot_io.hpp"
 #include "experiments/scenes/fault_fold.hpp"
 #include "experiments/scenes/scene_run.hpp"
 #include "experiments/scenes/scene_builder.hpp"

@@ -3,8 +3,8 @@
 //! `stratadem study stability`): reads and builds its scene, runs it, and measures energy, bonds,
 //! speeds, the dt onset or the offset error. What the case provokes (a refusal, the guard) is part of
 //! the result, never an exception.
-#include "core/checkpoint_io.hpp"
-#include "core/scene_spec.hpp"
+#include "core/io/checkpoint_io.hpp"
+#include "core/spec/scene_spec.hpp"
 #include "experiments/scenes/scene_builder.hpp"
 #include "experiments/studies/stability_cases.hpp"
 

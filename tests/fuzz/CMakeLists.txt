@@ -8,7 +8,9 @@ set(STRATADEM_FUZZ_SECONDS 60 CACHE STRING "Seconds each fuzz target runs in its
 
 # The readers and toml++ (header-only here, so that its parsing is instrumented too), without Kokkos,
 # HDF5 or the rest of core: they need none of it.
-add_library(stratadem_fuzz_readers STATIC ${CMAKE_SOURCE_DIR}/core/scene_reader.cpp ${CMAKE_SOURCE_DIR}/core/particle_file.cpp)
+add_library(stratadem_fuzz_readers STATIC ${CMAKE_SOURCE_DIR}/core/scene/scene_reader.cpp
+  ${CMAKE_SOURCE_DIR}/core/scene/scene_keys.cpp ${CMAKE_SOURCE_DIR}/core/scene/toml_table.cpp
+  ${CMAKE_SOURCE_DIR}/core/scene/particle_file.cpp)
 target_include_directories(stratadem_fuzz_readers
   PUBLIC ${CMAKE_SOURCE_DIR} PRIVATE $<TARGET_PROPERTY:tomlplusplus::tomlplusplus,INTERFACE_INCLUDE_DIRECTORIES>)
 target_compile_features(stratadem_fuzz_readers PUBLIC cxx_std_17)

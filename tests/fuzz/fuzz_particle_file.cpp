@@ -1,6 +1,6 @@
 // libFuzzer target: parse_particle_csv on arbitrary text. It may only ever throw ConfigError, and a
 // table it accepts must hold finite coordinates, radii > 0, known materials and layers >= 0.
-#include "core/particle_file.hpp"
+#include "core/scene/particle_file.hpp"
 
 #include <cmath>
 #include <cstdint>

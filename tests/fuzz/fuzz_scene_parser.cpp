@@ -1,6 +1,6 @@
 // libFuzzer target: parse_scene on arbitrary text. It may only ever throw ConfigError, and a scene it
 // accepts must read back from its resolved TOML to the same resolved TOML (docs/robustness.md).
-#include "core/scene_reader.hpp"
+#include "core/scene/scene_reader.hpp"
 
 #include <cstdint>
 #include <cstdio>

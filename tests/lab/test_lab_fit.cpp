@@ -1,6 +1,6 @@
-// The laboratory's curve analysis (core/lab_fit): the Mohr-Coulomb fit recovers a known friction
+// The laboratory's curve analysis (core/lab/lab_fit): the Mohr-Coulomb fit recovers a known friction
 // angle and cohesion from peak stresses exactly, and the 10-50% secant modulus of a curve.
-#include "core/lab_fit.hpp"
+#include "core/lab/lab_fit.hpp"
 
 #include <gtest/gtest.h>
 

@@ -1,7 +1,7 @@
 // The laboratory tests on real samples: the UCS-test modulus of a regular hexagonal bonded block
 // is 2 kn / sqrt(3) within 2%; the biaxial servo holds the confining stress within 2% during
 // loading; samples are cut at every resolution with the same size in element diameters.
-#include "core/scene_reader.hpp"
+#include "core/scene/scene_reader.hpp"
 #include "experiments/rocklab/sample.hpp"
 #include "experiments/rocklab/tests.hpp"
 

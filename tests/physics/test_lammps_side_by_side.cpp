@@ -7,7 +7,7 @@
 #include "../support/physics_helpers.hpp"
 #include "../support/scene_helpers.hpp"
 
-#include "core/packing.hpp"
+#include "core/geometry/packing.hpp"
 #include "kernels/diagnostics.hpp"
 #include "kernels/engine.hpp"
 #include "kernels/lammps_export.hpp"

@@ -3,7 +3,7 @@
 // two kinematic ones, a disc on a wall, the interior of a chain), above the true lambda_max of a hex
 // block and of a random pack (so its step is never longer than the true critical step), and the
 // engine's re-estimate at rebuilds and bonding stops a step that is too long.
-#include "core/packing.hpp"
+#include "core/geometry/packing.hpp"
 #include "../support/engine_fixtures.hpp"
 #include "../support/physics_helpers.hpp"
 

@@ -8,7 +8,7 @@
 #include "../support/engine_fixtures.hpp"
 #include "../support/physics_helpers.hpp"
 
-#include "core/packing.hpp"
+#include "core/geometry/packing.hpp"
 
 #include <gtest/gtest.h>
 

@@ -2,7 +2,7 @@
 // picks the lowest slot of equal values whichever way its join is called; deterministic_sum gives the
 // blocked sum as its buffer grows and shrinks; a list built with a reused workspace is the list built
 // with fresh arrays, and the list before it stays intact through the next build.
-#include "core/packing.hpp"
+#include "core/geometry/packing.hpp"
 #include "kernels/diagnostics.hpp"
 #include "kernels/neighbour_list.hpp"
 #include "kernels/particles.hpp"

@@ -5,7 +5,7 @@
 //   onset must be within 10% of the estimate;
 // - hex block: the estimate (Z = 6) is a Gershgorin bound, sqrt 2 below the lattice's exact bound
 //   2 / sqrt(6 kn / m); the onset must be within 10% of that exact bound, and above the estimate.
-#include "core/scene_reader.hpp"
+#include "core/scene/scene_reader.hpp"
 #include "experiments/scenes/scene_builder.hpp"
 #include "experiments/studies/stability_run.hpp"
 

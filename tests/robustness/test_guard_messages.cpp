@@ -1,8 +1,8 @@
 // The stability guard names the step, the particle and the cause: a particle leaving guard.domain,
 // a non-finite state, a runaway; guard.domain reads, round-trips and is refused when malformed.
 #include "../support/engine_fixtures.hpp"
-#include "core/config_error.hpp"
-#include "core/scene_reader.hpp"
+#include "core/spec/config_error.hpp"
+#include "core/scene/scene_reader.hpp"
 
 #include <gtest/gtest.h>
 

@@ -2,8 +2,8 @@
 // need not continue. A truncated newest checkpoint is refused with a message naming it and the one
 // before it is used (the run still ends bit-identical); with both damaged the resume stops with a
 // clear error and exit status 2, touching nothing. A flipped byte is caught by the checksum.
-#include "core/checkpoint_io.hpp"
-#include "core/provenance.hpp"
+#include "core/io/checkpoint_io.hpp"
+#include "core/io/provenance.hpp"
 #include "../support/restart_helpers.hpp"
 #include "../support/scene_helpers.hpp"
 

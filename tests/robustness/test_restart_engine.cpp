@@ -3,9 +3,9 @@
 // (particles in their slot order, contact history, bonds and their flags, neighbour list, walls,
 // bodies, counters). The scene is a generic one: a bonded block with friction under gravity, squeezed
 // by a moving wall until bonds break, reordered at every rebuild, so each of those arrays matters.
-#include "core/checkpoint_io.hpp"
-#include "core/provenance.hpp"
-#include "core/scene_reader.hpp"
+#include "core/io/checkpoint_io.hpp"
+#include "core/io/provenance.hpp"
+#include "core/scene/scene_reader.hpp"
 #include "experiments/scenes/scene_builder.hpp"
 #include "kernels/bonds.hpp"
 #include "../support/scene_helpers.hpp"

@@ -1,8 +1,8 @@
 // The checkpoint keys of [output]: defaults, SI ranges, the round trip through the resolved TOML,
 // and each refused in the kind of scene it does not belong to (slip in fault-fold scenes only,
 // model time in the others).
-#include "core/config_error.hpp"
-#include "core/scene_reader.hpp"
+#include "core/spec/config_error.hpp"
+#include "core/scene/scene_reader.hpp"
 #include "../support/scene_helpers.hpp"
 
 #include <gtest/gtest.h>

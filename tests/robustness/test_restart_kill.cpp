@@ -3,7 +3,7 @@
 // frame, including those after the depositions that follow the checkpoint it resumed from. Every
 // snapshot written before the kill is intact, readable and equal to the uninterrupted one. The same
 // for a run stopped by SIGINT or SIGTERM, which writes its own checkpoint first.
-#include "core/snapshot_io.hpp"
+#include "core/io/snapshot_io.hpp"
 #include "../support/restart_helpers.hpp"
 #include "../support/scene_helpers.hpp"
 

@@ -1,8 +1,8 @@
-// Growth-strata deposition (core/deposition.hpp): discs rest on the deposit, never above sea level
+// Growth-strata deposition (core/geometry/deposition.hpp): discs rest on the deposit, never above sea level
 // or overlapping, fill a known box of accommodation densely, and stop when it is full.
-#include "core/deposition.hpp"
-#include "core/packing.hpp"
-#include "core/random.hpp"
+#include "core/geometry/deposition.hpp"
+#include "core/geometry/packing.hpp"
+#include "core/geometry/random.hpp"
 
 #include <gtest/gtest.h>
 

@@ -2,9 +2,9 @@
 // experiments/fault_fold/flexural_slip_weak_growth.toml: the hanging wall moves exactly down the
 // dip, runs are bit-reproducible (and seed-dependent), the run directory holds what it should,
 // and bad input exits with status 2 leaving nothing behind.
-#include "core/provenance.hpp"
-#include "core/scene_reader.hpp"
-#include "core/snapshot_io.hpp"
+#include "core/io/provenance.hpp"
+#include "core/scene/scene_reader.hpp"
+#include "core/io/snapshot_io.hpp"
 #include "experiments/scenes/fault_fold.hpp"
 #include "experiments/runtime/run_directory.hpp"
 #include "experiments/scenes/scene_builder.hpp"

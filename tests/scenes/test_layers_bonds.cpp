@@ -1,6 +1,6 @@
 // Layer ids by height (assign_layers_by_height) and the within-layer bond rule (Engine::create_bonds
 // with PairRule bond = 2), checked exactly against a brute-force expectation on a small hand-made pack.
-#include "core/packing.hpp"
+#include "core/geometry/packing.hpp"
 #include "experiments/scenes/scene_builder.hpp"
 #include "kernels/engine.hpp"
 #include "kernels/particles.hpp"

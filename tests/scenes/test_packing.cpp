@@ -1,9 +1,9 @@
 // The deposition-built pregrowth pack of the fault-fold scene (build_fault_fold: discs deposited
 // onto the basement rows between smooth walls x in [0, W] up to the section height H, before any
 // settling) and the 1/r radius-class draw.
-#include "core/packing.hpp"
-#include "core/random.hpp"
-#include "core/scene_reader.hpp"
+#include "core/geometry/packing.hpp"
+#include "core/geometry/random.hpp"
+#include "core/scene/scene_reader.hpp"
 #include "experiments/scenes/fault_fold.hpp"
 #include "../support/scene_helpers.hpp"
 

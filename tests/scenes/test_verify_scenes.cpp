@@ -1,6 +1,6 @@
 // The verification scenes of experiments/verify run end to end through the `stratadem` program
 // (shortened with --set) and leave a complete run directory.
-#include "core/snapshot_io.hpp"
+#include "core/io/snapshot_io.hpp"
 
 #include <gtest/gtest.h>
 

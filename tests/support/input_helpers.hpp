@@ -1,7 +1,7 @@
 #pragma once
 // Helpers shared by the input tests (scene reader, include, particle file, bad input): the message of
 // a ConfigError, and a temporary folder named after the running test.
-#include "core/config_error.hpp"
+#include "core/spec/config_error.hpp"
 
 #include <gtest/gtest.h>
 

@@ -1,7 +1,7 @@
 #pragma once
 // Helpers of the restart tests (tests/robustness/test_restart_*.cpp): comparing the snapshots and
 // frames of two run directories bit for bit, and a few file manipulations.
-#include "core/snapshot_io.hpp"
+#include "core/io/snapshot_io.hpp"
 #include "scene_helpers.hpp"
 
 #include <filesystem>

@@ -2,9 +2,9 @@
 // Helpers shared by the scene tests (tests/scenes/): temporary directories (temp_dir.hpp), running the
 // stratadem binary, minimal fault-fold scene text and small-scene overrides, the pregrowth cover of a
 // built fault-fold scene, and bitwise comparison of snapshot frames.
-#include "core/packing.hpp"
-#include "core/snapshot_io.hpp"
-#include "core/text_file.hpp"
+#include "core/geometry/packing.hpp"
+#include "core/io/snapshot_io.hpp"
+#include "core/io/text_file.hpp"
 #include "experiments/scenes/scene_builder.hpp"
 #include "kernels/state.hpp"
 #include "tests/support/temp_dir.hpp"

@@ -1,8 +1,8 @@
 // Every input the fuzzers found (tests/fuzz/regressions/, see docs/robustness.md#fuzzing), read by the
 // scene parser and the particle-file reader: each is refused with a ConfigError or read cleanly (and a
 // scene read back from its resolved TOML). Under the asan preset UBSan also checks each read.
-#include "core/particle_file.hpp"
-#include "core/scene_reader.hpp"
+#include "core/scene/particle_file.hpp"
+#include "core/scene/scene_reader.hpp"
 
 #include <gtest/gtest.h>
 

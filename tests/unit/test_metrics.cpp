@@ -1,9 +1,9 @@
 // Structural metrics (repro/): horizons, dips, monocline widths, offsets, growth thickness and particle
 // strain on synthetic inputs with known answers; the analyse command end to end on a synthetic run.
-#include "core/atomic_file.hpp"
-#include "core/scene_reader.hpp"
-#include "core/snapshot_io.hpp"
-#include "core/strain_map.hpp"
+#include "core/io/atomic_file.hpp"
+#include "core/scene/scene_reader.hpp"
+#include "core/io/snapshot_io.hpp"
+#include "core/render/strain_map.hpp"
 #include "experiments/commands/analyse.hpp"
 #include "repro/bonded_blocks.hpp"
 #include "repro/horizons.hpp"

@@ -1,5 +1,5 @@
 // Particle CSV reader: columns in any order, materials by name or index, and every malformed file.
-#include "core/particle_file.hpp"
+#include "core/scene/particle_file.hpp"
 #include "tests/support/input_helpers.hpp"
 
 #include <gtest/gtest.h>

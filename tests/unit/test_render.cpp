@@ -1,6 +1,6 @@
 // Figures: PNG/SVG output of a Frame, its colours and true scale, and the `render` command over a run directory.
-#include "core/render.hpp"
-#include "core/snapshot_io.hpp"
+#include "core/render/render.hpp"
+#include "core/io/snapshot_io.hpp"
 #include "experiments/commands/render.hpp"
 #include "tests/support/temp_dir.hpp"
 

@@ -1,6 +1,6 @@
 // Scene `include`: materials and pair rules from other files, merged before the scene's own, and the
 // errors of a bad include (each naming the file, the key and the value).
-#include "core/scene_reader.hpp"
+#include "core/scene/scene_reader.hpp"
 #include "tests/support/input_helpers.hpp"
 
 #include <gtest/gtest.h>

@@ -1,7 +1,7 @@
-// The key tables of docs/scenes.md against the rows of core/scene_keys.cpp: the same keys in the same order,
+// The key tables of docs/scenes.md against the rows of core/scene/scene_keys.cpp: the same keys in the same order,
 // with the same types and defaults, and every row's resolved literal read back to the same value.
-#include "core/scene_keys.hpp"
-#include "core/scene_reader.hpp"
+#include "core/scene/scene_keys.hpp"
+#include "core/scene/scene_reader.hpp"
 
 #include <gtest/gtest.h>
 

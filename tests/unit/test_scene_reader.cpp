@@ -1,5 +1,5 @@
 // Scene TOML reader: defaults, overrides, round trip, and one test per malformed file in tests/data/bad.
-#include "core/scene_reader.hpp"
+#include "core/scene/scene_reader.hpp"
 #include "tests/support/input_helpers.hpp"
 
 #include <gtest/gtest.h>

@@ -1,7 +1,7 @@
 // Snapshot HDF5 I/O, atomic file writes, provenance and the XDMF index.
-#include "core/atomic_file.hpp"
-#include "core/provenance.hpp"
-#include "core/snapshot_io.hpp"
+#include "core/io/atomic_file.hpp"
+#include "core/io/provenance.hpp"
+#include "core/io/snapshot_io.hpp"
 #include "tests/support/temp_dir.hpp"
 
 #include <gtest/gtest.h>

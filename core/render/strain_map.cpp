@@ -1,8 +1,8 @@
 //! \file strain_map.cpp  Cairo drawing of particle strain maps (γ and dilatation panels).
-#include "strain_map.hpp"
+#include "core/render/strain_map.hpp"
 
-#include "atomic_file.hpp"
-#include "cairo_draw.hpp"
+#include "core/io/atomic_file.hpp"
+#include "core/render/cairo_draw.hpp"
 
 #include <cairo.h>
 

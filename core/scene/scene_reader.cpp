@@ -1,10 +1,10 @@
 //! \file scene_reader.cpp  Scene TOML reader: what spans tables (which tables a scene may have, arrays of
 //! tables, includes, unique names, --set overrides) and the resolved-config writer. Each table's keys are
 //! rows in scene_keys.cpp.
-#include "scene_reader.hpp"
+#include "core/scene/scene_reader.hpp"
 
-#include "scene_keys.hpp"
-#include "toml_table.hpp"
+#include "core/scene/scene_keys.hpp"
+#include "core/scene/toml_table.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -213,7 +213,7 @@ void read_fault_fold(const Tab& root, SceneSpec& s)
     read_keys(root.table("fault_fold"), s.fault_fold, s);
 }
 
-//! [lab]: the virtual rock laboratory (core/lab_spec.hpp). A lab scene has no particles or bodies
+//! [lab]: the virtual rock laboratory (core/spec/lab_spec.hpp). A lab scene has no particles or bodies
 //! of its own: `stratadem lab` cuts the sample and builds the platens.
 void read_lab(const Tab& root, SceneSpec& s)
 {

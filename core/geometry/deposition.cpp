@@ -1,6 +1,6 @@
-#include "core/deposition.hpp"
+#include "core/geometry/deposition.hpp"
 
-#include "core/cell_key.hpp"
+#include "core/geometry/cell_key.hpp"
 
 #include <algorithm>
 #include <cmath>

@@ -1,8 +1,8 @@
 #pragma once
 //! \file scene_reader.hpp  Scene TOML -> validated SceneSpec (defaults filled), and back to TOML.
 //! Every failure throws ConfigError naming the file, the dotted key, the value and what was expected.
-#include "config_error.hpp"
-#include "scene_spec.hpp"
+#include "core/spec/config_error.hpp"
+#include "core/spec/scene_spec.hpp"
 
 #include <cstdint>
 #include <optional>

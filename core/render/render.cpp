@@ -1,8 +1,8 @@
 //! \file render.cpp  Cairo drawing of a Frame: discs by package/layer, scale bar, title, overlays.
-#include "render.hpp"
+#include "core/render/render.hpp"
 
-#include "atomic_file.hpp"
-#include "cairo_draw.hpp"
+#include "core/io/atomic_file.hpp"
+#include "core/render/cairo_draw.hpp"
 
 #include <cairo-svg.h>
 #include <cairo.h>

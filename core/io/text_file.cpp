@@ -1,4 +1,4 @@
-#include "core/text_file.hpp"
+#include "core/io/text_file.hpp"
 
 #include <fstream>
 #include <sstream>

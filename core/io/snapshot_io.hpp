@@ -13,7 +13,7 @@
 //! Numeric datasets of >= 1024 rows are chunked and shuffle+deflate(1) compressed (lossless: doubles round-trip
 //! bit-exactly); smaller ones are contiguous.
 //! The HDF5 library used here is not thread-safe in general: call these from one thread at a time.
-#include "provenance.hpp"
+#include "core/io/provenance.hpp"
 
 #include <cstdint>
 #include <limits>

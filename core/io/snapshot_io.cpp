@@ -1,8 +1,8 @@
 //! \file snapshot_io.cpp  HDF5 (C API) snapshot writer/reader and the XDMF index writer.
-#include "snapshot_io.hpp"
+#include "core/io/snapshot_io.hpp"
 
-#include "atomic_file.hpp"
-#include "hdf5_util.hpp"
+#include "core/io/atomic_file.hpp"
+#include "core/io/hdf5_util.hpp"
 
 #include <hdf5.h>
 

@@ -1,4 +1,4 @@
-#include "core/packing.hpp"
+#include "core/geometry/packing.hpp"
 
 #include <algorithm>
 #include <cmath>

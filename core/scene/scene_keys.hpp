@@ -5,8 +5,8 @@
 //! from its rows. The reader (scene_reader.cpp) keeps only what spans tables: which tables a scene may have,
 //! arrays of tables, includes, name uniqueness, --set. tests/unit/test_scene_keys.cpp checks that
 //! docs/scenes.md lists exactly these keys, with these types and defaults.
-#include "scene_spec.hpp"
-#include "toml_table.hpp"
+#include "core/spec/scene_spec.hpp"
+#include "core/scene/toml_table.hpp"
 
 #include <functional>
 #include <optional>

@@ -1,9 +1,9 @@
 #pragma once
 //! \file scene_spec.hpp  The typed, validated description of a scene (SI units, defaults filled).
 //! Produced by read_scene() from a TOML file; consumed by build_scene(). Every field names its unit.
-#include "lab_spec.hpp"
-#include "step_estimate.hpp"
-#include "vec2.hpp"
+#include "core/spec/lab_spec.hpp"
+#include "core/spec/step_estimate.hpp"
+#include "core/geometry/vec2.hpp"
 
 #include <cstdint>
 #include <string>
@@ -116,7 +116,7 @@ struct TimeSpec {
     double dt = 0;             //!< s, used when dt_auto is false; refused above the critical step
     double safety = 0.35;      //!< dt = safety * critical step when auto
     int min_coordination = 6;  //!< coordination assumed at least, for the global critical-step estimate
-    StepEstimate estimate = StepEstimate::global;  //!< critical-step estimate (core/step_estimate.hpp)
+    StepEstimate estimate = StepEstimate::global;  //!< critical-step estimate (core/spec/step_estimate.hpp)
 };
 
 //! The run: optional settling (bodies paused), bond creation, then the loading stage.
@@ -188,7 +188,7 @@ struct FaultFoldSpec {
     double deposit_settle_speed = 0.01;  //!< m/s: ... ends once every particle is slower
     double snapshot_every = 250.0;       //!< m of slip between full snapshots
     double frame_every = 25.0;           //!< m of slip between light frames
-    //! Length scale factor of the resolution: 1, 2 or 4 (core/resolution.hpp).
+    //! Length scale factor of the resolution: 1, 2 or 4 (core/spec/resolution.hpp).
     double scale() const { return length_scale(resolution); }
 };
 

@@ -1,5 +1,5 @@
 //! \file particle_file.cpp  Particle CSV reader.
-#include "particle_file.hpp"
+#include "core/scene/particle_file.hpp"
 
 #include <algorithm>
 #include <array>

@@ -10,7 +10,7 @@
 //!   /<name>          one dataset per entry: float64, int32, int64, or a 1-element string
 //! The names are the writer's (e.g. "engine.x", "run.next_snapshot"); a reader asks for the ones it
 //! knows by name and gets an error naming the file and entry when one is missing.
-#include "provenance.hpp"
+#include "core/io/provenance.hpp"
 
 #include <cstdint>
 #include <map>
@@ -52,7 +52,7 @@ struct Checkpoint {
 //! FNV-1a 64 of the whole content (what the `checksum` attribute holds).
 std::uint64_t checkpoint_checksum(const Checkpoint& c);
 
-//! Writes `c` to `path` through a temp file, fsync and rename (core/atomic_file.hpp): `path` is the old
+//! Writes `c` to `path` through a temp file, fsync and rename (core/io/atomic_file.hpp): `path` is the old
 //! file or the complete new one. Throws std::runtime_error naming the path.
 void write_checkpoint(const std::string& path, const Checkpoint& c, const Provenance& prov);
 

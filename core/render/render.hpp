@@ -11,7 +11,7 @@
 //! A title sits above the section (figure_title()); below it a distance scale bar (a round length: 1, 2 or
 //! 5 x 10^k m) and a legend of the packages present (and the basement, when drawn). Optional overlays: the
 //! sea level (dashed, from the frame) and the basement fault trace (dashed, from the options).
-#include "snapshot_io.hpp"
+#include "core/io/snapshot_io.hpp"
 
 #include <cstdint>
 #include <limits>

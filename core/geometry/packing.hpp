@@ -1,6 +1,6 @@
 #pragma once
 //! \file packing.hpp  Initial particle arrangements: random polydisperse packs and hexagonal blocks.
-#include "core/random.hpp"
+#include "core/geometry/random.hpp"
 
 #include <vector>
 

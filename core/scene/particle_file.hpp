@@ -2,7 +2,7 @@
 //! \file particle_file.hpp  Particle CSV files: header x,y,r[,material][,layer] in any order (SI units).
 //! Blank lines and lines starting with '#' are ignored. Every failure throws ConfigError naming the
 //! file, the line, the column and the value.
-#include "config_error.hpp"
+#include "core/spec/config_error.hpp"
 
 #include <string>
 #include <vector>

@@ -1,5 +1,5 @@
 //! \file provenance.cpp  make_provenance() and provenance_text().
-#include "provenance.hpp"
+#include "core/io/provenance.hpp"
 
 #include <Kokkos_Core.hpp>
 

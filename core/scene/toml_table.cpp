@@ -1,5 +1,5 @@
 //! \file toml_table.cpp  TOML literals, messages and parsing for the scene reader.
-#include "toml_table.hpp"
+#include "core/scene/toml_table.hpp"
 
 #include <cstdio>
 #include <cstdlib>

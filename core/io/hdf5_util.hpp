@@ -3,7 +3,7 @@
 //! checkpoint files (core-internal: only core/*.cpp include it). Every helper takes `where`, the
 //! already formatted name of the file for messages (e.g. "snapshot 'run/snap_0001.h5'"), and throws
 //! std::runtime_error("<where>: <what> (HDF5: <innermost reason>)") on failure.
-#include "provenance.hpp"
+#include "core/io/provenance.hpp"
 
 #include <hdf5.h>
 
@@ -152,7 +152,7 @@ template <class T> std::vector<T> read_dataset(hid_t file, const char* name, hsi
 }
 std::vector<std::string> read_string_dataset(hid_t file, const char* name, const std::string& where);
 
-//! Writes `path` atomically (core/atomic_file.hpp): a temp file gets the root attributes format and
+//! Writes `path` atomically (core/io/atomic_file.hpp): a temp file gets the root attributes format and
 //! the provenance, then whatever `body` writes; it is closed, fsync'ed and renamed into place.
 void write_tagged_file(const std::string& path, const std::string& where, const std::string& format,
                        const Provenance& prov, const std::function<void(hid_t file)>& body);

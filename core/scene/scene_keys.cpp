@@ -1,6 +1,6 @@
 //! \file scene_keys.cpp  The rows of every scene table (scene_keys.hpp). Units in the rows are the SI units
 //! the error messages name; the defaults are those of the spec structs in scene_spec.hpp and lab_spec.hpp.
-#include "scene_keys.hpp"
+#include "core/scene/scene_keys.hpp"
 
 #include <cmath>
 

@@ -2,7 +2,7 @@
 //! \file lab_spec.hpp  The virtual rock laboratory's settings (a scene's [lab] table, SI units):
 //! the sample cut from the experiments' packing generator at a resolution, its loading, and the
 //! angle-of-repose pile. See docs/calibration.md.
-#include "core/resolution.hpp"
+#include "core/spec/resolution.hpp"
 
 #include <string>
 #include <vector>
@@ -15,7 +15,7 @@ enum class LabPacking { deposit = 0, hex = 1 };
 struct LabSpec {
     bool enabled = false;                       //!< true when the scene has a [lab] table
     std::string material;                       //!< name of the [[material]] under test (required)
-    Resolution resolution = Resolution::paper;  //!< radii x1, x2, x4 (core/resolution.hpp)
+    Resolution resolution = Resolution::paper;  //!< radii x1, x2, x4 (core/spec/resolution.hpp)
     double radius_min = 6.25;                   //!< m at paper resolution (as [fault_fold])
     double radius_max = 15.625;                 //!< m at paper resolution
     int radius_classes = 4;                     //!< equally spaced radius sizes, drawn with weights 1/r
@@ -40,7 +40,7 @@ struct LabSpec {
     double repose_aspect = 1.0;            //!< repose: column height / width
     double repose_time = 400.0;            //!< repose: s of model time the pile is given to come to rest (upper bound)
     double repose_max_speed = 0.01;        //!< repose: m/s, the pile is at rest once every element is slower
-    //! Length scale factor of the resolution: 1, 2 or 4 (core/resolution.hpp).
+    //! Length scale factor of the resolution: 1, 2 or 4 (core/spec/resolution.hpp).
     double scale() const { return length_scale(resolution); }
 };
 

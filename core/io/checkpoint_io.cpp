@@ -1,7 +1,7 @@
 //! \file checkpoint_io.cpp  HDF5 checkpoint writer/reader with a content checksum.
-#include "checkpoint_io.hpp"
+#include "core/io/checkpoint_io.hpp"
 
-#include "hdf5_util.hpp"
+#include "core/io/hdf5_util.hpp"
 
 #include <stdexcept>
 

@@ -1,9 +1,9 @@
 #pragma once
 //! \file toml_table.hpp  Typed, range-checked reading of TOML tables with messages that name the file, the
 //! dotted key, the value and what was expected (ConfigError); TOML literals that read back exactly; parsing.
-//! Host-only, used by the scene reader (core/scene_reader.cpp, core/scene_keys.cpp).
-#include "config_error.hpp"
-#include "vec2.hpp"
+//! Host-only, used by the scene reader (core/scene/scene_reader.cpp, core/scene/scene_keys.cpp).
+#include "core/spec/config_error.hpp"
+#include "core/geometry/vec2.hpp"
 
 #include <toml++/toml.h>
 

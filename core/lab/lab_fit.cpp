@@ -1,4 +1,4 @@
-#include "core/lab_fit.hpp"
+#include "core/lab/lab_fit.hpp"
 
 #include <cmath>
 

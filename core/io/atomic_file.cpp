@@ -1,5 +1,5 @@
 //! \file atomic_file.cpp  POSIX implementation of write-temp, fsync, rename, fsync-directory.
-#include "atomic_file.hpp"
+#include "core/io/atomic_file.hpp"
 
 #include <cerrno>
 #include <cstring>

@@ -3,7 +3,7 @@
 //! random radius are placed one at a time at the lowest free spot where they rest on the deposit
 //! (touching two discs, or a disc and a side wall, between its supports), until no disc fits below
 //! sea level. Host-side geometry; deterministic for a seed.
-#include "core/packing.hpp"
+#include "core/geometry/packing.hpp"
 
 #include <functional>
 #include <vector>

@@ -1,7 +1,7 @@
 //! \file hdf5_util.cpp  RAII handles, typed attributes and datasets over the HDF5 C API.
-#include "hdf5_util.hpp"
+#include "core/io/hdf5_util.hpp"
 
-#include "atomic_file.hpp"
+#include "core/io/atomic_file.hpp"
 
 #include <algorithm>
 #include <cerrno>

@@ -1,4 +1,4 @@
-#include "core/cairo_draw.hpp"
+#include "core/render/cairo_draw.hpp"
 
 namespace stratadem {
 
