@@ -13,20 +13,16 @@
 
 namespace stratadem {
 
-ReposeResult lab_repose(const SceneSpec& spec_in, const LabProgress& progress)
+namespace {
+
+//! The column of the material without its bonds and cohesion, deposited between x = 0 and `width` on a
+//! kinematic floor row (body 0, at rest) of `floor_length`, beside a wall at x = 0; its dt chosen.
+Scene repose_scene(SceneSpec spec, const LabGeometry& g, double width, double height, double floor_length,
+                   std::size_t& columns_elements)
 {
-    SceneSpec spec = spec_in;
     const int mat = material_index(spec, spec.lab.material, "lab.material");
     spec.materials[mat].bond = BondRule::none;  // the pile is the material without its bonds and
     spec.materials[mat].c0 = 0.0;               // cohesion: what is left is its residual friction
-    if (!(std::hypot(spec.gravity.x, spec.gravity.y) > 0))
-        throw ConfigError(spec.source_file, "scene.gravity", "[0, 0]", "a non-zero gravity for the repose test");
-    const LabGeometry g = lab_geometry(spec);
-    const double width = spec.lab.repose_width_diameters * 2 * g.mean_radius;
-    const double height = spec.lab.repose_aspect * width;
-    const double floor_length = width + 6 * height + 4 * g.rmax;  // room for the run-out
-
-    // column deposited between x = 0 and `width` on the floor row; the floor is kinematic (body 0, at rest)
     const std::vector<Disc> floor = floor_row(floor_length, g.rmin);
     DepositionLimits lim;
     lim.x_left = 0;
@@ -35,12 +31,12 @@ ReposeResult lab_repose(const SceneSpec& spec_in, const LabProgress& progress)
     Random rng(spec.seed);
     const RadiusDraw draw(g.rmin, g.rmax, spec.lab.radius_classes);
     std::vector<Disc> all = deposit(floor, lim, draw.sizes(), [&] { return draw.next(rng); });
-    const std::size_t ncol = all.size();
+    columns_elements = all.size();
     all.insert(all.end(), floor.begin(), floor.end());
     std::vector<double> density;
     for (const auto& m : spec.materials) density.push_back(m.density);
     HostState h = make_particles(all, density, std::vector<int>(all.size(), mat));
-    for (std::size_t i = ncol; i < all.size(); ++i) h.body(i) = 0;
+    for (std::size_t i = columns_elements; i < all.size(); ++i) h.body(i) = 0;
 
     const std::vector<PairRule> rules = lab_pair_rules(spec);
     const double kn = spec.materials[mat].kn;
@@ -50,23 +46,22 @@ ReposeResult lab_repose(const SceneSpec& spec_in, const LabProgress& progress)
     scene.engine = std::make_unique<Engine>(engine_params(spec), h, rules, static_cast<int>(spec.materials.size()),
                                             walls, std::vector<Body>(1));
     choose_time_step(scene, "repose");
-    Engine& e = *scene.engine;
+    return scene;
+}
 
-    ReposeResult res;
-    res.elements = static_cast<int>(ncol);
-    if (progress) {
-        char line[160];
-        std::snprintf(line, sizeof line, "repose: column %.0f x %.0f m, %zu elements, dt %.3g s", width, height, ncol,
-                      scene.dt);
-        progress(line);
-    }
+//! Runs the collapse until every element is slower than lab.repose_max_speed (after 10 s at least) or
+//! lab.repose_time; sets at_rest, final_max_speed and settle_time.
+void collapse(Scene& scene, const LabProgress& progress, ReposeResult& res)
+{
+    Engine& e = *scene.engine;
+    const LabSpec& lab = scene.spec.lab;
     const long chunk = std::max(1L, static_cast<long>(std::lround(1.0 / scene.dt)));  // about 1 s
     const double t0 = e.time();
-    while (e.time() - t0 < spec.lab.repose_time) {
+    while (e.time() - t0 < lab.repose_time) {
         e.run(chunk);
         res.final_max_speed = fastest_particle(e.state()).speed;
         // at rest: every element slow, and not merely at the turning point of the first collapse
-        if (e.time() - t0 > 10.0 && res.final_max_speed < spec.lab.repose_max_speed) {
+        if (e.time() - t0 > 10.0 && res.final_max_speed < lab.repose_max_speed) {
             res.at_rest = true;
             break;
         }
@@ -78,10 +73,12 @@ ReposeResult lab_repose(const SceneSpec& spec_in, const LabProgress& progress)
         }
     }
     res.settle_time = e.time() - t0;
+}
 
-    // surface: the highest disc top in each column 2 r_max wide
-    const HostState s = to_host(e.state());
-    const double col = 2 * g.rmax;
+//! The surface of the pile: the highest disc top in each column 2 r_max wide; its height and run-out.
+void pile_surface(const HostState& s, double rmax, double floor_length, ReposeResult& res)
+{
+    const double col = 2 * rmax;
     std::vector<double> top(static_cast<std::size_t>(floor_length / col) + 1, -1e300);
     for (int i = 0; i < s.n; ++i) {
         if (s.body(i) >= 0) continue;
@@ -96,7 +93,12 @@ ReposeResult lab_repose(const SceneSpec& spec_in, const LabProgress& progress)
             res.surface_y.push_back(top[c]);
             res.pile_height = std::max(res.pile_height, top[c]);
         }
-    // fit between the crest and the toe (the outermost columns above 80% and below 20% of the height)
+}
+
+//! The angle of repose: a line fitted between the crest and the toe (the outermost columns above 80% and
+//! below 20% of the pile's height), and its r^2.
+void fit_repose_angle(ReposeResult& res)
+{
     std::size_t first = 0, last = res.surface_x.size();
     for (std::size_t k = 0; k < res.surface_x.size(); ++k)
         if (res.surface_y[k] >= 0.8 * res.pile_height) first = k;
@@ -115,6 +117,32 @@ ReposeResult lab_repose(const SceneSpec& spec_in, const LabProgress& progress)
         const double vy = n * syy - sy * sy;
         res.fit_r2 = vy > 0 ? (n * sxy - sx * sy) * (n * sxy - sx * sy) / (den * vy) : 1.0;
     }
+}
+
+}  // namespace
+
+ReposeResult lab_repose(const SceneSpec& spec, const LabProgress& progress)
+{
+    if (!(std::hypot(spec.gravity.x, spec.gravity.y) > 0))
+        throw ConfigError(spec.source_file, "scene.gravity", "[0, 0]", "a non-zero gravity for the repose test");
+    const LabGeometry g = lab_geometry(spec);
+    const double width = spec.lab.repose_width_diameters * 2 * g.mean_radius;
+    const double height = spec.lab.repose_aspect * width;
+    const double floor_length = width + 6 * height + 4 * g.rmax;  // room for the run-out
+    std::size_t ncol = 0;
+    Scene scene = repose_scene(spec, g, width, height, floor_length, ncol);
+
+    ReposeResult res;
+    res.elements = static_cast<int>(ncol);
+    if (progress) {
+        char line[160];
+        std::snprintf(line, sizeof line, "repose: column %.0f x %.0f m, %zu elements, dt %.3g s", width, height, ncol,
+                      scene.dt);
+        progress(line);
+    }
+    collapse(scene, progress, res);
+    pile_surface(to_host(scene.engine->state()), g.rmax, floor_length, res);
+    fit_repose_angle(res);
     return res;
 }
 

@@ -167,6 +167,100 @@ std::vector<StabilityCase> stability_cases()
     return cs;
 }
 
+namespace {
+
+//! "" when a refused case was refused as expected (message, exit status, no run directory left), else why not.
+std::string refusal_problem(const StabilityCase& c, const CaseResult& r)
+{
+    if (r.message.find(c.must_mention) == std::string::npos) return "the message does not name " + c.must_mention;
+    if (c.mode == CaseMode::command && !status_is(r.exit_status, ExitStatus::bad_input))
+        return "exit status " + std::to_string(r.exit_status) + ", not 2";
+    if (r.run_directory_left) return "a run directory was left behind";
+    return "";
+}
+
+//! "" when the guard stopped the case as expected (step, particle and what it names, exit status), else why not.
+std::string guard_problem(const StabilityCase& c, const CaseResult& r)
+{
+    if (!std::regex_search(r.message, std::regex("at step [0-9]+"))) return "the message does not name the step";
+    if (!std::regex_search(r.message, std::regex("particle id [0-9]+")))
+        return "the message does not name the particle";
+    if (r.message.find(c.must_mention) == std::string::npos) return "the message does not name " + c.must_mention;
+    if (c.mode == CaseMode::command && !status_is(r.exit_status, ExitStatus::guard))
+        return "exit status " + std::to_string(r.exit_status) + ", not 3";
+    return "";
+}
+
+//! An onset case: the measured onset within its tolerance of the reference, and not below the estimate.
+//! Sets `why` or returns the failure.
+std::string onset_problem(const StabilityCase& c, const CaseResult& r, std::string& why)
+{
+    const double f = 0.5 * (r.onset_stable + r.onset_unstable);
+    const double err = f / c.onset_reference - 1.0;
+    if (!(std::fabs(err) <= c.onset_tolerance))
+        return "onset at " + fmt("%.4f", f) + " x estimate, " + fmt("%+.1f%%", 100 * err) + " from " +
+               c.onset_reference_text;
+    if (!(r.onset_unstable >= 1.0)) return "unstable below the estimate (" + fmt("%.4f", r.onset_unstable) + ")";
+    why = "onset " + fmt("%.4f", f) + " x estimate, " + fmt("%+.2f%%", 100 * err) + " from " + c.onset_reference_text;
+    return "";
+}
+
+//! A margin case: bounded below the onset, every run above it stopped by the guard naming step and particle.
+//! Sets `why` or returns the failure.
+std::string margin_problem(const StabilityCase& c, const CaseResult& r, std::string& why)
+{
+    if (!(r.onset_stable >= 1.0)) return "unstable below the estimate (" + fmt("%.4f", r.onset_stable) + ")";
+    if (r.margin.size() != c.margin_factors.size()) return "the runs at factors of the estimate are missing";
+    const double onset = 0.5 * (r.onset_stable + r.onset_unstable);
+    why = "onset " + fmt("%.4f", onset) + " x local estimate = " + fmt("%.4f", onset * r.dt_critical / r.dt_global) +
+          " x global = " + fmt("%.4f", onset * r.dt_critical / r.dt_power) + " x power iteration";
+    for (std::size_t k = 0; k < r.margin.size(); ++k) {
+        const FactorRun& f = r.margin[k];
+        const std::string at = fmt("%g x", f.factor);
+        const bool caught = f.outcome == "guard" && std::regex_search(f.message, std::regex("at step [0-9]+")) &&
+                            std::regex_search(f.message, std::regex("particle id [0-9]+"));
+        if (k == 0 || f.factor < r.onset_stable) {
+            if (f.outcome != "stable") return at + " (below the onset) " + f.outcome + ": " + f.message;
+            why += "; " + at + " bounded for " + std::to_string(f.steps) + " steps";
+        } else if (f.factor > r.onset_unstable) {
+            if (!caught) return at + " (above the onset) not stopped by the guard naming step and particle: " + f.outcome;
+            why += "; " + at + " stopped by the guard at step " + std::to_string(f.steps);
+        }
+    }
+    return "";
+}
+
+//! The checks any stable case may carry: energy growth and drift, broken bonds, the offset reference.
+//! Extends `why` or returns the failure.
+std::string stable_checks_problem(const StabilityCase& c, const CaseResult& r, std::string& why)
+{
+    if (r.energy && c.max_growth >= 0) {
+        if (!(r.growth() <= c.max_growth))
+            return "energy grew by " + fmt("%.3g", r.growth()) + " of the energy moved (at most " +
+                   fmt("%.3g", c.max_growth) + ")";
+        if (c.max_drift >= 0 && !(std::fabs(r.drift()) <= c.max_drift))
+            return "energy drift " + fmt("%.3g", r.drift()) + " (at most " + fmt("%.3g", c.max_drift) + ")";
+        why = "energy growth " + fmt("%.2g", r.growth()) + ", drift " + fmt("%.2g", r.drift());
+    }
+    if (c.min_broken_fraction >= 0) {
+        const double frac = r.bonds > 0 ? double(r.broken) / r.bonds : 0.0;
+        if (!(frac >= c.min_broken_fraction))
+            return std::to_string(r.broken) + " of " + std::to_string(r.bonds) + " bonds broken";
+        why += std::string(why.empty() ? "" : "; ") + "all " + std::to_string(r.bonds) +
+               " bonds broken between steps " + std::to_string(r.first_break_step) + " and " +
+               std::to_string(r.all_broken_step);
+    }
+    if (c.mode == CaseMode::offset) {
+        if (!(r.offset_error >= 0 && r.offset_error <= c.max_offset_error))
+            return "positions differ from the reference by " + fmt("%.3g", r.offset_error) + " m";
+        why += std::string(why.empty() ? "" : "; ") + "largest difference from the scene at the origin " +
+               fmt("%.2g", r.offset_error) + " m";
+    }
+    return "";
+}
+
+}  // namespace
+
 void judge(const StabilityCase& c, CaseResult& r)
 {
     auto fail = [&](const std::string& why) {
@@ -181,85 +275,21 @@ void judge(const StabilityCase& c, CaseResult& r)
     if (r.outcome != want)
         return fail("expected " + want + ", got " + r.outcome + (r.message.empty() ? "" : ": " + r.message));
     if (c.expect == Expect::refused) {
-        if (r.message.find(c.must_mention) == std::string::npos)
-            return fail("the message does not name " + c.must_mention);
-        if (c.mode == CaseMode::command && !status_is(r.exit_status, ExitStatus::bad_input))
-            return fail("exit status " + std::to_string(r.exit_status) + ", not 2");
-        if (r.run_directory_left) return fail("a run directory was left behind");
-        r.verdict = "refused, naming " + c.must_mention;
-        return;
+        const std::string problem = refusal_problem(c, r);
+        return problem.empty() ? void(r.verdict = "refused, naming " + c.must_mention) : fail(problem);
     }
     if (c.expect == Expect::guard) {
-        if (!std::regex_search(r.message, std::regex("at step [0-9]+")))
-            return fail("the message does not name the step");
-        if (!std::regex_search(r.message, std::regex("particle id [0-9]+")))
-            return fail("the message does not name the particle");
-        if (r.message.find(c.must_mention) == std::string::npos)
-            return fail("the message does not name " + c.must_mention);
-        if (c.mode == CaseMode::command && !status_is(r.exit_status, ExitStatus::guard))
-            return fail("exit status " + std::to_string(r.exit_status) + ", not 3");
-        r.verdict = "stopped by the guard: step, particle, " + c.must_mention;
-        return;
+        const std::string problem = guard_problem(c, r);
+        return problem.empty() ? void(r.verdict = "stopped by the guard: step, particle, " + c.must_mention)
+                               : fail(problem);
     }
     if (c.mode == CaseMode::command && !status_is(r.exit_status, ExitStatus::done))
         return fail("exit status " + std::to_string(r.exit_status));
-    std::string why;
-    if (c.mode == CaseMode::onset) {
-        const double f = 0.5 * (r.onset_stable + r.onset_unstable);
-        const double err = f / c.onset_reference - 1.0;
-        if (!(std::fabs(err) <= c.onset_tolerance))
-            return fail("onset at " + fmt("%.4f", f) + " x estimate, " + fmt("%+.1f%%", 100 * err) + " from " +
-                        c.onset_reference_text);
-        if (!(r.onset_unstable >= 1.0))
-            return fail("unstable below the estimate (" + fmt("%.4f", r.onset_unstable) + ")");
-        why =
-            "onset " + fmt("%.4f", f) + " x estimate, " + fmt("%+.2f%%", 100 * err) + " from " + c.onset_reference_text;
-    }
-    if (c.mode == CaseMode::margin) {
-        if (!(r.onset_stable >= 1.0)) return fail("unstable below the estimate (" + fmt("%.4f", r.onset_stable) + ")");
-        if (r.margin.size() != c.margin_factors.size()) return fail("the runs at factors of the estimate are missing");
-        const double onset = 0.5 * (r.onset_stable + r.onset_unstable);
-        why = "onset " + fmt("%.4f", onset) +
-              " x local estimate = " + fmt("%.4f", onset * r.dt_critical / r.dt_global) +
-              " x global = " + fmt("%.4f", onset * r.dt_critical / r.dt_power) + " x power iteration";
-        for (std::size_t k = 0; k < r.margin.size(); ++k) {
-            const FactorRun& f = r.margin[k];
-            const std::string at = fmt("%g x", f.factor);
-            const bool caught = f.outcome == "guard" && std::regex_search(f.message, std::regex("at step [0-9]+")) &&
-                                std::regex_search(f.message, std::regex("particle id [0-9]+"));
-            if (k == 0 || f.factor < r.onset_stable) {
-                if (f.outcome != "stable") return fail(at + " (below the onset) " + f.outcome + ": " + f.message);
-                why += "; " + at + " bounded for " + std::to_string(f.steps) + " steps";
-            } else if (f.factor > r.onset_unstable) {
-                if (!caught)
-                    return fail(at +
-                                " (above the onset) not stopped by the guard naming step and particle: " + f.outcome);
-                why += "; " + at + " stopped by the guard at step " + std::to_string(f.steps);
-            }
-        }
-    }
-    if (r.energy && c.max_growth >= 0) {
-        if (!(r.growth() <= c.max_growth))
-            return fail("energy grew by " + fmt("%.3g", r.growth()) + " of the energy moved (at most " +
-                        fmt("%.3g", c.max_growth) + ")");
-        if (c.max_drift >= 0 && !(std::fabs(r.drift()) <= c.max_drift))
-            return fail("energy drift " + fmt("%.3g", r.drift()) + " (at most " + fmt("%.3g", c.max_drift) + ")");
-        why = "energy growth " + fmt("%.2g", r.growth()) + ", drift " + fmt("%.2g", r.drift());
-    }
-    if (c.min_broken_fraction >= 0) {
-        const double frac = r.bonds > 0 ? double(r.broken) / r.bonds : 0.0;
-        if (!(frac >= c.min_broken_fraction))
-            return fail(std::to_string(r.broken) + " of " + std::to_string(r.bonds) + " bonds broken");
-        why += std::string(why.empty() ? "" : "; ") + "all " + std::to_string(r.bonds) +
-               " bonds broken between steps " + std::to_string(r.first_break_step) + " and " +
-               std::to_string(r.all_broken_step);
-    }
-    if (c.mode == CaseMode::offset) {
-        if (!(r.offset_error >= 0 && r.offset_error <= c.max_offset_error))
-            return fail("positions differ from the reference by " + fmt("%.3g", r.offset_error) + " m");
-        why += std::string(why.empty() ? "" : "; ") + "largest difference from the scene at the origin " +
-               fmt("%.2g", r.offset_error) + " m";
-    }
+    std::string why, problem;
+    if (c.mode == CaseMode::onset) problem = onset_problem(c, r, why);
+    if (problem.empty() && c.mode == CaseMode::margin) problem = margin_problem(c, r, why);
+    if (problem.empty()) problem = stable_checks_problem(c, r, why);
+    if (!problem.empty()) return fail(problem);
     r.verdict = why.empty() ? "ran to the end" : why;
 }
 
