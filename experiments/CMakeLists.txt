@@ -28,7 +28,8 @@ target_link_libraries(stratadem_studies PUBLIC stratadem_scenes nlohmann_json::n
 # commands/: one file per subcommand, and the CLI that dispatches them
 add_library(stratadem_app STATIC
   commands/analyse.cpp commands/cli.cpp commands/ensemble.cpp commands/lab.cpp commands/render.cpp commands/run.cpp
-  commands/study_error_time.cpp commands/study_stability.cpp commands/trishear.cpp)
+  commands/study_error_time.cpp commands/study_stability.cpp commands/trishear.cpp
+  commands/interface_slip.cpp)
 target_link_libraries(stratadem_app PUBLIC stratadem_rocklab stratadem_studies nlohmann_json::nlohmann_json
   PRIVATE CLI11::CLI11)
 

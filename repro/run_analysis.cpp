@@ -1,7 +1,6 @@
 //! \file run_analysis.cpp  The analysis of a fault-fold run directory (see run_analysis.hpp).
 #include "repro/run_analysis.hpp"
 
-#include "core/scene/scene_reader.hpp"
 #include "core/io/snapshot_io.hpp"
 #include "core/render/strain_map.hpp"
 #include "repro/run_summary.hpp"
@@ -38,50 +37,6 @@ template <class Step> auto as_input_error(Step&& step) -> decltype(step())
     } catch (const std::exception& err) {
         throw AnalysisInputError(err.what());
     }
-}
-
-//! The regular files PREFIX*.h5 of `dir`, sorted; none when `dir` cannot be read.
-std::vector<fs::path> files_in(const fs::path& dir, const std::string& prefix)
-{
-    std::vector<fs::path> out;
-    std::error_code ec;
-    for (const auto& e : fs::directory_iterator(dir, ec)) {
-        const std::string name = e.path().filename().string();
-        if (e.is_regular_file(ec) && name.rfind(prefix, 0) == 0 && e.path().extension() == ".h5")
-            out.push_back(e.path());
-    }
-    std::sort(out.begin(), out.end());
-    return out;
-}
-
-//! The snapshot and frame files of a run, each sorted by name.
-struct RunFiles {
-    std::vector<fs::path> snapshots, frames;
-};
-
-//! The files of `run_dir`; throws AnalysisInputError when it has neither snapshots nor frames.
-RunFiles list_run_files(const fs::path& run_dir)
-{
-    RunFiles files{files_in(run_dir / "snapshots", "snap_"), files_in(run_dir / "frames", "frame_")};
-    if (files.snapshots.empty() && files.frames.empty())
-        throw AnalysisInputError(
-            "no frames (frames/frame_NNNN.h5) or snapshots (snapshots/snap_NNNN.h5) in run directory '" +
-            run_dir.string() + "'");
-    return files;
-}
-
-//! The run's scene from its config.resolved.toml, which must have a [fault_fold] table.
-SceneSpec read_run_scene(const fs::path& run_dir)
-{
-    const fs::path config = run_dir / "config.resolved.toml";
-    std::ifstream in(config);
-    if (!in) throw AnalysisInputError("cannot read '" + config.string() + "' (the run's resolved configuration)");
-    std::stringstream text;
-    text << in.rdbuf();
-    SceneSpec spec = parse_scene(text.str(), config.string());
-    if (!spec.fault_fold.enabled)
-        throw AnalysisInputError("'" + config.string() + "' has no [fault_fold] table: analyse needs a fault-fold run");
-    return spec;
 }
 
 //! Half the scene's layer thickness, m: the bond band's surface depth and the default least breach offset.
@@ -134,59 +89,6 @@ RunAnalysis start_analysis(const fs::path& run_dir, SceneSpec spec, double thres
     a.spec = std::move(spec);
     return a;
 }
-
-//! A snapshot or frame of the run, read and in the canonical frame.
-struct RunEntry {
-    fs::path path;
-    bool snapshot = false;
-    int index = 0;  //!< NNNN of the file
-    Frame frame;
-};
-
-//! The run's snapshots and frames, read one at a time in order of slip (a snapshot first at equal slip); a
-//! frame within 1 mm of slip of a snapshot is skipped: the snapshot stands for it.
-class EntriesBySlip {
-public:
-    EntriesBySlip(const RunFiles& files, const FaultFoldSpec& fault_fold) : files_(files), ff_(fault_fold) {}
-
-    //! The next entry; none after the last.
-    std::optional<RunEntry> next()
-    {
-        while (true) {
-            if (!snap_ && next_snap_ < files_.snapshots.size()) snap_ = read(files_.snapshots[next_snap_++], true);
-            if (!frame_ && next_frame_ < files_.frames.size()) frame_ = read(files_.frames[next_frame_++], false);
-            if (!snap_ && !frame_) return std::nullopt;
-            if (snap_ && frame_ && std::fabs(snap_->frame.slip - frame_->frame.slip) < 1e-3) {
-                frame_.reset();  // the snapshot stands for the frame at the same slip
-                continue;
-            }
-            std::optional<RunEntry>& first =
-                snap_ && (!frame_ || snap_->frame.slip <= frame_->frame.slip) ? snap_ : frame_;
-            std::optional<RunEntry> cur = std::move(first);
-            first.reset();
-            return cur;
-        }
-    }
-
-private:
-    //! The file `p`, mirrored when the hanging wall is on the left.
-    RunEntry read(const fs::path& p, bool snapshot) const
-    {
-        RunEntry s;
-        s.path = p;
-        s.snapshot = snapshot;
-        const std::string stem = p.stem().string();
-        s.index = std::atoi(stem.substr(stem.find('_') + 1).c_str());
-        s.frame = read_snapshot(p.string());
-        if (!ff_.hanging_wall_right) mirror_frame_x(s.frame, 0.5 * ff_.width);
-        return s;
-    }
-
-    const RunFiles& files_;
-    const FaultFoldSpec& ff_;
-    std::size_t next_snap_ = 0, next_frame_ = 0;
-    std::optional<RunEntry> snap_, frame_;  //!< read, not yet returned
-};
 
 //! `p` relative to `root`, with '/' separators.
 std::string relative_to(const fs::path& p, const fs::path& root)

@@ -7,6 +7,7 @@
 //! content of metrics.json, which repro/metrics_file.hpp writes. Host only: it reads the run's files and
 //! writes nothing but the strain maps.
 #include "repro/metrics_file.hpp"
+#include "repro/run_files.hpp"
 
 #include <functional>
 #include <stdexcept>
@@ -21,12 +22,6 @@ struct RunAnalysisRequest {
     int breach_persist = 2;            //!< a breach must persist in this many following entries (frames, 25 m apart)
     double breach_min_offset_m = -1;   //!< m: least step of a breach; < 0: half the layer thickness
     double breach_torn_depth_m = 200;  //!< m of cover below the top pregrowth horizon a breach must have torn
-};
-
-//! An input the analysis cannot use: no frames or snapshots, a missing or unusable config.resolved.toml,
-//! not a fault-fold run, an unreadable frame (the command's bad_input).
-struct AnalysisInputError : std::runtime_error {
-    using std::runtime_error::runtime_error;
 };
 
 //! An output the analysis could not write: the figures folder or a strain map (the command's failed).

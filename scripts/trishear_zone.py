@@ -1,15 +1,19 @@
 #!/usr/bin/python3
-"""How well the best-fit trishear zone matches the DEM's monocline zone, horizon by horizon (docs/trishear.md).
+"""How well the best-fit trishear zone matches a zone of the DEM, horizon by horizon (docs/trishear.md).
 
-usage: scripts/trishear_zone.py NAME=RUN_DIR [NAME=RUN_DIR ...]
+usage: scripts/trishear_zone.py [--against monocline|slip] NAME=RUN_DIR [NAME=RUN_DIR ...]
 
-Each RUN_DIR holds metrics.json (`stratadem analyse`) and trishear.json (`stratadem trishear`, or an ensemble
-member's). For every fit and every pregrowth horizon of the fitted entry that lies above the final trishear
-tip and has a monocline zone (metrics.json `zone_m` = [x0, x1], the bins steeper than the dip threshold): the
-trishear zone at that horizon's regional height z_ref is the x interval between the two zone edges at z_ref;
-the overlap is |intersection| / |union| of the two intervals (1: the same zone, 0: disjoint) and the width
-ratio is the trishear width over the DEM width. Prints one Markdown row per NAME and fitted slip: the number
-of members and horizons, the median overlap and width ratio with their interquartile ranges.
+Each RUN_DIR holds trishear.json (`stratadem trishear`, or an ensemble member's) and, for the DEM's zones,
+metrics.json (`stratadem analyse`; --against monocline, the default) or interface_slip.json (`stratadem
+interface-slip`; --against slip). The DEM's zone at a height is, with `monocline`, each pregrowth horizon's
+monocline zone of the fitted entry (metrics.json `zone_m` = [x0, x1], the bins steeper than the dip threshold)
+at its regional height z_ref; with `slip`, each interface's slip zone at the snapshot nearest the fit's slip
+(interface_slip.json `zone`: [x0_m, x1_m], the bins whose cumulative interface slip reaches the threshold) at
+the interface's z_ref. Only heights above the final trishear tip count. The trishear zone at z_ref is the x
+interval between the two zone edges there; the overlap is |intersection| / |union| of the two intervals (1: the
+same zone, 0: disjoint) and the width ratio is the trishear width over the DEM width. Prints one Markdown row
+per NAME and fitted slip: the number of members and heights, the median overlap and width ratio with their
+interquartile ranges.
 """
 import json
 import lzma
@@ -34,20 +38,34 @@ def edge_x(edge, z):
     return x0 + (z - z0) * (x1 - x0) / (z1 - z0)
 
 
-def rows_of(run):
-    metrics, tri = load(os.path.join(run, "metrics.json")), load(os.path.join(run, "trishear.json"))
+def monocline_zones(run, fit):
+    """(z_ref, x0, x1) of each pregrowth horizon's monocline zone at the metrics entry nearest the fit's slip."""
+    metrics = load(os.path.join(run, "metrics.json"))
+    entry = min(metrics["entries"], key=lambda e: abs(e["slip_m"] - fit["slip_m"]))
+    return [(h["z_ref_m"], *h["zone_m"]) for h in entry["horizons"]
+            if h["package"] == 0 and h.get("zone_m") and h["z_ref_m"] is not None]
+
+
+def slip_zones(run, fit):
+    """(z_ref, x0, x1) of each interface's slip zone at the interface-slip snapshot nearest the fit's slip."""
+    doc = load(os.path.join(run, "interface_slip.json"))
+    snap = min(doc["snapshots"], key=lambda s: abs(s["slip_m"] - fit["slip_m"]))
+    return [(i["z_ref_m"], i["zone"]["x0_m"], i["zone"]["x1_m"]) for i in snap["interfaces"]
+            if i["zone"] and i["z_ref_m"] is not None]
+
+
+def rows_of(run, zones_of):
+    tri = load(os.path.join(run, "trishear.json"))
     out = {}
     for fit in tri["fits"]:
-        entry = min(metrics["entries"], key=lambda e: abs(e["slip_m"] - fit["slip_m"]))
         tip_z = fit["best"]["final_tip_y_m"]
-        for h in entry["horizons"]:
-            if h["package"] != 0 or not h.get("zone_m") or h["z_ref_m"] is None or h["z_ref_m"] <= tip_z:
+        for z_ref, d0, d1 in zones_of(run, fit):
+            if z_ref <= tip_z:
                 continue
-            xs = [edge_x(e, h["z_ref_m"]) for e in fit["zone_edges"]]
+            xs = [edge_x(e, z_ref) for e in fit["zone_edges"]]
             if None in xs:
                 continue
             t0, t1 = min(xs), max(xs)
-            d0, d1 = h["zone_m"]
             inter = max(0.0, min(t1, d1) - max(t0, d0))
             union = max(t1, d1) - min(t0, d0)
             out.setdefault(round(fit["target_slip_m"]), []).append(
@@ -64,16 +82,25 @@ def q(v):
 
 
 def main(argv):
-    if len(argv) < 2 or any("=" not in a for a in argv[1:]):
-        sys.exit("usage: trishear_zone.py NAME=RUN_DIR [NAME=RUN_DIR ...]")
+    args = argv[1:]
+    zones_of = monocline_zones
+    if args[:1] == ["--against"]:
+        if len(args) < 2 or args[1] not in ("monocline", "slip"):
+            sys.exit("trishear_zone.py: error: --against takes monocline or slip")
+        zones_of = slip_zones if args[1] == "slip" else monocline_zones
+        args = args[2:]
+    if not args or any("=" not in a for a in args):
+        sys.exit("usage: trishear_zone.py [--against monocline|slip] NAME=RUN_DIR [NAME=RUN_DIR ...]")
     groups = {}
-    for a in argv[1:]:
+    for a in args:
         name, run = a.split("=", 1)
-        for slip, pairs in rows_of(run).items():
+        for slip, pairs in rows_of(run, zones_of).items():
             g = groups.setdefault((name, slip), {"members": 0, "pairs": []})
             g["members"] += 1
             g["pairs"] += pairs
-    print("| ensemble | slip (m) | members | horizons | overlap, median (IQR) | width ratio trishear / DEM, median (IQR) |")
+    what = "interface-slip zone" if zones_of is slip_zones else "monocline zone"
+    print(f"| ensemble | slip (m) | members | heights | overlap with the {what}, median (IQR) | "
+          "width ratio trishear / DEM, median (IQR) |")
     print("|---|---:|---:|---:|---|---|")
     for (name, slip), g in sorted(groups.items()):
         ov = [p[0] for p in g["pairs"]]

@@ -3,6 +3,7 @@
 
 #include "experiments/commands/analyse.hpp"
 #include "experiments/commands/ensemble.hpp"
+#include "experiments/commands/interface_slip.hpp"
 #include "experiments/commands/lab.hpp"
 #include "experiments/commands/render.hpp"
 #include "experiments/commands/run.hpp"
@@ -47,7 +48,7 @@ const CLI::Validator kSeed(
     },
     "SEED");
 
-const char* const kSubcommands[] = {"run", "render", "analyse", "trishear", "ensemble", "lab", "study"};
+const char* const kSubcommands[] = {"run", "render", "analyse", "trishear", "interface-slip", "ensemble", "lab", "study"};
 
 //! An unknown first word is named, with the subcommands there are (CLI11 would only say that one is required).
 bool known_subcommand_or_option(const char* word)
@@ -153,6 +154,20 @@ Subcommand add_trishear(CLI::App& app)
     cmd->add_option("--out", o->out, "Folder of trishear.json and figures/ (default RUN_DIR)")->check(kNonEmpty);
     cmd->add_flag("--quiet", o->quiet, "No progress lines");
     return {cmd, [o] { return trishear_command(*o); }};
+}
+
+Subcommand add_interface_slip(CLI::App& app)
+{
+    auto o = std::make_shared<InterfaceSlipCommandOptions>();
+    auto* cmd = app.add_subcommand("interface-slip", "Slip on the pregrowth layer interfaces of a fault-fold run from "
+                                                     "its particle tracks (interface_slip.json, figure; docs/metrics.md)");
+    cmd->add_option("run_dir", o->run_dir, "Run directory (frames/ and snapshots/ of `stratadem run`)")->required();
+    cmd->add_option("--bin", o->bin_width_m, "Width of the x bins of the profiles, m (default 100)");
+    cmd->add_option("--threshold", o->threshold_m,
+                    "Least cumulative slip of an interface's slip zone, m (default 1; 3 x its far-field noise if larger)");
+    cmd->add_option("--out", o->out, "Folder of interface_slip.json and figures/ (default RUN_DIR)")->check(kNonEmpty);
+    cmd->add_flag("--quiet", o->quiet, "No progress lines");
+    return {cmd, [o] { return interface_slip_command(*o); }};
 }
 
 Subcommand add_ensemble(CLI::App& app)
@@ -301,7 +316,7 @@ ExitStatus parse_and_run(int argc_all, char** argv_all)
                                               p.kokkos_backend + ", threads: " + std::to_string(p.threads) + ")");
     }
     std::vector<Subcommand> subcommands{add_run(app, command_line), add_render(app), add_analyse(app),
-                                        add_trishear(app), add_ensemble(app), add_lab(app, command_line)};
+                                        add_trishear(app), add_interface_slip(app), add_ensemble(app), add_lab(app, command_line)};
     auto* study = app.add_subcommand("study", "Studies of the engine itself (docs/stability.md)");
     study->require_subcommand(1);
     subcommands.push_back(add_study_stability(study));

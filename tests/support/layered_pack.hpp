@@ -1,0 +1,34 @@
+#pragma once
+// A layered hexagonal pack of touching discs as a snapshot Frame: the synthetic section of the analysis tests.
+#include "core/io/snapshot_io.hpp"
+
+#include <cmath>
+#include <cstdint>
+
+namespace stratadem::testing {
+
+//! Hex-packed discs of radius r over [0, width] x [0, height], layer = floor(y / layer_h), package 0, free.
+inline Frame layered_pack(double width = 6000.0, double height = 1000.0, double r = 10.0, double layer_h = 100.0)
+{
+    Frame f;
+    const double dy = std::sqrt(3.0) * r;
+    std::int64_t id = 0;
+    int row = 0;
+    for (double y = r; y < height - r + 1e-9; y += dy, ++row)
+        for (double x = (row % 2 ? 2 * r : r); x < width - r + 1e-9; x += 2 * r) {
+            f.x.push_back(x);
+            f.y.push_back(y);
+            f.radius.push_back(r);
+            f.layer.push_back(static_cast<int>(std::floor(y / layer_h)));
+            f.package.push_back(0);
+            f.body.push_back(-1);
+            f.material.push_back(0);
+            f.id.push_back(id++);
+        }
+    f.vx.assign(f.x.size(), 0.0);
+    f.vy.assign(f.x.size(), 0.0);
+    f.material_names = {"cover"};
+    return f;
+}
+
+}  // namespace stratadem::testing
