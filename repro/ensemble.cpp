@@ -155,14 +155,15 @@ const std::vector<EntryMetric>& entry_table()
     return table;
 }
 
-struct TrishearMetric {
+//! A quantity of a member file with one record per slip: trishear.json's fits, interface_slip.json's snapshots.
+template <class Record> struct RecordMetric {
     EnsembleMetricInfo info;
-    double TrishearFitSummary::*value;
+    double Record::*value;
 };
 
-const std::vector<TrishearMetric>& trishear_table()
+const std::vector<RecordMetric<TrishearFitSummary>>& trishear_table()
 {
-    static const std::vector<TrishearMetric> table{
+    static const std::vector<RecordMetric<TrishearFitSummary>> table{
         {{"trishear_ps", "1",
           "trishear fit of the pregrowth horizons (stratadem trishear, docs/trishear.md) at the snapshot nearest "
           "the slip: P/S of the best fit"},
@@ -172,6 +173,33 @@ const std::vector<TrishearMetric>& trishear_table()
          &TrishearFitSummary::dip_deg},
         {{"trishear_misfit_m", "m", "trishear fit: RMS distance of the restored horizons to their straight lines"},
          &TrishearFitSummary::misfit_m},
+    };
+    return table;
+}
+
+const std::vector<RecordMetric<InterfaceSlipSummary>>& interface_slip_table()
+{
+    static const std::vector<RecordMetric<InterfaceSlipSummary>> table{
+        {{"interface_up_dip_slip_m", "m",
+          "interface slip (stratadem interface-slip, docs/metrics.md) at the snapshot nearest the slip: median over "
+          "the pregrowth interfaces of the largest up-dip cumulative slip within 1.5 km of the fault line (the "
+          "flexural-slip sense on the limb: upper layer towards the footwall)"},
+         &InterfaceSlipSummary::up_dip_m},
+        {{"interface_down_dip_slip_m", "m",
+          "interface slip: median over the interfaces of the largest down-dip cumulative slip (upper layer towards "
+          "the hanging wall) within 1.5 km of the fault line"},
+         &InterfaceSlipSummary::down_dip_m},
+        {{"interface_slip_zone_width_m", "m",
+          "interface slip: median over the interfaces of the width of the slip zone (|slip| >= max(1 m, 3 x noise); "
+          "0 where none)"},
+         &InterfaceSlipSummary::zone_width_m},
+        {{"interface_slip_zone_widening", "m/m",
+          "interface slip: least-squares slope of slip-zone width against interface height"},
+         &InterfaceSlipSummary::zone_widening},
+        {{"interface_footwall_slide_m", "m",
+          "interface slip: the largest |mean slip| of any interface over the footwall far field (the first 1 km): "
+          "a slide of the layers above it"},
+         &InterfaceSlipSummary::footwall_slide_m},
     };
     return table;
 }
@@ -306,22 +334,46 @@ json entry_block(const std::vector<EnsembleMember>& members, const std::function
     return block;
 }
 
-//! Per trishear metric: values over the members of the fit nearest `slip` (within `tolerance`).
-void add_trishear_block(json& block, const std::vector<EnsembleMember>& members, double slip, double tolerance,
-                        double confidence)
+//! Index of the record of `records` whose slip is nearest `slip` if within `tolerance`, else -1.
+template <class Record> int record_near_slip(const std::vector<Record>& records, double slip, double tolerance)
 {
-    for (const TrishearMetric& m : trishear_table()) {
+    return nearest_within(
+        records.size(), [&](std::size_t i) { return records[i].slip_m; }, slip, tolerance);
+}
+
+//! True when some member that is ok has records of this kind.
+template <class Record> bool any_records(const std::vector<EnsembleMember>& members, std::vector<Record> EnsembleMember::*records)
+{
+    for (const EnsembleMember& m : members)
+        if (m.ok && !(m.*records).empty()) return true;
+    return false;
+}
+
+//! Per metric of `table`: values over the members of the record nearest `slip` (within `tolerance`).
+template <class Record>
+void add_record_block(json& block, const std::vector<EnsembleMember>& members,
+                      std::vector<Record> EnsembleMember::*records, const std::vector<RecordMetric<Record>>& table,
+                      double slip, double tolerance, double confidence)
+{
+    for (const RecordMetric<Record>& m : table) {
         std::vector<double> values;
         for (const EnsembleMember& mem : members) {
             double v = kNaN;
             if (mem.ok) {
-                const int i = trishear_fit_near_slip(mem.trishear, slip, tolerance);
-                if (i >= 0) v = mem.trishear[static_cast<std::size_t>(i)].*m.value;
+                const int i = record_near_slip(mem.*records, slip, tolerance);
+                if (i >= 0) v = (mem.*records)[static_cast<std::size_t>(i)].*m.value;
             }
             values.push_back(v);
         }
         block[m.info.key] = stats_json(values, confidence);
     }
+}
+
+template <class Record> std::vector<EnsembleMetricInfo> infos_of(const std::vector<RecordMetric<Record>>& table)
+{
+    std::vector<EnsembleMetricInfo> out;
+    for (const auto& m : table) out.push_back(m.info);
+    return out;
 }
 
 std::string fmt(const json& v)
@@ -411,11 +463,13 @@ const std::vector<EnsembleMetricInfo>& ensemble_summary_metrics()
 
 const std::vector<EnsembleMetricInfo>& ensemble_trishear_metrics()
 {
-    static const std::vector<EnsembleMetricInfo> v = [] {
-        std::vector<EnsembleMetricInfo> out;
-        for (const auto& m : trishear_table()) out.push_back(m.info);
-        return out;
-    }();
+    static const std::vector<EnsembleMetricInfo> v = infos_of(trishear_table());
+    return v;
+}
+
+const std::vector<EnsembleMetricInfo>& ensemble_interface_slip_metrics()
+{
+    static const std::vector<EnsembleMetricInfo> v = infos_of(interface_slip_table());
     return v;
 }
 
@@ -448,8 +502,7 @@ int entry_near_slip(const RunMetrics& metrics, double slip, double tolerance)
 
 int trishear_fit_near_slip(const std::vector<TrishearFitSummary>& fits, double slip, double tolerance)
 {
-    return nearest_within(
-        fits.size(), [&](std::size_t i) { return fits[i].slip_m; }, slip, tolerance);
+    return record_near_slip(fits, slip, tolerance);
 }
 
 json aggregate_ensemble(const EnsembleDescription& d, const std::vector<EnsembleMember>& members)
@@ -487,15 +540,19 @@ json aggregate_ensemble(const EnsembleDescription& d, const std::vector<Ensemble
          "order"},
         {"slip_tolerance_m", d.slip_tolerance},
     };
-    // the trishear rows only where some member has a fit: an ensemble without them keeps its bytes
-    bool trishear = false;
-    for (const EnsembleMember& m : members) trishear = trishear || (m.ok && !m.trishear.empty());
+    // the trishear and interface-slip rows only where some member has the file: an ensemble without them
+    // keeps its bytes
+    const bool trishear = any_records(members, &EnsembleMember::trishear);
+    const bool interface_slip = any_records(members, &EnsembleMember::interface_slip);
     json defs = json::object();
     for (const auto& m : entry_table()) defs[m.info.key] = {{"unit", m.info.unit}, {"description", m.info.description}};
     for (const auto& m : summary_table())
         defs[m.info.key] = {{"unit", m.info.unit}, {"description", m.info.description}};
     if (trishear)
         for (const auto& m : trishear_table())
+            defs[m.info.key] = {{"unit", m.info.unit}, {"description", m.info.description}};
+    if (interface_slip)
+        for (const auto& m : interface_slip_table())
             defs[m.info.key] = {{"unit", m.info.unit}, {"description", m.info.description}};
     out["definitions"] = defs;
 
@@ -505,7 +562,12 @@ json aggregate_ensemble(const EnsembleDescription& d, const std::vector<Ensemble
         a["slip_m"] = slip;
         a["metrics"] = entry_block(
             members, [&](const RunMetrics& m) { return entry_near_slip(m, slip, d.slip_tolerance); }, d.confidence);
-        if (trishear) add_trishear_block(a["metrics"], members, slip, d.slip_tolerance, d.confidence);
+        if (trishear)
+            add_record_block(a["metrics"], members, &EnsembleMember::trishear, trishear_table(), slip,
+                             d.slip_tolerance, d.confidence);
+        if (interface_slip)
+            add_record_block(a["metrics"], members, &EnsembleMember::interface_slip, interface_slip_table(), slip,
+                             d.slip_tolerance, d.confidence);
         at.push_back(a);
     }
     out["at_slip"] = at;
@@ -553,7 +615,8 @@ std::string ensemble_markdown(const json& e)
     os << "## Summary metrics\n\n";
     markdown_table(os, e.value("summary", json::object()), ensemble_summary_metrics());
     std::vector<EnsembleMetricInfo> at_slip_keys = ensemble_entry_metrics();
-    at_slip_keys.insert(at_slip_keys.end(), ensemble_trishear_metrics().begin(), ensemble_trishear_metrics().end());
+    for (const auto* extra : {&ensemble_trishear_metrics(), &ensemble_interface_slip_metrics()})
+        at_slip_keys.insert(at_slip_keys.end(), extra->begin(), extra->end());
     if (e.contains("at_slip"))
         for (const auto& a : e["at_slip"]) {
             os << "## At " << fmt(a["slip_m"]) << " m of slip\n\n";
@@ -568,8 +631,9 @@ std::string ensemble_markdown(const json& e)
         for (const EnsembleMetricInfo& k : *list)
             os << "* `" << k.key << "` (" << k.unit << "): " << k.description << "\n";
     const json& defs = e.contains("definitions") ? e["definitions"] : json::object();
-    for (const EnsembleMetricInfo& k : ensemble_trishear_metrics())
-        if (defs.contains(k.key)) os << "* `" << k.key << "` (" << k.unit << "): " << k.description << "\n";
+    for (const auto* extra : {&ensemble_trishear_metrics(), &ensemble_interface_slip_metrics()})
+        for (const EnsembleMetricInfo& k : *extra)
+            if (defs.contains(k.key)) os << "* `" << k.key << "` (" << k.unit << "): " << k.description << "\n";
     return os.str();
 }
 

@@ -7,6 +7,7 @@
 //! Aggregation is deterministic: members are taken in seed order, every statistic is
 //! repro/statistics.hpp's describe_sample, and nothing that depends on the machine, the time, the
 //! output folder or the number of parallel jobs is written.
+#include "repro/interface_slip_run.hpp"
 #include "repro/metrics_file.hpp"
 #include "repro/trishear_fit.hpp"
 
@@ -43,6 +44,8 @@ struct EnsembleMember {
     std::string log;          //!< its stdout/stderr capture, relative to the ensemble folder
     RunMetrics metrics;       //!< its metrics.json when ok (read_metrics_file)
     std::vector<TrishearFitSummary> trishear;  //!< its trishear.json's fits (read_trishear_file); none: no file
+    //! its interface_slip.json's snapshot summaries (read_interface_slip_file); none: no file
+    std::vector<InterfaceSlipSummary> interface_slip;
 };
 
 //! What the ensemble was.
@@ -68,6 +71,10 @@ const std::vector<EnsembleMetricInfo>& ensemble_summary_metrics();
 //! Quantities taken from a member's trishear.json (its fit nearest each target slip): trishear_ps,
 //! trishear_apical_deg, trishear_dip_deg, trishear_misfit_m.
 const std::vector<EnsembleMetricInfo>& ensemble_trishear_metrics();
+//! Quantities taken from a member's interface_slip.json (its snapshot nearest each target slip):
+//! interface_up_dip_slip_m, interface_down_dip_slip_m, interface_slip_zone_width_m,
+//! interface_slip_zone_widening, interface_footwall_slide_m.
+const std::vector<EnsembleMetricInfo>& ensemble_interface_slip_metrics();
 
 //! The value of an entry metric (ensemble_entry_metrics) in one metrics.json entry; NaN when undefined.
 double entry_metric(const MetricsEntry& entry, const std::string& key);
@@ -88,13 +95,14 @@ int trishear_fit_near_slip(const std::vector<TrishearFitSummary>& fits, double s
 //! When some member that is ok has trishear fits, every "at_slip" block also has the trishear metrics
 //! (ensemble_trishear_metrics; a member without a fit within slip_tolerance of the target slip, or without
 //! trishear.json, gives null) and "definitions" defines them; otherwise neither has them, so an ensemble
-//! without trishear.json files gives the same bytes as before they existed.
+//! without trishear.json files gives the same bytes as before they existed. The same holds for the
+//! interface-slip metrics (ensemble_interface_slip_metrics) and interface_slip.json, after the trishear ones.
 //! `members` must be in seed order; failed members appear in "members" and as nulls in "values" only.
 nlohmann::json aggregate_ensemble(const EnsembleDescription& description, const std::vector<EnsembleMember>& members);
 
 //! A Markdown summary of an ensemble.json: members, the summary metrics, and one table per target slip
-//! (the trishear metrics after the entry metrics) and for the final entries (metrics with n = 0 left out);
-//! the definitions of the trishear metrics only when the file defines them.
+//! (the trishear and interface-slip metrics after the entry metrics) and for the final entries (metrics with
+//! n = 0 left out); the definitions of the trishear and interface-slip metrics only when the file defines them.
 std::string ensemble_markdown(const nlohmann::json& ensemble);
 
 }  // namespace stratadem

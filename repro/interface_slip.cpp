@@ -240,8 +240,12 @@ InterfaceSlipZone interface_slip_zone(const std::vector<double>& slip, double bi
         return b >= 0 && b < n && c >= x_lo && c <= x_hi;
     };
     int best = -1;
-    for (int b = 0; b < n; ++b)
-        if (in_window(b) && std::isfinite(slip[b]) && std::fabs(slip[b]) > z.max_abs) z.max_abs = std::fabs(slip[b]), best = b;
+    for (int b = 0; b < n; ++b) {
+        if (!in_window(b) || !std::isfinite(slip[b])) continue;
+        z.most_negative = std::min(z.most_negative, slip[b]);
+        z.most_positive = std::max(z.most_positive, slip[b]);
+        if (std::fabs(slip[b]) > z.max_abs) z.max_abs = std::fabs(slip[b]), best = b;
+    }
     if (best < 0 || z.max_abs < threshold) return z;
     z.x_max = (best + 0.5) * bin_width;
     auto above = [&](int b) { return in_window(b) && std::isfinite(slip[b]) && std::fabs(slip[b]) >= threshold; };

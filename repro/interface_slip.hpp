@@ -71,6 +71,8 @@ struct InterfaceSlipZone {
     int first = -1, last = -1;
     double x0 = 0.0, x1 = 0.0;          //!< m
     double max_abs = 0.0, x_max = 0.0;  //!< m: the window's largest |slip| and its bin centre
+    //! m: the window's most negative and most positive slip, 0 when none is (whatever the threshold)
+    double most_negative = 0.0, most_positive = 0.0;
     bool at_window_edge = false;        //!< the zone ends at a bin next to the window's edge
     double width() const { return first < 0 ? 0.0 : x1 - x0; }
 };

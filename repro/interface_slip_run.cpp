@@ -2,14 +2,14 @@
 #include "repro/interface_slip_run.hpp"
 
 #include "core/io/atomic_file.hpp"
+#include "repro/metrics.hpp"
 #include "repro/run_files.hpp"
 #include "repro/run_summary.hpp"
-
-#include <nlohmann/json.hpp>
 
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <fstream>
 
 namespace fs = std::filesystem;
 using nlohmann::json;
@@ -17,10 +17,24 @@ using nlohmann::json;
 namespace stratadem {
 namespace {
 
+//! The keys of interface_slip.json's summaries, for its writer and its reader alike.
+namespace key {
+constexpr const char *format = "format", *snapshots = "snapshots", *slip = "slip_m", *summary = "summary",
+                     *interfaces = "interfaces", *up_dip = "up_dip_slip_median_m",
+                     *down_dip = "down_dip_slip_median_m", *zone_width = "zone_width_median_m",
+                     *widening = "zone_widening", *footwall_slide = "footwall_slide_m";
+}  // namespace key
+
 //! NaN as null, as every stratadem JSON file writes it.
 json number(double v)
 {
     return std::isfinite(v) ? json(v) : json(nullptr);
+}
+
+double number_of(const json& j, const char* name)
+{
+    const auto it = j.find(name);
+    return it != j.end() && it->is_number() ? it->get<double>() : metrics_nan;
 }
 
 json numbers(const std::vector<double>& v)
@@ -30,32 +44,117 @@ json numbers(const std::vector<double>& v)
     return a;
 }
 
-//! What interface_slip.json says of the cumulative slip `p`: its far fields and its slip zone at the larger
-//! of the request's threshold and 3 x the far-field noise, within the request's window of the fault line.
-json zone_json(const InterfaceSlipProfile& p, const InterfaceSlipRunRequest& r, const RunGeometry& g)
+//! One interface's cumulative slip as read: its far fields, threshold and zone within the window of its fault line.
+struct InterfaceReading {
+    const InterfaceSlipProfile* profile = nullptr;
+    double fault_x = 0.0, threshold = 0.0;
+    InterfaceSlipFarField far;
+    InterfaceSlipZone zone;
+};
+
+//! The reading of `p` at the larger of the request's threshold and 3 x its far-field noise.
+InterfaceReading read_interface(const InterfaceSlipProfile& p, const InterfaceSlipRunRequest& r, const RunGeometry& g)
 {
+    InterfaceReading i;
+    i.profile = &p;
     const InterfaceSlipOptions& o = r.options;
-    const InterfaceSlipFarField far = interface_slip_far_field(p.slip, o.bin_width, o.far_field);
-    const double threshold = std::max(r.zone_threshold_m, 3.0 * far.noise);
-    const double fault_x = g.canonical_tip_x_m - p.z_ref / std::tan(g.dip_deg * M_PI / 180.0);
-    const InterfaceSlipZone z =
-        interface_slip_zone(p.slip, o.bin_width, threshold, fault_x - r.zone_window_m, fault_x + r.zone_window_m);
+    i.far = interface_slip_far_field(p.slip, o.bin_width, o.far_field);
+    i.threshold = std::max(r.zone_threshold_m, 3.0 * i.far.noise);
+    i.fault_x = g.canonical_tip_x_m - p.z_ref / std::tan(g.dip_deg * M_PI / 180.0);
+    i.zone = interface_slip_zone(p.slip, o.bin_width, i.threshold, i.fault_x - r.zone_window_m,
+                                 i.fault_x + r.zone_window_m);
+    return i;
+}
+
+json reading_json(const InterfaceReading& i)
+{
+    const InterfaceSlipProfile& p = *i.profile;
+    const InterfaceSlipZone& z = i.zone;
     json j{{"lower_layer", p.lower_layer},
            {"upper_layer", p.upper_layer},
            {"z_ref_m", number(p.z_ref)},
-           {"fault_x_m", number(fault_x)},
-           {"footwall_far_slip_m", far.footwall_mean},
-           {"hanging_wall_far_slip_m", far.hanging_wall_mean},
-           {"noise_m", far.noise},
-           {"threshold_m", threshold},
+           {"fault_x_m", number(i.fault_x)},
+           {"footwall_far_slip_m", i.far.footwall_mean},
+           {"hanging_wall_far_slip_m", i.far.hanging_wall_mean},
+           {"noise_m", i.far.noise},
+           {"threshold_m", i.threshold},
            {"max_abs_slip_m", z.max_abs},
+           {"up_dip_slip_m", -z.most_negative},
+           {"down_dip_slip_m", z.most_positive},
            {"x_max_m", z.first < 0 ? json(nullptr) : json(z.x_max)}};
     j["zone"] = z.first < 0 ? json(nullptr)
                             : json{{"x0_m", z.x0}, {"x1_m", z.x1}, {"width_m", z.width()}, {"at_window_edge", z.at_window_edge}};
     return j;
 }
 
+InterfaceSlipSummary summarise(double slip, const std::vector<InterfaceReading>& readings)
+{
+    InterfaceSlipSummary s;
+    s.slip_m = slip;
+    s.interfaces = static_cast<int>(readings.size());
+    if (readings.empty()) return s;
+    std::vector<double> up, down, width, zone_z, zone_w;
+    s.footwall_slide_m = 0.0;
+    for (const InterfaceReading& i : readings) {
+        up.push_back(-i.zone.most_negative);
+        down.push_back(i.zone.most_positive);
+        width.push_back(i.zone.width());
+        if (i.zone.first >= 0) zone_z.push_back(i.profile->z_ref), zone_w.push_back(i.zone.width());
+        s.footwall_slide_m = std::max(s.footwall_slide_m, std::fabs(i.far.footwall_mean));
+    }
+    s.up_dip_m = median_of(up);
+    s.down_dip_m = median_of(down);
+    s.zone_width_m = median_of(width);
+    s.zone_widening = fit_line(zone_z, zone_w).slope;
+    return s;
+}
+
+json summary_json(const InterfaceSlipSummary& s)
+{
+    return {{key::interfaces, s.interfaces},         {key::up_dip, number(s.up_dip_m)},
+            {key::down_dip, number(s.down_dip_m)},   {key::zone_width, number(s.zone_width_m)},
+            {key::widening, number(s.zone_widening)}, {key::footwall_slide, number(s.footwall_slide_m)}};
+}
+
 }  // namespace
+
+std::vector<InterfaceSlipSummary> interface_slip_summaries_from_json(const json& j)
+{
+    if (!j.is_object() || j.value(key::format, std::string()) != interface_slip_format)
+        throw std::invalid_argument(std::string("not an interface-slip file: no \"") + key::format + "\": \"" +
+                                    interface_slip_format + "\"");
+    const auto snaps = j.find(key::snapshots);
+    if (snaps == j.end() || !snaps->is_array())
+        throw std::invalid_argument(std::string("not an interface-slip file: no array \"") + key::snapshots + "\"");
+    std::vector<InterfaceSlipSummary> out;
+    for (const json& s : *snaps) {
+        const auto sum = s.find(key::summary);
+        if (!s.contains(key::slip) || !s[key::slip].is_number() || sum == s.end() || !sum->is_object())
+            throw std::invalid_argument(std::string("interface-slip file: a snapshot without \"") + key::slip +
+                                        "\" or \"" + key::summary + "\"");
+        InterfaceSlipSummary v;
+        v.slip_m = s[key::slip].get<double>();
+        v.interfaces = sum->value(key::interfaces, 0);
+        v.up_dip_m = number_of(*sum, key::up_dip);
+        v.down_dip_m = number_of(*sum, key::down_dip);
+        v.zone_width_m = number_of(*sum, key::zone_width);
+        v.zone_widening = number_of(*sum, key::widening);
+        v.footwall_slide_m = number_of(*sum, key::footwall_slide);
+        out.push_back(v);
+    }
+    return out;
+}
+
+std::vector<InterfaceSlipSummary> read_interface_slip_file(const std::string& path)
+{
+    std::ifstream in(path);
+    if (!in) throw std::runtime_error("cannot read '" + path + "'");
+    try {
+        return interface_slip_summaries_from_json(json::parse(in));
+    } catch (const std::exception& e) {
+        throw std::runtime_error(path + ": " + e.what());
+    }
+}
 
 InterfaceSlipRunResult interface_slip_run(const InterfaceSlipRunRequest& r)
 {
@@ -88,19 +187,24 @@ InterfaceSlipRunResult interface_slip_run(const InterfaceSlipRunRequest& r)
             bins = inc.bins;
             acc.add(inc);
         }
+        std::vector<InterfaceReading> readings;
+        for (const InterfaceSlipProfile& p : acc.profiles()) readings.push_back(read_interface(p, r, geometry));
         const std::string file = fs::relative(cur->path, run_dir).generic_string();
         json zones = json::array();
-        for (const InterfaceSlipProfile& p : acc.profiles()) zones.push_back(zone_json(p, r, geometry));
-        entries.push_back({{"slip_m", cur->frame.slip}, {"snapshot", cur->snapshot}, {"file", file}, {"interfaces", zones}});
+        for (const InterfaceReading& i : readings) zones.push_back(reading_json(i));
+        entries.push_back({{key::slip, cur->frame.slip}, {"snapshot", cur->snapshot}, {"file", file}, {key::interfaces, zones}});
         if (cur->snapshot) {
             json profiles = json::array();
-            for (const InterfaceSlipProfile& p : acc.profiles()) {
-                json j = zone_json(p, r, geometry);
-                j["slip_m"] = numbers(p.slip);
-                j["increments"] = p.increments;
+            for (const InterfaceReading& i : readings) {
+                json j = reading_json(i);
+                j["slip_m"] = numbers(i.profile->slip);
+                j["increments"] = i.profile->increments;
                 profiles.push_back(std::move(j));
             }
-            snapshots.push_back({{"slip_m", cur->frame.slip}, {"file", file}, {"interfaces", profiles}});
+            snapshots.push_back({{key::slip, cur->frame.slip},
+                                 {"file", file},
+                                 {key::summary, summary_json(summarise(cur->frame.slip, readings))},
+                                 {key::interfaces, profiles}});
             ++out.snapshots;
         }
         ++out.entries;
@@ -113,7 +217,7 @@ InterfaceSlipRunResult interface_slip_run(const InterfaceSlipRunRequest& r)
     out.interfaces = static_cast<int>(acc.profiles().size());
 
     json doc;
-    doc["format"] = interface_slip_format;
+    doc[key::format] = interface_slip_format;
     doc["run_dir"] = fs::absolute(run_dir).lexically_normal().string();
     doc["scene"] = spec.name;
     doc["geometry"] = {{"width_m", geometry.width_m},
@@ -121,13 +225,13 @@ InterfaceSlipRunResult interface_slip_run(const InterfaceSlipRunRequest& r)
                        {"tip_x_m", geometry.canonical_tip_x_m},
                        {"dip_deg", geometry.dip_deg},
                        {"x_frame", geometry.x_frame}};
-    doc["options"] = {{"bin_width_m", o.bin_width},     {"contact_tolerance", o.contact_tolerance},
-                      {"fit_radius_m", fit_radius},     {"min_points", o.min_points},
-                      {"far_field_m", o.far_field},     {"zone_threshold_m", r.zone_threshold_m},
+    doc["options"] = {{"bin_width_m", o.bin_width},        {"contact_tolerance", o.contact_tolerance},
+                      {"fit_radius_m", fit_radius},        {"min_points", o.min_points},
+                      {"far_field_m", o.far_field},        {"zone_threshold_m", r.zone_threshold_m},
                       {"zone_window_m", r.zone_window_m}};
     doc["bins"] = bins;
     doc["entries"] = std::move(entries);
-    doc["snapshots"] = std::move(snapshots);
+    doc[key::snapshots] = std::move(snapshots);
 
     const fs::path dir = r.out_dir.empty() ? run_dir : fs::path(r.out_dir);
     std::error_code ec;

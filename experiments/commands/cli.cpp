@@ -189,8 +189,13 @@ Subcommand add_ensemble(CLI::App& app)
     cmd->add_flag("--no-trishear", *no_trishear,
                   "Do not fit the trishear model to the members (default: each analysed member without "
                   "trishear.json is fitted at 250, 500, 750 m of slip where reached; docs/ensembles.md)");
-    return {cmd, [ensemble, no_trishear] {
+    auto no_interface_slip = std::make_shared<bool>(false);
+    cmd->add_flag("--no-interface-slip", *no_interface_slip,
+                  "Do not measure the slip on the members' layer interfaces (default: each analysed member without "
+                  "interface_slip.json is measured; docs/ensembles.md)");
+    return {cmd, [ensemble, no_trishear, no_interface_slip] {
                 ensemble->trishear = !*no_trishear;
+                ensemble->interface_slip = !*no_interface_slip;
                 return ensemble_command(*ensemble);
             }};
 }

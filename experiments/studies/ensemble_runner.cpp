@@ -11,6 +11,8 @@
 #include "experiments/studies/ensemble_ranks.hpp"
 #include "experiments/studies/ensemble_scheduler.hpp"
 #include "repro/ensemble.hpp"
+#include "repro/interface_slip_run.hpp"
+#include "repro/run_files.hpp"
 #include "repro/trishear_fit.hpp"
 
 #include <nlohmann/json.hpp>
@@ -260,6 +262,21 @@ EnsembleFailures failures_of(const std::vector<Job>& jobs)
     return failures;
 }
 
+//! The records of a member's optional file (trishear.json, interface_slip.json) read by `read`; none when the
+//! file is absent, or cannot be read (warned about: the member's metrics still count, its rows are missing).
+template <class Read> auto read_member_file(std::uint64_t seed, const fs::path& file, Read read) -> decltype(read(""))
+{
+    std::error_code ec;
+    if (!fs::is_regular_file(file, ec)) return {};
+    try {
+        return read(file.string());
+    } catch (const std::exception& err) {
+        std::fprintf(stderr, "stratadem ensemble: warning: seed %llu: cannot read %s: %s\n",
+                     static_cast<unsigned long long>(seed), file.c_str(), err.what());
+        return {};
+    }
+}
+
 //! Member `seed` as the statistics see it: its metrics, or why it has none.
 EnsembleMember member_of(const Ensemble& e, std::uint64_t seed, const EnsembleFailures& failures)
 {
@@ -277,16 +294,10 @@ EnsembleMember member_of(const Ensemble& e, std::uint64_t seed, const EnsembleFa
             std::fprintf(stderr, "stratadem ensemble: error: seed %llu: cannot parse %s/%s: %s\n",
                          static_cast<unsigned long long>(seed), run_dir.c_str(), metrics_file_name, err.what());
         }
-        std::error_code ec;
-        const fs::path trishear = fs::path(run_dir) / trishear_file_name;
-        if (m.ok && fs::is_regular_file(trishear, ec)) {
-            try {
-                m.trishear = read_trishear_file(trishear.string());
-            } catch (const std::exception& err) {  // its metrics still count; its trishear rows are missing
-                std::fprintf(stderr, "stratadem ensemble: warning: seed %llu: cannot read %s: %s\n",
-                             static_cast<unsigned long long>(seed), trishear.c_str(), err.what());
-            }
-        }
+        if (m.ok) m.trishear = read_member_file(seed, fs::path(run_dir) / trishear_file_name, read_trishear_file);
+        if (m.ok)
+            m.interface_slip =
+                read_member_file(seed, fs::path(run_dir) / interface_slip_file_name, read_interface_slip_file);
     } else if (const auto it = failures.find(seed); it != failures.end()) {
         m.failed_step = it->second.failed_step;
         m.exit_status = it->second.exit_status;
@@ -336,6 +347,34 @@ void fit_trishear_members(const Ensemble& e, const std::vector<Job>& jobs)
             if (!e.o.quiet) std::fprintf(stderr, "ensemble: seed %llu: no trishear fit: %s\n", seed, err.what());
         } catch (const std::exception& err) {
             std::fprintf(stderr, "stratadem ensemble: warning: seed %llu: trishear fit not written: %s\n", seed,
+                         err.what());
+        }
+        std::fflush(stderr);
+    }
+}
+
+//! The interface slip (interface_slip_run, as `stratadem interface-slip` without its figure) of each of this
+//! rank's analysed members that has no interface_slip.json yet. A member that cannot be measured is noted; a
+//! file that cannot be written is warned about; neither fails the member.
+void measure_interface_slip_members(const Ensemble& e, const std::vector<Job>& jobs)
+{
+    std::error_code ec;
+    for (const Job& j : jobs) {
+        if (j.step != Job::done || member_state(j.dir) != MemberState::analysed ||
+            fs::exists(fs::path(j.dir) / interface_slip_file_name, ec))
+            continue;
+        const auto seed = static_cast<unsigned long long>(j.seed);
+        InterfaceSlipRunRequest r;
+        r.run_dir = j.dir;
+        try {
+            const InterfaceSlipRunResult m = interface_slip_run(r);
+            if (!e.o.quiet)
+                std::fprintf(stderr, "ensemble: seed %llu: interface slip of %d interfaces over %d entries\n", seed,
+                             m.interfaces, m.entries);
+        } catch (const AnalysisInputError& err) {
+            if (!e.o.quiet) std::fprintf(stderr, "ensemble: seed %llu: no interface slip: %s\n", seed, err.what());
+        } catch (const std::exception& err) {
+            std::fprintf(stderr, "stratadem ensemble: warning: seed %llu: interface slip not written: %s\n", seed,
                          err.what());
         }
         std::fflush(stderr);
@@ -431,6 +470,7 @@ ExitStatus run_ensemble(const EnsembleRequest& o)
     EnsembleScheduler sched(o, e.binary, static_cast<int>(jobs.size()), reused);
     sched.run(jobs);
     if (o.trishear) fit_trishear_members(e, jobs);
+    if (o.interface_slip) measure_interface_slip_members(e, jobs);
     EnsembleFailures failures = failures_of(jobs);  // own, then (rank 0) the other ranks'
     std::printf("ensemble: ran %d, analysed %d, reused %d of %zu members%s\n", sched.ran(), sched.analysed(), reused,
                 jobs.size(), e.mpi ? (" (rank " + std::to_string(e.rank.rank) + ")").c_str() : "");

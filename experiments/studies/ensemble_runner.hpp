@@ -6,7 +6,8 @@
 //! Layout of DIR (default runs/<scene name>-ensemble):
 //!   members/seed-K/            the run directory of member K (`stratadem run ... --seed K --out ... --quiet`,
 //!                              then `stratadem analyse` on it: metrics.json; then, in this process, the
-//!                              trishear fit at 250, 500, 750 m of slip where reached: trishear.json)
+//!                              trishear fit at 250, 500, 750 m of slip where reached: trishear.json; and
+//!                              the slip on its layer interfaces: interface_slip.json)
 //!   logs/seed-K.txt            stdout and stderr of both processes
 //!   ensemble.json, ensemble.md the statistics (repro/ensemble.hpp: aggregate_ensemble, ensemble_markdown)
 //!   figures/ensemble_boxplots.png  box plots by scripts/plot_ensemble.py (only if /usr/bin/python3 exists)
@@ -27,6 +28,9 @@
 //! after another in this process; a member it cannot fit (no target slip reached, too few horizons) is noted
 //! on stderr and gets no file. The statistics read every member's trishear.json there is (with
 //! --no-trishear too, which only skips the fits) into the trishear rows of ensemble.json (repro/ensemble.hpp).
+//! Interface slip likewise: each analysed member without interface_slip.json gets `stratadem interface-slip`'s
+//! measurement (repro/interface_slip_run.hpp; default options, no figure), and every member's file there is
+//! gives the interface-slip rows (--no-interface-slip only skips the measurement).
 //!
 //! MPI (no MPI library; ensemble_ranks.hpp): when OMPI_COMM_WORLD_SIZE / OMPI_COMM_WORLD_RANK (else
 //! PMI_SIZE / PMI_RANK) are set, rank r of size s handles the members with index % s == r (index = seed -
@@ -63,6 +67,7 @@ struct EnsembleRequest {
     double wait_timeout_s = 48 * 3600.0;      //!< MPI rank 0: longest wait for the other ranks
     bool quiet = false;                       //!< no progress lines on stderr
     bool trishear = true;                     //!< fit trishear to members without trishear.json (--no-trishear)
+    bool interface_slip = true;  //!< measure members without interface_slip.json (--no-interface-slip)
     std::string binary;                       //!< the stratadem binary for members ("" = /proc/self/exe)
     std::string python = "/usr/bin/python3";  //!< for scripts/plot_ensemble.py
 };

@@ -231,8 +231,10 @@ std::vector<std::string> ensemble_args(const ErrorTimeStudyRequest& o, const Stu
                                   std::to_string(o.jobs)};
     for (const auto* list : {&o.overrides, &l.sets})
         for (const std::string& s : *list) args.insert(args.end(), {"--set", s});
-    // the study compares metrics.json's metrics: no trishear fits, so its levels cost what they did before
-    args.insert(args.end(), {"--out", (p.dir / "levels" / l.slug).string(), "--quiet", "--no-trishear"});
+    // the study compares metrics.json's metrics: no trishear fits or interface slip, so its levels cost and
+    // write what they did before
+    args.insert(args.end(),
+                {"--out", (p.dir / "levels" / l.slug).string(), "--quiet", "--no-trishear", "--no-interface-slip"});
     return args;
 }
 

@@ -189,6 +189,8 @@ TEST(InterfaceSlip, ZoneAroundTheLargestSlipWithinTheWindow)
     EXPECT_DOUBLE_EQ(z.x1, 900.0);
     EXPECT_DOUBLE_EQ(z.x_max, 650.0);
     EXPECT_FALSE(z.at_window_edge);
+    EXPECT_DOUBLE_EQ(z.most_negative, -5.0);
+    EXPECT_DOUBLE_EQ(z.most_positive, 3.0);  // bin 8 (2.5) is in, bin 0 (9) is not
     EXPECT_LT(interface_slip_zone(s, 100, 6.0, 200, 1000).first, 0);  // nothing reaches 6 m there
     // far fields of 200 m: bins 0, 1 and 8, 9
     const InterfaceSlipFarField far = interface_slip_far_field(s, 100, 200);
@@ -247,6 +249,20 @@ TEST(InterfaceSlip, CommandWritesTheRunsProfilesAndRefusesBadInput)
     EXPECT_EQ(i0["lower_layer"], 0);
     EXPECT_NEAR(i0["max_abs_slip_m"].get<double>(), 5.0, 1e-9);
     EXPECT_NEAR(i0["footwall_far_slip_m"].get<double>(), 0.0, 1e-9);
+    EXPECT_NEAR(i0["down_dip_slip_m"].get<double>(), 5.0, 1e-9);  // the upper layer towards +x
+    EXPECT_NEAR(i0["up_dip_slip_m"].get<double>(), 0.0, 1e-9);
+    // the summaries as the ensembles read them back
+    const std::vector<InterfaceSlipSummary> sums = read_interface_slip_file((run / interface_slip_file_name).string());
+    ASSERT_EQ(sums.size(), 2u);
+    EXPECT_DOUBLE_EQ(sums[1].slip_m, 50.0);
+    EXPECT_EQ(sums[1].interfaces, 2);
+    const auto& js = j["snapshots"][1]["summary"];
+    EXPECT_DOUBLE_EQ(sums[1].down_dip_m, js["down_dip_slip_median_m"].get<double>());
+    EXPECT_DOUBLE_EQ(sums[1].down_dip_m, 0.5 * (5.0 + last[1]["down_dip_slip_m"].get<double>()));
+    EXPECT_NEAR(sums[1].up_dip_m, 0.5 * last[1]["up_dip_slip_m"].get<double>(), 1e-9);  // i0's is 0
+    EXPECT_NEAR(sums[1].footwall_slide_m, 0.0, 1e-9);
+    EXPECT_THROW(interface_slip_summaries_from_json(nlohmann::json{{"format", "other"}}), std::invalid_argument);
+    EXPECT_THROW(read_interface_slip_file((run / "absent.json").string()), std::runtime_error);
     // the zone: the bins of the moved block (its edges are within a fit radius of a bin edge)
     EXPECT_NEAR(i0["zone"]["x0_m"].get<double>(), 2500.0, 100.0);
     EXPECT_NEAR(i0["zone"]["x1_m"].get<double>(), 3500.0, 100.0);

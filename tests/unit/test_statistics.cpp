@@ -353,4 +353,52 @@ TEST(EnsembleAggregation, TrishearRowsAtEachTargetSlip)
     EXPECT_EQ(ensemble_markdown(plain).find("trishear"), std::string::npos);
 }
 
+InterfaceSlipSummary interface_slip_at(double slip, double up, double down)
+{
+    InterfaceSlipSummary s;
+    s.slip_m = slip;
+    s.interfaces = 10;
+    s.up_dip_m = up;
+    s.down_dip_m = down;
+    s.zone_width_m = 100 * up;
+    s.zone_widening = 0.1 * down;
+    s.footwall_slide_m = up + down;
+    return s;
+}
+
+TEST(EnsembleAggregation, InterfaceSlipRowsFromTheSnapshotNearestEachTargetSlip)
+{
+    // seed 1: snapshots at 0, 250, 500 m; seed 2: at 0, 250 m; seed 3 failed (never counts)
+    std::vector<EnsembleMember> members(3);
+    for (int i = 0; i < 3; ++i) {
+        members[i].seed = 1 + i;
+        members[i].dir = "members/seed-" + std::to_string(1 + i);
+        members[i].ok = i != 2;
+        if (members[i].ok) members[i].metrics = metrics(1.0 + i, kNaN);
+    }
+    members[0].interface_slip = {interface_slip_at(0, 0, 0), interface_slip_at(250.001, 4, 1),
+                                 interface_slip_at(500.002, 8, 2)};
+    members[1].interface_slip = {interface_slip_at(0, 0, 0), interface_slip_at(249.99, 6, 3)};
+    members[2].interface_slip = {interface_slip_at(250, 99, 99)};
+    members[2].failed_step = "run";
+    EnsembleDescription d;
+    d.scene = "scene.toml";
+    d.scene_name = "test";
+    d.seeds = 3;
+    const json e = aggregate_ensemble(d, members);
+    for (const EnsembleMetricInfo& k : ensemble_interface_slip_metrics()) EXPECT_TRUE(e["definitions"].contains(k.key));
+    EXPECT_EQ(e["definitions"]["interface_slip_zone_widening"]["unit"], "m/m");
+    const json& at250 = e["at_slip"][0]["metrics"];
+    EXPECT_EQ(at250["interface_up_dip_slip_m"]["values"], json::array({4.0, 6.0, nullptr}));
+    EXPECT_EQ(at250["interface_down_dip_slip_m"]["values"], json::array({1.0, 3.0, nullptr}));
+    EXPECT_EQ(at250["interface_slip_zone_width_m"]["values"], json::array({400.0, 600.0, nullptr}));
+    EXPECT_EQ(at250["interface_footwall_slide_m"]["values"], json::array({5.0, 9.0, nullptr}));
+    EXPECT_EQ(e["at_slip"][1]["metrics"]["interface_up_dip_slip_m"]["values"], json::array({8.0, nullptr, nullptr}));
+    EXPECT_FALSE(e.dump().find("trishear") != std::string::npos);  // no member has a trishear fit
+    EXPECT_NE(ensemble_markdown(e).find("| interface_up_dip_slip_m | m | 2 | 5 |"), std::string::npos)
+        << ensemble_markdown(e);
+    for (auto& m : members) m.interface_slip.clear();
+    EXPECT_EQ(aggregate_ensemble(d, members).dump().find("interface_"), std::string::npos);
+}
+
 }  // namespace
