@@ -190,8 +190,8 @@ const std::vector<RecordMetric<InterfaceSlipSummary>>& interface_slip_table()
           "the hanging wall) within 1.5 km of the fault line"},
          &InterfaceSlipSummary::down_dip_m},
         {{"interface_slip_zone_width_m", "m",
-          "interface slip: median over the interfaces of the width of the slip zone (|slip| >= max(1 m, 3 x noise); "
-          "0 where none)"},
+          "interface slip: median over the interfaces of the width of the slip zone (first to last bin within 1.5 km "
+          "of the fault line whose |slip| reaches max(1 m, 1% of the fault slip, 3 x noise); 0 where none)"},
          &InterfaceSlipSummary::zone_width_m},
         {{"interface_slip_zone_widening", "m/m",
           "interface slip: least-squares slope of slip-zone width against interface height"},

@@ -249,9 +249,11 @@ InterfaceSlipZone interface_slip_zone(const std::vector<double>& slip, double bi
     if (best < 0 || z.max_abs < threshold) return z;
     z.x_max = (best + 0.5) * bin_width;
     auto above = [&](int b) { return in_window(b) && std::isfinite(slip[b]) && std::fabs(slip[b]) >= threshold; };
-    z.first = z.last = best;
-    while (above(z.first - 1) || above(z.first - 2)) z.first -= above(z.first - 1) ? 1 : 2;
-    while (above(z.last + 1) || above(z.last + 2)) z.last += above(z.last + 1) ? 1 : 2;
+    for (int b = 0; b < n; ++b)
+        if (above(b)) {
+            if (z.first < 0) z.first = b;
+            z.last = b;
+        }
     z.at_window_edge = !in_window(z.first - 1) || !in_window(z.last + 1);
     z.x0 = z.first * bin_width;
     z.x1 = (z.last + 1) * bin_width;

@@ -64,16 +64,16 @@ private:
 };
 
 //! The zone of an interface's cumulative slip at `threshold` m within the window of bins whose centres lie in
-//! [x_lo, x_hi]: the contiguous run of window bins with |slip| >= threshold containing the window's bin of the
-//! largest |slip| (gaps of one unmeasured or sub-threshold bin bridged); its outer bin edges. Empty (first < 0)
-//! when no window bin reaches the threshold.
+//! [x_lo, x_hi]: from the first to the last window bin with |slip| >= threshold (the envelope: the slip changes
+//! sign from bin to bin across a zone, so the bins above the threshold need not touch); its outer bin edges.
+//! Empty (first < 0) when no window bin reaches the threshold.
 struct InterfaceSlipZone {
     int first = -1, last = -1;
     double x0 = 0.0, x1 = 0.0;          //!< m
     double max_abs = 0.0, x_max = 0.0;  //!< m: the window's largest |slip| and its bin centre
     //! m: the window's most negative and most positive slip, 0 when none is (whatever the threshold)
     double most_negative = 0.0, most_positive = 0.0;
-    bool at_window_edge = false;        //!< the zone ends at a bin next to the window's edge
+    bool at_window_edge = false;        //!< the zone holds the window's first or last bin
     double width() const { return first < 0 ? 0.0 : x1 - x0; }
 };
 InterfaceSlipZone interface_slip_zone(const std::vector<double>& slip, double bin_width, double threshold, double x_lo,

@@ -37,10 +37,16 @@ double number_of(const json& j, const char* name)
     return it != j.end() && it->is_number() ? it->get<double>() : metrics_nan;
 }
 
-json numbers(const std::vector<double>& v)
+//! A length of the file, m, to 0.1 mm (far below any slip it resolves; keeps the file small).
+json length(double v)
+{
+    return number(std::round(v * 1e4) / 1e4);
+}
+
+json lengths(const std::vector<double>& v)
 {
     json a = json::array();
-    for (const double x : v) a.push_back(number(x));
+    for (const double x : v) a.push_back(length(x));
     return a;
 }
 
@@ -52,14 +58,16 @@ struct InterfaceReading {
     InterfaceSlipZone zone;
 };
 
-//! The reading of `p` at the larger of the request's threshold and 3 x its far-field noise.
-InterfaceReading read_interface(const InterfaceSlipProfile& p, const InterfaceSlipRunRequest& r, const RunGeometry& g)
+//! The reading of `p` after `slip` m of fault slip, at the largest of the request's threshold, its fraction of
+//! the fault slip and 3 x the profile's far-field noise.
+InterfaceReading read_interface(const InterfaceSlipProfile& p, double slip, const InterfaceSlipRunRequest& r,
+                                const RunGeometry& g)
 {
     InterfaceReading i;
     i.profile = &p;
     const InterfaceSlipOptions& o = r.options;
     i.far = interface_slip_far_field(p.slip, o.bin_width, o.far_field);
-    i.threshold = std::max(r.zone_threshold_m, 3.0 * i.far.noise);
+    i.threshold = std::max({r.zone_threshold_m, r.zone_slip_fraction * slip, 3.0 * i.far.noise});
     i.fault_x = g.canonical_tip_x_m - p.z_ref / std::tan(g.dip_deg * M_PI / 180.0);
     i.zone = interface_slip_zone(p.slip, o.bin_width, i.threshold, i.fault_x - r.zone_window_m,
                                  i.fault_x + r.zone_window_m);
@@ -72,15 +80,15 @@ json reading_json(const InterfaceReading& i)
     const InterfaceSlipZone& z = i.zone;
     json j{{"lower_layer", p.lower_layer},
            {"upper_layer", p.upper_layer},
-           {"z_ref_m", number(p.z_ref)},
-           {"fault_x_m", number(i.fault_x)},
-           {"footwall_far_slip_m", i.far.footwall_mean},
-           {"hanging_wall_far_slip_m", i.far.hanging_wall_mean},
-           {"noise_m", i.far.noise},
-           {"threshold_m", i.threshold},
-           {"max_abs_slip_m", z.max_abs},
-           {"up_dip_slip_m", -z.most_negative},
-           {"down_dip_slip_m", z.most_positive},
+           {"z_ref_m", length(p.z_ref)},
+           {"fault_x_m", length(i.fault_x)},
+           {"footwall_far_slip_m", length(i.far.footwall_mean)},
+           {"hanging_wall_far_slip_m", length(i.far.hanging_wall_mean)},
+           {"noise_m", length(i.far.noise)},
+           {"threshold_m", length(i.threshold)},
+           {"max_abs_slip_m", length(z.max_abs)},
+           {"up_dip_slip_m", length(-z.most_negative)},
+           {"down_dip_slip_m", length(z.most_positive)},
            {"x_max_m", z.first < 0 ? json(nullptr) : json(z.x_max)}};
     j["zone"] = z.first < 0 ? json(nullptr)
                             : json{{"x0_m", z.x0}, {"x1_m", z.x1}, {"width_m", z.width()}, {"at_window_edge", z.at_window_edge}};
@@ -111,9 +119,9 @@ InterfaceSlipSummary summarise(double slip, const std::vector<InterfaceReading>&
 
 json summary_json(const InterfaceSlipSummary& s)
 {
-    return {{key::interfaces, s.interfaces},         {key::up_dip, number(s.up_dip_m)},
-            {key::down_dip, number(s.down_dip_m)},   {key::zone_width, number(s.zone_width_m)},
-            {key::widening, number(s.zone_widening)}, {key::footwall_slide, number(s.footwall_slide_m)}};
+    return {{key::interfaces, s.interfaces},         {key::up_dip, length(s.up_dip_m)},
+            {key::down_dip, length(s.down_dip_m)},   {key::zone_width, length(s.zone_width_m)},
+            {key::widening, number(s.zone_widening)}, {key::footwall_slide, length(s.footwall_slide_m)}};
 }
 
 }  // namespace
@@ -158,8 +166,9 @@ std::vector<InterfaceSlipSummary> read_interface_slip_file(const std::string& pa
 
 InterfaceSlipRunResult interface_slip_run(const InterfaceSlipRunRequest& r)
 {
-    if (!(r.zone_threshold_m >= 0) || !(r.zone_window_m > 0))
-        throw std::invalid_argument("interface_slip: the zone threshold must be >= 0 m and its window > 0 m");
+    if (!(r.zone_threshold_m >= 0) || !(r.zone_slip_fraction >= 0) || !(r.zone_window_m > 0))
+        throw std::invalid_argument("interface_slip: the zone threshold and its fraction of the fault slip must be "
+                                    ">= 0, its window > 0 m");
     const fs::path run_dir(r.run_dir);
     const RunFiles files = list_run_files(run_dir);
     const SceneSpec spec = read_run_scene(run_dir);
@@ -188,7 +197,7 @@ InterfaceSlipRunResult interface_slip_run(const InterfaceSlipRunRequest& r)
             acc.add(inc);
         }
         std::vector<InterfaceReading> readings;
-        for (const InterfaceSlipProfile& p : acc.profiles()) readings.push_back(read_interface(p, r, geometry));
+        for (const InterfaceSlipProfile& p : acc.profiles()) readings.push_back(read_interface(p, cur->frame.slip, r, geometry));
         const std::string file = fs::relative(cur->path, run_dir).generic_string();
         json zones = json::array();
         for (const InterfaceReading& i : readings) zones.push_back(reading_json(i));
@@ -197,7 +206,7 @@ InterfaceSlipRunResult interface_slip_run(const InterfaceSlipRunRequest& r)
             json profiles = json::array();
             for (const InterfaceReading& i : readings) {
                 json j = reading_json(i);
-                j["slip_m"] = numbers(i.profile->slip);
+                j["slip_m"] = lengths(i.profile->slip);
                 j["increments"] = i.profile->increments;
                 profiles.push_back(std::move(j));
             }
@@ -228,6 +237,7 @@ InterfaceSlipRunResult interface_slip_run(const InterfaceSlipRunRequest& r)
     doc["options"] = {{"bin_width_m", o.bin_width},        {"contact_tolerance", o.contact_tolerance},
                       {"fit_radius_m", fit_radius},        {"min_points", o.min_points},
                       {"far_field_m", o.far_field},        {"zone_threshold_m", r.zone_threshold_m},
+                      {"zone_slip_fraction", r.zone_slip_fraction},
                       {"zone_window_m", r.zone_window_m}};
     doc["bins"] = bins;
     doc["entries"] = std::move(entries);

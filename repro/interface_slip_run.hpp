@@ -21,8 +21,10 @@ struct InterfaceSlipRunRequest {
     std::string run_dir;  //!< a fault-fold run directory (config.resolved.toml, frames/, snapshots/)
     std::string out_dir;  //!< folder of interface_slip.json; "" = run_dir (created if missing)
     InterfaceSlipOptions options;
-    //! m: the zone threshold is the larger of this and 3 x the interface's far-field noise (docs/metrics.md)
+    //! m: the zone threshold is the largest of this, 3 x the interface's far-field noise and zone_slip_fraction
+    //! x the fault slip (docs/metrics.md)
     double zone_threshold_m = 1.0;
+    double zone_slip_fraction = 0.01;  //!< of the fault slip: the least cumulative interface slip of a zone
     //! m: an interface's slip zone is sought within this distance of the basement fault's up-dip line at the
     //! interface's height (x_f = tip_x - z_ref cot(dip))
     double zone_window_m = 1500.0;

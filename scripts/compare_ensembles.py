@@ -9,7 +9,9 @@ Welch's 95% confidence interval (unequal variances, Welch–Satterthwaite degree
 B ran the same seeds, the paired interval over the seeds where both have a value (members with one seed
 share their pregrowth pack, so the paired interval is the sharper test of what B changes); each says
 whether it excludes 0. The rows are named by their keys, with units and descriptions from the files'
-"definitions" (a key that a file does not define is an error). Only the Python standard library is used.
+"definitions" (a key that a file does not define is an error, but for the interface-slip rows, which come from
+the members' interface_slip.json: they are shown where every file defines them). Only the Python standard
+library is used.
 """
 import json
 import math
@@ -34,7 +36,16 @@ ROWS = [
     ("at_slip", "top_pregrowth_hw_fault_dip_deg", 1500),
     ("at_slip", "growth1_hw_fault_dip_deg", 1500),
     ("at_slip", "growth2_hw_fault_dip_deg", 1500),
+    # from the members' interface_slip.json: only where every ensemble has them (OPTIONAL)
+    ("at_slip", "interface_up_dip_slip_m", 250),
+    ("at_slip", "interface_up_dip_slip_m", 750),
+    ("at_slip", "interface_down_dip_slip_m", 750),
+    ("at_slip", "interface_slip_zone_width_m", 250),
+    ("at_slip", "interface_slip_zone_widening", 250),
+    ("at_slip", "interface_slip_zone_widening", 750),
 ]
+
+OPTIONAL = "interface_"  # rows whose keys start so are shown only where every ensemble defines them
 
 
 def incomplete_beta(a, b, x):
@@ -88,7 +99,7 @@ def load(spec):
     if data.get("format") != "stratadem-ensemble-1":
         sys.exit(f"compare_ensembles: {path}: format '{data.get('format')}', expected 'stratadem-ensemble-1'")
     for _, key, _ in ROWS:
-        if key not in data.get("definitions", {}):
+        if not key.startswith(OPTIONAL) and key not in data.get("definitions", {}):
             sys.exit(f"compare_ensembles: {path}: no definition of metric '{key}' (its \"definitions\" lack it)")
     return name, data
 
@@ -170,13 +181,14 @@ def main(argv):
     ensembles = dict(load(s) for s in specs)
     names = list(ensembles)
     definitions = ensembles[names[0]]["definitions"]
+    rows = [r for r in ROWS if all(r[1] in e["definitions"] for e in ensembles.values())]
     print("| metric | " + " | ".join(names) + " |")
     print("|---|" + "---|" * len(names))
-    for where, key, slip in ROWS:
+    for where, key, slip in rows:
         print(f"| {label(definitions, key, slip)} | " +
               " | ".join(cell(stats(ensembles[n], where, key, slip)) for n in names) + " |")
     print()
-    for key in dict.fromkeys(key for _, key, _ in ROWS):
+    for key in dict.fromkeys(key for _, key, _ in rows):
         print(f"* `{key}` ({definitions[key]['unit']}): {definitions[key]['description']}")
     for pair in pairs:
         a, _, b = pair.partition(":")
@@ -187,7 +199,7 @@ def main(argv):
         print(f"\nDifference {b} − {a}: mean and 95% CI, Welch" + (" and paired by seed" if same_seeds else "") + "\n")
         print("| metric | Welch: difference (95% CI) | excludes 0 |" + (" paired: difference (95% CI), pairs | excludes 0 |" if same_seeds else ""))
         print("|---|---|---|" + ("---|---|" if same_seeds else ""))
-        for where, key, slip in ROWS:
+        for where, key, slip in rows:
             sa, sb = stats(ea, where, key, slip), stats(eb, where, key, slip)
             text, excl = interval(welch(values(sa), values(sb)))
             line = f"| {label(definitions, key, slip)} | {text} | {excl} |"

@@ -6,8 +6,8 @@ usage: scripts/plot_interface_slip.py INTERFACE_SLIP_JSON OUT_PNG [--trishear TR
 One panel per snapshot after the first, in the canonical frame (hanging wall on the right): for every interface
 of two pregrowth layers (at its regional height z_ref, the y axis), the cumulative slip since slip 0 in each x
 bin as colour (docs/metrics.md, "Interface slip": positive = the upper layer moved towards +x, the hanging
-wall, relative to the lower one); each interface's slip zone as a black bar (|slip| at least the zone threshold,
-within the window around the fault); the basement fault and its up-dip line (grey). With --trishear, the zone of
+wall, relative to the lower one); each interface's slip zone as a black bar (from the first to the last bin whose
+|slip| reaches the zone threshold, within the window around the fault); the basement fault and its up-dip line (grey). With --trishear, the zone of
 the best-fit trishear model of the snapshot's slip (a fit within 12.5 m of it) as two dashed lines from its
 final tip. Prints the file written.
 """
@@ -94,8 +94,9 @@ def main(argv):
     for ax in axes[-1]:
         ax.set_xlabel("x (km; hanging wall on the right)")
     fig.suptitle(f"{doc['scene']}: cumulative slip on the pregrowth layer interfaces since slip 0 (colour, m; "
-                 "+ = upper layer towards the hanging wall)\nblack: slip zone (|slip| >= threshold within "
-                 f"{doc['options']['zone_window_m']:.0f} m of the fault line); grey: basement fault and its up-dip line"
+                 "+ = upper layer towards the hanging wall)\nblack: slip zone (first to last bin with |slip| >= threshold, "
+                 f"within {doc['options']['zone_window_m']:.0f} m of the fault line); grey: basement fault and its "
+                 "up-dip line"
                  + ("; dashed: best-fit trishear zone" if fits else ""), fontsize=9.5)
     if im is not None:
         fig.colorbar(im, ax=axes.ravel().tolist(), shrink=0.8, label="cumulative interface slip (m)")

@@ -1,7 +1,7 @@
 #!/usr/bin/python3
 """Checks scripts/compare_ensembles.py: its Student t quantile against printed tables, its Welch interval
-against a hand calculation, and its table (labels and units from the file's definitions) and errors on a
-small synthetic ensemble.json."""
+against a hand calculation, and its table (labels and units from the file's definitions, the interface-slip
+rows only where every file defines them) and errors on a small synthetic ensemble.json."""
 import importlib.util
 import json
 import os
@@ -80,6 +80,17 @@ class CompareEnsembles(unittest.TestCase):
             self.assertNotEqual(bad.returncode, 0)
             self.assertIn(b, bad.stderr)
             self.assertIn("'widening_fit_slope'", bad.stderr)
+            # the interface-slip rows are shown only where every file defines them, and lacking them is no error
+            self.assertIn("| interface_up_dip_slip_m at 250 m (u) |", out)
+            plain = ensemble([900, 1000])
+            for key in [k for k in plain["definitions"] if k.startswith("interface_")]:
+                del plain["definitions"][key]
+            with open(b, "w") as f:
+                json.dump(plain, f)
+            out = subprocess.run([sys.executable, SCRIPT, "A=" + a, "B=" + b],
+                                 capture_output=True, text=True, check=True).stdout
+            self.assertIn("| breach_slip_m (m) |", out)
+            self.assertNotIn("interface_", out)
             with open(b, "w") as f:
                 json.dump({"format": "other"}, f)
             bad = subprocess.run([sys.executable, SCRIPT, "B=" + b], capture_output=True, text=True)

@@ -171,26 +171,31 @@ TEST(InterfaceSlip, IncrementsAddBinByBin)
     for (const double v : acc.profiles()[1].slip) EXPECT_NEAR(v, 0.0, 1e-9);  // 1|2 moved together
 }
 
-TEST(InterfaceSlip, ZoneAroundTheLargestSlipWithinTheWindow)
+TEST(InterfaceSlip, ZoneFromTheFirstToTheLastBinAboveTheThresholdWithinTheWindow)
 {
     //              0    1    2    3    4    5    6    7    8    9
     const std::vector<double> s{9.0, 0.2, 0.5, 2.0, 0.4, 3.0, -5.0, NAN, 2.5, 0.1};
-    // window [0, 1000]: the largest is bin 0 (9); alone (bins 1 and 2 are below 1)
+    // window [0, 1000]: bins 0, 3, 5, 6, 8 reach 1 m: the zone is bins 0..8, the largest bin 0 (9 m)
     InterfaceSlipZone z = interface_slip_zone(s, 100, 1.0, 0, 1000);
     EXPECT_EQ(z.first, 0);
-    EXPECT_EQ(z.last, 0);
+    EXPECT_EQ(z.last, 8);
     EXPECT_DOUBLE_EQ(z.max_abs, 9.0);
+    EXPECT_DOUBLE_EQ(z.x_max, 50.0);
     EXPECT_TRUE(z.at_window_edge);
-    // window [200, 1000]: the largest |slip| is bin 6 (5); gaps of one bin (4, 7) bridged: bins 3..8
+    // window [200, 1000] (bins 2..9): bins 3..8, the largest |slip| bin 6 (5 m)
     z = interface_slip_zone(s, 100, 1.0, 200, 1000);
     EXPECT_EQ(z.first, 3);
     EXPECT_EQ(z.last, 8);
     EXPECT_DOUBLE_EQ(z.x0, 300.0);
     EXPECT_DOUBLE_EQ(z.x1, 900.0);
+    EXPECT_DOUBLE_EQ(z.width(), 600.0);
     EXPECT_DOUBLE_EQ(z.x_max, 650.0);
     EXPECT_FALSE(z.at_window_edge);
     EXPECT_DOUBLE_EQ(z.most_negative, -5.0);
     EXPECT_DOUBLE_EQ(z.most_positive, 3.0);  // bin 8 (2.5) is in, bin 0 (9) is not
+    z = interface_slip_zone(s, 100, 2.8, 200, 1000);  // only bins 5 and 6
+    EXPECT_EQ(z.first, 5);
+    EXPECT_EQ(z.last, 6);
     EXPECT_LT(interface_slip_zone(s, 100, 6.0, 200, 1000).first, 0);  // nothing reaches 6 m there
     // far fields of 200 m: bins 0, 1 and 8, 9
     const InterfaceSlipFarField far = interface_slip_far_field(s, 100, 200);
@@ -258,8 +263,9 @@ TEST(InterfaceSlip, CommandWritesTheRunsProfilesAndRefusesBadInput)
     EXPECT_EQ(sums[1].interfaces, 2);
     const auto& js = j["snapshots"][1]["summary"];
     EXPECT_DOUBLE_EQ(sums[1].down_dip_m, js["down_dip_slip_median_m"].get<double>());
-    EXPECT_DOUBLE_EQ(sums[1].down_dip_m, 0.5 * (5.0 + last[1]["down_dip_slip_m"].get<double>()));
-    EXPECT_NEAR(sums[1].up_dip_m, 0.5 * last[1]["up_dip_slip_m"].get<double>(), 1e-9);  // i0's is 0
+    // the medians of the two interfaces (the file's lengths are to 0.1 mm); i0's up-dip slip is 0
+    EXPECT_NEAR(sums[1].down_dip_m, 0.5 * (5.0 + last[1]["down_dip_slip_m"].get<double>()), 1e-4);
+    EXPECT_NEAR(sums[1].up_dip_m, 0.5 * last[1]["up_dip_slip_m"].get<double>(), 1e-4);
     EXPECT_NEAR(sums[1].footwall_slide_m, 0.0, 1e-9);
     EXPECT_THROW(interface_slip_summaries_from_json(nlohmann::json{{"format", "other"}}), std::invalid_argument);
     EXPECT_THROW(read_interface_slip_file((run / "absent.json").string()), std::runtime_error);
