@@ -196,6 +196,13 @@ const std::vector<RecordMetric<InterfaceSlipSummary>>& interface_slip_table()
         {{"interface_slip_zone_widening", "m/m",
           "interface slip: least-squares slope of slip-zone width against interface height"},
          &InterfaceSlipSummary::zone_widening},
+        {{"interface_up_dip_zone_width_m", "m",
+          "interface slip: median over the interfaces of the width of the up-dip slip zone (the same with -slip: "
+          "the zone of flexural-slip activation)"},
+         &InterfaceSlipSummary::up_dip_zone_width_m},
+        {{"interface_up_dip_zone_widening", "m/m",
+          "interface slip: least-squares slope of up-dip slip-zone width against interface height"},
+         &InterfaceSlipSummary::up_dip_zone_widening},
         {{"interface_footwall_slide_m", "m",
           "interface slip: the largest |mean slip| of any interface over the footwall far field (the first 1 km): "
           "a slide of the layers above it"},

@@ -73,7 +73,8 @@ const std::vector<EnsembleMetricInfo>& ensemble_summary_metrics();
 const std::vector<EnsembleMetricInfo>& ensemble_trishear_metrics();
 //! Quantities taken from a member's interface_slip.json (its snapshot nearest each target slip):
 //! interface_up_dip_slip_m, interface_down_dip_slip_m, interface_slip_zone_width_m,
-//! interface_slip_zone_widening, interface_footwall_slide_m.
+//! interface_slip_zone_widening, interface_up_dip_zone_width_m, interface_up_dip_zone_widening,
+//! interface_footwall_slide_m.
 const std::vector<EnsembleMetricInfo>& ensemble_interface_slip_metrics();
 
 //! The value of an entry metric (ensemble_entry_metrics) in one metrics.json entry; NaN when undefined.

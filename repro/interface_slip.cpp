@@ -231,30 +231,33 @@ void InterfaceSlipAccumulator::add(const InterfaceSlipIncrement& inc)
 }
 
 InterfaceSlipZone interface_slip_zone(const std::vector<double>& slip, double bin_width, double threshold, double x_lo,
-                                      double x_hi)
+                                      double x_hi, SlipSense sense)
 {
     InterfaceSlipZone z;
     const int n = static_cast<int>(slip.size());
     auto in_window = [&](int b) {
         const double c = (b + 0.5) * bin_width;
-        return b >= 0 && b < n && c >= x_lo && c <= x_hi;
+        return b >= 0 && b < n && c >= x_lo && c <= x_hi && std::isfinite(slip[b]);
     };
-    int best = -1;
+    auto sensed = [&](int b) {
+        return sense == SlipSense::either ? std::fabs(slip[b]) : sense == SlipSense::up_dip ? -slip[b] : slip[b];
+    };
     for (int b = 0; b < n; ++b) {
-        if (!in_window(b) || !std::isfinite(slip[b])) continue;
+        if (!in_window(b)) continue;
         z.most_negative = std::min(z.most_negative, slip[b]);
         z.most_positive = std::max(z.most_positive, slip[b]);
-        if (std::fabs(slip[b]) > z.max_abs) z.max_abs = std::fabs(slip[b]), best = b;
-    }
-    if (best < 0 || z.max_abs < threshold) return z;
-    z.x_max = (best + 0.5) * bin_width;
-    auto above = [&](int b) { return in_window(b) && std::isfinite(slip[b]) && std::fabs(slip[b]) >= threshold; };
-    for (int b = 0; b < n; ++b)
-        if (above(b)) {
+        if (std::fabs(slip[b]) > z.max_abs) z.max_abs = std::fabs(slip[b]), z.x_max = (b + 0.5) * bin_width;
+        if (sensed(b) >= threshold) {
             if (z.first < 0) z.first = b;
             z.last = b;
         }
-    z.at_window_edge = !in_window(z.first - 1) || !in_window(z.last + 1);
+    }
+    if (z.first < 0) return z;
+    auto window_bin = [&](int b) {
+        const double c = (b + 0.5) * bin_width;
+        return b >= 0 && b < n && c >= x_lo && c <= x_hi;
+    };
+    z.at_window_edge = !window_bin(z.first - 1) || !window_bin(z.last + 1);
     z.x0 = z.first * bin_width;
     z.x1 = (z.last + 1) * bin_width;
     return z;

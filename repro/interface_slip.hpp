@@ -63,10 +63,14 @@ private:
     std::vector<InterfaceSlipProfile> profiles_;  //!< ascending lower layer
 };
 
+//! Which slip makes a zone: either sense, or one. Up-dip is negative slip (the upper layer towards -x, the
+//! footwall: up the monocline's limb, the flexural-slip sense); down-dip is positive.
+enum class SlipSense { either, up_dip, down_dip };
+
 //! The zone of an interface's cumulative slip at `threshold` m within the window of bins whose centres lie in
-//! [x_lo, x_hi]: from the first to the last window bin with |slip| >= threshold (the envelope: the slip changes
-//! sign from bin to bin across a zone, so the bins above the threshold need not touch); its outer bin edges.
-//! Empty (first < 0) when no window bin reaches the threshold.
+//! [x_lo, x_hi]: from the first to the last window bin whose slip in `sense` (|slip|, -slip or slip) reaches
+//! the threshold (the envelope: the slip changes sign from bin to bin across a zone, so the bins above the
+//! threshold need not touch); its outer bin edges. Empty (first < 0) when no window bin reaches it.
 struct InterfaceSlipZone {
     int first = -1, last = -1;
     double x0 = 0.0, x1 = 0.0;          //!< m
@@ -77,7 +81,7 @@ struct InterfaceSlipZone {
     double width() const { return first < 0 ? 0.0 : x1 - x0; }
 };
 InterfaceSlipZone interface_slip_zone(const std::vector<double>& slip, double bin_width, double threshold, double x_lo,
-                                      double x_hi);
+                                      double x_hi, SlipSense sense = SlipSense::either);
 
 //! What the bins within `far_field` of either end of the section say (no slip from the fold is expected
 //! there): the mean slip of each far field (a uniform slide of the layers above the interface shows there)

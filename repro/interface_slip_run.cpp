@@ -22,7 +22,8 @@ namespace key {
 constexpr const char *format = "format", *snapshots = "snapshots", *slip = "slip_m", *summary = "summary",
                      *interfaces = "interfaces", *up_dip = "up_dip_slip_median_m",
                      *down_dip = "down_dip_slip_median_m", *zone_width = "zone_width_median_m",
-                     *widening = "zone_widening", *footwall_slide = "footwall_slide_m";
+                     *widening = "zone_widening", *up_zone_width = "up_dip_zone_width_median_m",
+                     *up_widening = "up_dip_zone_widening", *footwall_slide = "footwall_slide_m";
 }  // namespace key
 
 //! NaN as null, as every stratadem JSON file writes it.
@@ -55,7 +56,7 @@ struct InterfaceReading {
     const InterfaceSlipProfile* profile = nullptr;
     double fault_x = 0.0, threshold = 0.0;
     InterfaceSlipFarField far;
-    InterfaceSlipZone zone;
+    InterfaceSlipZone zone, up_dip, down_dip;  //!< of either sense, of each
 };
 
 //! The reading of `p` after `slip` m of fault slip, at the largest of the request's threshold, its fraction of
@@ -69,9 +70,17 @@ InterfaceReading read_interface(const InterfaceSlipProfile& p, double slip, cons
     i.far = interface_slip_far_field(p.slip, o.bin_width, o.far_field);
     i.threshold = std::max({r.zone_threshold_m, r.zone_slip_fraction * slip, 3.0 * i.far.noise});
     i.fault_x = g.canonical_tip_x_m - p.z_ref / std::tan(g.dip_deg * M_PI / 180.0);
-    i.zone = interface_slip_zone(p.slip, o.bin_width, i.threshold, i.fault_x - r.zone_window_m,
-                                 i.fault_x + r.zone_window_m);
+    const double x_lo = i.fault_x - r.zone_window_m, x_hi = i.fault_x + r.zone_window_m;
+    i.zone = interface_slip_zone(p.slip, o.bin_width, i.threshold, x_lo, x_hi);
+    i.up_dip = interface_slip_zone(p.slip, o.bin_width, i.threshold, x_lo, x_hi, SlipSense::up_dip);
+    i.down_dip = interface_slip_zone(p.slip, o.bin_width, i.threshold, x_lo, x_hi, SlipSense::down_dip);
     return i;
+}
+
+json zone_json(const InterfaceSlipZone& z)
+{
+    return z.first < 0 ? json(nullptr)
+                       : json{{"x0_m", z.x0}, {"x1_m", z.x1}, {"width_m", z.width()}, {"at_window_edge", z.at_window_edge}};
 }
 
 json reading_json(const InterfaceReading& i)
@@ -90,8 +99,9 @@ json reading_json(const InterfaceReading& i)
            {"up_dip_slip_m", length(-z.most_negative)},
            {"down_dip_slip_m", length(z.most_positive)},
            {"x_max_m", z.first < 0 ? json(nullptr) : json(z.x_max)}};
-    j["zone"] = z.first < 0 ? json(nullptr)
-                            : json{{"x0_m", z.x0}, {"x1_m", z.x1}, {"width_m", z.width()}, {"at_window_edge", z.at_window_edge}};
+    j["zone"] = zone_json(z);
+    j["up_dip_zone"] = zone_json(i.up_dip);
+    j["down_dip_zone"] = zone_json(i.down_dip);
     return j;
 }
 
@@ -101,19 +111,23 @@ InterfaceSlipSummary summarise(double slip, const std::vector<InterfaceReading>&
     s.slip_m = slip;
     s.interfaces = static_cast<int>(readings.size());
     if (readings.empty()) return s;
-    std::vector<double> up, down, width, zone_z, zone_w;
+    std::vector<double> up, down, width, zone_z, zone_w, up_width, up_z, up_w;
     s.footwall_slide_m = 0.0;
     for (const InterfaceReading& i : readings) {
         up.push_back(-i.zone.most_negative);
         down.push_back(i.zone.most_positive);
         width.push_back(i.zone.width());
+        up_width.push_back(i.up_dip.width());
         if (i.zone.first >= 0) zone_z.push_back(i.profile->z_ref), zone_w.push_back(i.zone.width());
+        if (i.up_dip.first >= 0) up_z.push_back(i.profile->z_ref), up_w.push_back(i.up_dip.width());
         s.footwall_slide_m = std::max(s.footwall_slide_m, std::fabs(i.far.footwall_mean));
     }
     s.up_dip_m = median_of(up);
     s.down_dip_m = median_of(down);
     s.zone_width_m = median_of(width);
     s.zone_widening = fit_line(zone_z, zone_w).slope;
+    s.up_dip_zone_width_m = median_of(up_width);
+    s.up_dip_zone_widening = fit_line(up_z, up_w).slope;
     return s;
 }
 
@@ -121,7 +135,8 @@ json summary_json(const InterfaceSlipSummary& s)
 {
     return {{key::interfaces, s.interfaces},         {key::up_dip, length(s.up_dip_m)},
             {key::down_dip, length(s.down_dip_m)},   {key::zone_width, length(s.zone_width_m)},
-            {key::widening, number(s.zone_widening)}, {key::footwall_slide, length(s.footwall_slide_m)}};
+            {key::widening, number(s.zone_widening)}, {key::up_zone_width, length(s.up_dip_zone_width_m)},
+            {key::up_widening, number(s.up_dip_zone_widening)}, {key::footwall_slide, length(s.footwall_slide_m)}};
 }
 
 }  // namespace
@@ -147,6 +162,8 @@ std::vector<InterfaceSlipSummary> interface_slip_summaries_from_json(const json&
         v.down_dip_m = number_of(*sum, key::down_dip);
         v.zone_width_m = number_of(*sum, key::zone_width);
         v.zone_widening = number_of(*sum, key::widening);
+        v.up_dip_zone_width_m = number_of(*sum, key::up_zone_width);
+        v.up_dip_zone_widening = number_of(*sum, key::up_widening);
         v.footwall_slide_m = number_of(*sum, key::footwall_slide);
         out.push_back(v);
     }

@@ -1,15 +1,16 @@
 #!/usr/bin/python3
 """How well the best-fit trishear zone matches a zone of the DEM, horizon by horizon (docs/trishear.md).
 
-usage: scripts/trishear_zone.py [--against monocline|slip] NAME=RUN_DIR [NAME=RUN_DIR ...]
+usage: scripts/trishear_zone.py [--against monocline|slip|up-dip|down-dip] NAME=RUN_DIR [NAME=RUN_DIR ...]
 
 Each RUN_DIR holds trishear.json (`stratadem trishear`, or an ensemble member's) and, for the DEM's zones,
 metrics.json (`stratadem analyse`; --against monocline, the default) or interface_slip.json (`stratadem
-interface-slip`; --against slip). The DEM's zone at a height is, with `monocline`, each pregrowth horizon's
-monocline zone of the fitted entry (metrics.json `zone_m` = [x0, x1], the bins steeper than the dip threshold)
-at its regional height z_ref; with `slip`, each interface's slip zone at the snapshot nearest the fit's slip
-(interface_slip.json `zone`: [x0_m, x1_m], the bins whose cumulative interface slip reaches the threshold) at
-the interface's z_ref. Only heights above the final trishear tip count. The trishear zone at z_ref is the x
+interface-slip`; --against slip, up-dip, down-dip). The DEM's zone at a height is, with `monocline`, each
+pregrowth horizon's monocline zone of the fitted entry (metrics.json `zone_m` = [x0, x1], the bins steeper
+than the dip threshold) at its regional height z_ref; with `slip`, each interface's slip zone at the snapshot
+nearest the fit's slip (interface_slip.json `zone`: [x0_m, x1_m], the envelope of the bins whose cumulative
+interface slip reaches the threshold) at the interface's z_ref; `up-dip` and `down-dip` the same of one sense
+(`up_dip_zone`: the flexural-slip sense on the limb, the upper layer towards the footwall; `down_dip_zone`). Only heights above the final trishear tip count. The trishear zone at z_ref is the x
 interval between the two zone edges there; the overlap is |intersection| / |union| of the two intervals (1: the
 same zone, 0: disjoint) and the width ratio is the trishear width over the DEM width. Prints one Markdown row
 per NAME and fitted slip: the number of members and heights, the median overlap and width ratio with their
@@ -46,12 +47,20 @@ def monocline_zones(run, fit):
             if h["package"] == 0 and h.get("zone_m") and h["z_ref_m"] is not None]
 
 
-def slip_zones(run, fit):
-    """(z_ref, x0, x1) of each interface's slip zone at the interface-slip snapshot nearest the fit's slip."""
-    doc = load(os.path.join(run, "interface_slip.json"))
-    snap = min(doc["snapshots"], key=lambda s: abs(s["slip_m"] - fit["slip_m"]))
-    return [(i["z_ref_m"], i["zone"]["x0_m"], i["zone"]["x1_m"]) for i in snap["interfaces"]
-            if i["zone"] and i["z_ref_m"] is not None]
+def slip_zones(field):
+    """(z_ref, x0, x1) of each interface's slip zone `field` at the interface-slip snapshot nearest the fit's slip."""
+    def zones(run, fit):
+        doc = load(os.path.join(run, "interface_slip.json"))
+        snap = min(doc["snapshots"], key=lambda s: abs(s["slip_m"] - fit["slip_m"]))
+        return [(i["z_ref_m"], i[field]["x0_m"], i[field]["x1_m"]) for i in snap["interfaces"]
+                if i.get(field) and i["z_ref_m"] is not None]
+    return zones
+
+
+AGAINST = {"monocline": (monocline_zones, "monocline zone"),
+           "slip": (slip_zones("zone"), "interface-slip zone"),
+           "up-dip": (slip_zones("up_dip_zone"), "up-dip interface-slip zone"),
+           "down-dip": (slip_zones("down_dip_zone"), "down-dip interface-slip zone")}
 
 
 def rows_of(run, zones_of):
@@ -83,14 +92,15 @@ def q(v):
 
 def main(argv):
     args = argv[1:]
-    zones_of = monocline_zones
+    against = "monocline"
     if args[:1] == ["--against"]:
-        if len(args) < 2 or args[1] not in ("monocline", "slip"):
-            sys.exit("trishear_zone.py: error: --against takes monocline or slip")
-        zones_of = slip_zones if args[1] == "slip" else monocline_zones
+        if len(args) < 2 or args[1] not in AGAINST:
+            sys.exit("trishear_zone.py: error: --against takes one of " + ", ".join(AGAINST))
+        against = args[1]
         args = args[2:]
     if not args or any("=" not in a for a in args):
-        sys.exit("usage: trishear_zone.py [--against monocline|slip] NAME=RUN_DIR [NAME=RUN_DIR ...]")
+        sys.exit("usage: trishear_zone.py [--against " + "|".join(AGAINST) + "] NAME=RUN_DIR [NAME=RUN_DIR ...]")
+    zones_of, what = AGAINST[against]
     groups = {}
     for a in args:
         name, run = a.split("=", 1)
@@ -98,7 +108,6 @@ def main(argv):
             g = groups.setdefault((name, slip), {"members": 0, "pairs": []})
             g["members"] += 1
             g["pairs"] += pairs
-    what = "interface-slip zone" if zones_of is slip_zones else "monocline zone"
     print(f"| ensemble | slip (m) | members | heights | overlap with the {what}, median (IQR) | "
           "width ratio trishear / DEM, median (IQR) |")
     print("|---|---:|---:|---:|---|---|")

@@ -29,7 +29,7 @@ def run_dir(zones, tip_z=100.0):
     with open(os.path.join(d, "trishear.json"), "w") as f:
         json.dump({"fits": [fit]}, f)
     # the same zones as interface-slip zones at 250 m; the snapshot at 500 m has none and is not the nearest
-    interfaces = [{"z_ref_m": z, "zone": {"x0_m": zone[0], "x1_m": zone[1]}} for z, zone in zones]
+    interfaces = [{"z_ref_m": z, "zone": {"x0_m": zone[0], "x1_m": zone[1]}, "up_dip_zone": None} for z, zone in zones]
     interfaces.append({"z_ref_m": 1500.0, "zone": None})  # no zone: never counted
     with open(os.path.join(d, "interface_slip.json"), "w") as f:
         json.dump({"snapshots": [{"slip_m": 250.0, "interfaces": interfaces},
@@ -56,10 +56,12 @@ class TrishearZone(unittest.TestCase):
         self.assertAlmostEqual(rows[250][0][0], 1.0)
 
     def test_interface_slip_zones_are_read_from_the_nearest_snapshot(self):
-        rows = tz.rows_of(run_dir([(1100.0, [2500.0, 3000.0]), (50.0, [2900.0, 3100.0])]), tz.slip_zones)
+        run = run_dir([(1100.0, [2500.0, 3000.0]), (50.0, [2900.0, 3100.0])])
+        rows = tz.rows_of(run, tz.AGAINST["slip"][0])
         self.assertEqual(len(rows[250]), 1)
         self.assertAlmostEqual(rows[250][0][0], 0.5)
         self.assertAlmostEqual(rows[250][0][1], 2.0)
+        self.assertEqual(tz.rows_of(run, tz.AGAINST["up-dip"][0]), {})  # no interface has an up-dip zone
 
 
 if __name__ == "__main__":

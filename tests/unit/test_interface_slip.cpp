@@ -197,6 +197,15 @@ TEST(InterfaceSlip, ZoneFromTheFirstToTheLastBinAboveTheThresholdWithinTheWindow
     EXPECT_EQ(z.first, 5);
     EXPECT_EQ(z.last, 6);
     EXPECT_LT(interface_slip_zone(s, 100, 6.0, 200, 1000).first, 0);  // nothing reaches 6 m there
+    // one sense: up-dip (negative) only bin 6; down-dip bins 3, 5, 8
+    z = interface_slip_zone(s, 100, 1.0, 200, 1000, SlipSense::up_dip);
+    EXPECT_EQ(z.first, 6);
+    EXPECT_EQ(z.last, 6);
+    EXPECT_DOUBLE_EQ(z.max_abs, 5.0);  // of either sense, whatever the zone's
+    z = interface_slip_zone(s, 100, 1.0, 200, 1000, SlipSense::down_dip);
+    EXPECT_EQ(z.first, 3);
+    EXPECT_EQ(z.last, 8);
+    EXPECT_LT(interface_slip_zone(s, 100, 5.5, 0, 1000, SlipSense::up_dip).first, 0);
     // far fields of 200 m: bins 0, 1 and 8, 9
     const InterfaceSlipFarField far = interface_slip_far_field(s, 100, 200);
     EXPECT_DOUBLE_EQ(far.footwall_mean, 4.6);
