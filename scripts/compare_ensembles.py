@@ -46,6 +46,7 @@ ROWS = [
     ("at_slip", "interface_up_dip_zone_width_m", 250),
     ("at_slip", "interface_up_dip_zone_widening", 250),
     ("at_slip", "interface_up_dip_zone_widening", 750),
+    ("at_slip", "interface_footwall_slide_m", 750),
 ]
 
 OPTIONAL = "interface_"  # rows whose keys start so are shown only where every ensemble defines them

@@ -83,9 +83,9 @@ def main(argv):
         fail(f"{args[0]}: no snapshot after slip 0")
     vals = [abs(v) for s in snaps for i in s["interfaces"] for v in i["slip_m"] if v is not None]
     vmax = max(1.0, float(np.percentile(vals, 98))) if vals else 1.0
-    cols = 2 if len(snaps) > 1 else 1
+    cols = 2 if len(snaps) > 3 else 1
     rows = (len(snaps) + cols - 1) // cols
-    fig, axes = plt.subplots(rows, cols, figsize=(7.2 * cols, 3.4 * rows + 0.9), squeeze=False, sharex=True)
+    fig, axes = plt.subplots(rows, cols, figsize=(7.2 * cols, 3.4 * rows + 1.1), squeeze=False, sharex=True)
     im = None
     for ax, snap in zip(axes.flat, snaps):
         im = panel(ax, snap, doc, fits, vmax) or im
@@ -93,11 +93,12 @@ def main(argv):
         ax.axis("off")
     for ax in axes[-1]:
         ax.set_xlabel("x (km; hanging wall on the right)")
-    fig.suptitle(f"{doc['scene']}: cumulative slip on the pregrowth layer interfaces since slip 0 (colour, m; "
-                 "+ = upper layer towards the hanging wall)\nblack: slip zone (first to last bin with |slip| >= threshold, "
-                 f"within {doc['options']['zone_window_m']:.0f} m of the fault line); grey: basement fault and its "
-                 "up-dip line"
-                 + ("; dashed: best-fit trishear zone" if fits else ""), fontsize=9.5)
+    lines = [f"{doc['scene']}: cumulative slip on the pregrowth layer interfaces since slip 0",
+             "colour: slip (m), + = upper layer towards the hanging wall, - = towards the footwall (up-dip)",
+             "black: slip zone (first to last bin with |slip| >= threshold, within "
+             f"{doc['options']['zone_window_m']:.0f} m of the fault line)",
+             "grey: basement fault, its up-dip line dotted" + ("; dashed: best-fit trishear zone" if fits else "")]
+    fig.suptitle("\n".join(lines), fontsize=9)
     if im is not None:
         fig.colorbar(im, ax=axes.ravel().tolist(), shrink=0.8, label="cumulative interface slip (m)")
     os.makedirs(os.path.dirname(os.path.abspath(args[1])), exist_ok=True)
