@@ -4,6 +4,7 @@
 #include "core/geometry/cell_key.hpp"
 #include "repro/horizons.hpp"
 #include "repro/metrics.hpp"
+#include "repro/tls_line.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -119,10 +120,9 @@ bool tls_tangent(const std::vector<const CrossPair*>& pts, double t[2])
         sxx += dx * dx, syy += dy * dy, sxy += dx * dy;
     }
     if (!(sxx + syy > 0)) return false;
-    const double angle = 0.5 * std::atan2(2 * sxy, sxx - syy);  // the direction of the largest spread
-    t[0] = std::cos(angle);
-    t[1] = std::sin(angle);
-    if (t[0] < 0) t[0] = -t[0], t[1] = -t[1];
+    const TlsLine line = tls_line(sxx, syy, sxy);
+    t[0] = line.dir_x;
+    t[1] = line.dir_y;
     return true;
 }
 

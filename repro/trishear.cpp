@@ -1,5 +1,7 @@
 #include "repro/trishear.hpp"
 
+#include "repro/tls_line.hpp"
+
 #include <nlopt.hpp>
 
 #include <algorithm>
@@ -396,8 +398,7 @@ double tls_line_sum_squares(const TrishearPoints& points)
         szz += d.y() * d.y();
         sxz += d.x() * d.y();
     }
-    const double half = 0.5 * (sxx - szz);
-    return std::max(0.0, 0.5 * (sxx + szz) - std::sqrt(half * half + sxz * sxz));
+    return tls_line(sxx, szz, sxz).residual_ss;
 }
 
 double trishear_restoration_misfit(const TrishearParams& p, const std::vector<TrishearPoints>& horizons, double step_m,

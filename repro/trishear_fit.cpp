@@ -1,6 +1,8 @@
 //! \file trishear_fit.cpp  Trishear fitted to a run's pregrowth horizons (trishear_fit.hpp).
 #include "repro/trishear_fit.hpp"
 
+#include "repro/tls_line.hpp"
+
 #include "core/io/atomic_file.hpp"
 #include "core/io/text_file.hpp"
 
@@ -106,10 +108,13 @@ TrishearPoints line_through(const TrishearPoints& pts, const TrishearPoints& at)
     Eigen::Vector2d mean = Eigen::Vector2d::Zero();
     for (const auto& p : pts) mean += p;
     mean /= double(pts.size());
-    Eigen::Matrix2d scatter = Eigen::Matrix2d::Zero();
-    for (const auto& p : pts) scatter += (p - mean) * (p - mean).transpose();
-    const Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> eig(scatter);
-    const Eigen::Vector2d dir = eig.eigenvectors().col(1);  // the larger eigenvalue: along the line
+    double sxx = 0, szz = 0, sxz = 0;
+    for (const auto& p : pts) {
+        const Eigen::Vector2d d = p - mean;
+        sxx += d.x() * d.x(), szz += d.y() * d.y(), sxz += d.x() * d.y();
+    }
+    const TlsLine tls = tls_line(sxx, szz, sxz);
+    const Eigen::Vector2d dir(tls.dir_x, tls.dir_y);
     TrishearPoints out;
     for (const auto& a : at) {
         const double t = std::fabs(dir.x()) > 1e-12 ? (a.x() - mean.x()) / dir.x() : 0.0;
