@@ -2,6 +2,7 @@
 #include "repro/ensemble.hpp"
 
 #include "repro/horizons.hpp"
+#include "repro/run_summary.hpp"
 #include "repro/statistics.hpp"
 
 #include <algorithm>
@@ -295,6 +296,10 @@ const std::vector<SummaryMetric>& summary_table()
             noise(&NoiseFloor::max_limb_dip_p95_deg));
         add("noise_floor_median_width_m", "m", "slip-0 median zone width (noise floor)",
             noise(&NoiseFloor::median_width_m));
+        add("growth_fanning_deg_per_km", "deg/km",
+            "fanning of the growth strata at the last entry: slope of each growth horizon's bed dip at the fault "
+            "(HW side, + = upturn) against the slip at its deposition (-: older horizons more upturned)",
+            [](const RunMetrics& m) { return growth_fanning(m).slope_deg_per_km; });
         add("final_slip_m", "m", "slip of the last entry",
             [](const RunMetrics& m) { return m.entries.empty() ? kNaN : m.entries.back().slip_m; });
         return t;

@@ -4,6 +4,7 @@
 #include "core/spec/scene_spec.hpp"
 
 #include <algorithm>
+#include <map>
 #include <cmath>
 #include <limits>
 
@@ -303,6 +304,28 @@ RunSummary summarise_run(std::vector<MetricsEntry>& entries, const RunGeometry& 
     for (const MetricsEntry& e : entries)
         if (e.snapshot && !e.growth.empty()) s.growth_at_snapshots.push_back({e.slip_m, e.growth});
     return s;
+}
+
+GrowthFanning growth_fanning(const RunMetrics& m)
+{
+    GrowthFanning f;
+    if (m.entries.empty()) return f;
+    std::map<int, double> deposited;  // growth layer -> the slip of the first entry with its horizon
+    for (const MetricsEntry& e : m.entries)
+        for (const HorizonRecord& h : e.horizons)
+            if (h.package > 0) deposited.emplace(h.layer, e.slip_m);
+    std::vector<double> age_km, dip;
+    for (const HorizonRecord& h : m.entries.back().horizons)
+        if (h.package > 0 && std::isfinite(h.hw_fault_dip_deg)) {
+            age_km.push_back(deposited.at(h.layer) / 1000.0);
+            dip.push_back(h.hw_fault_dip_deg);
+        }
+    f.horizons = static_cast<int>(dip.size());
+    if (f.horizons < 3) return f;
+    const LineFit line = fit_line(age_km, dip);
+    f.slope_deg_per_km = line.slope;
+    f.r = line.r;
+    return f;
 }
 
 }  // namespace stratadem

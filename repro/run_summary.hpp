@@ -27,4 +27,15 @@ MetricsEntry metrics_entry(const FrameMetrics& frame, bool snapshot);
 RunSummary summarise_run(std::vector<MetricsEntry>& entries, const RunGeometry& geometry, double bin_width_m,
                          double threshold_deg, const BreachCriterion& criterion);
 
+//! Fanning of the growth strata at the last entry (docs/metrics.md, "Growth strata"): the least-squares slope
+//! of each growth horizon's bed dip at the fault (hw_fault_dip_deg) against the slip of the first entry that
+//! has it (its deposition, to within the frame spacing), in degrees per km of slip. Negative: the older
+//! horizons are the more upturned (a fan that opens towards the younger strata). NaN with fewer than 3
+//! growth horizons that have a dip at the fault.
+struct GrowthFanning {
+    int horizons = 0;
+    double slope_deg_per_km = metrics_nan, r = metrics_nan;
+};
+GrowthFanning growth_fanning(const RunMetrics& metrics);
+
 }  // namespace stratadem

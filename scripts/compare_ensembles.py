@@ -10,7 +10,8 @@ B ran the same seeds, the paired interval over the seeds where both have a value
 share their pregrowth pack, so the paired interval is the sharper test of what B changes); each says
 whether it excludes 0. The rows are named by their keys, with units and descriptions from the files'
 "definitions" (a key that a file does not define is an error, but for the interface-slip rows, which come from
-the members' interface_slip.json: they are shown where every file defines them). Only the Python standard
+the members' interface_slip.json, and the growth fanning, newer than some kept files: they are shown where
+every file defines them). Only the Python standard
 library is used.
 """
 import json
@@ -36,6 +37,7 @@ ROWS = [
     ("at_slip", "top_pregrowth_hw_fault_dip_deg", 1500),
     ("at_slip", "growth1_hw_fault_dip_deg", 1500),
     ("at_slip", "growth2_hw_fault_dip_deg", 1500),
+    ("summary", "growth_fanning_deg_per_km", None),  # OPTIONAL
     # from the members' interface_slip.json: only where every ensemble has them (OPTIONAL)
     ("at_slip", "interface_up_dip_slip_m", 250),
     ("at_slip", "interface_up_dip_slip_m", 750),
@@ -49,7 +51,8 @@ ROWS = [
     ("at_slip", "interface_footwall_slide_m", 750),
 ]
 
-OPTIONAL = "interface_"  # rows whose keys start so are shown only where every ensemble defines them
+# rows whose keys start so (newer than some kept ensembles) are shown only where every ensemble defines them
+OPTIONAL = ("interface_", "growth_fanning")
 
 
 def incomplete_beta(a, b, x):

@@ -2,6 +2,7 @@
 // against hand-computed values (reference t quantiles from mpmath at 30 digits), the t distribution
 // itself, and the aggregation of members' metrics.json (repro/ensemble.*) on synthetic metrics.
 #include "repro/ensemble.hpp"
+#include "repro/run_summary.hpp"
 #include "repro/statistics.hpp"
 
 #include <gtest/gtest.h>
@@ -399,6 +400,46 @@ TEST(EnsembleAggregation, InterfaceSlipRowsFromTheSnapshotNearestEachTargetSlip)
         << ensemble_markdown(e);
     for (auto& m : members) m.interface_slip.clear();
     EXPECT_EQ(aggregate_ensemble(d, members).dump().find("interface_"), std::string::npos);
+}
+
+HorizonRecord growth_horizon(int layer, double dip)
+{
+    HorizonRecord h;
+    h.layer = layer;
+    h.package = 1;
+    h.hw_fault_dip_deg = dip;
+    return h;
+}
+
+TEST(GrowthFanning, SlopeOfTheBedDipAtTheFaultAgainstTheDepositionSlip)
+{
+    // layers 10, 11, 12 first appear at 100, 300 and 600 m of slip; at the last entry their dips at the fault
+    // are 20, 14 and 2 deg (layer 13 has none): slope = sum dx dy / sum dx^2 over x = 0.1, 0.3, 0.6 km
+    RunMetrics m;
+    const double slips[] = {0, 100, 300, 600};
+    for (int k = 0; k < 4; ++k) {
+        MetricsEntry e;
+        e.slip_m = slips[k];
+        HorizonRecord pre;
+        pre.layer = 0;
+        pre.hw_fault_dip_deg = 40;  // pregrowth: never counted
+        e.horizons.push_back(pre);
+        for (int l = 10; l < 10 + k; ++l) e.horizons.push_back(growth_horizon(l, kNaN));
+        m.entries.push_back(e);
+    }
+    m.entries.back().horizons = {m.entries.back().horizons[0], growth_horizon(10, 20), growth_horizon(11, 14),
+                                 growth_horizon(12, 2), growth_horizon(13, kNaN)};
+    const GrowthFanning f = growth_fanning(m);
+    EXPECT_EQ(f.horizons, 3);
+    const double xm = (0.1 + 0.3 + 0.6) / 3, ym = 12;
+    double sxy = 0, sxx = 0;
+    for (const auto& [x, y] : {std::pair{0.1, 20.0}, {0.3, 14.0}, {0.6, 2.0}}) sxy += (x - xm) * (y - ym), sxx += (x - xm) * (x - xm);
+    EXPECT_NEAR(f.slope_deg_per_km, sxy / sxx, 1e-9);
+    EXPECT_LT(f.r, -0.99);
+    m.entries.back().horizons.pop_back();
+    m.entries.back().horizons.pop_back();  // two growth horizons left
+    EXPECT_TRUE(std::isnan(growth_fanning(m).slope_deg_per_km));
+    EXPECT_TRUE(std::isnan(growth_fanning(RunMetrics{}).slope_deg_per_km));
 }
 
 }  // namespace
