@@ -285,6 +285,9 @@ Subcommand add_study_error_time(CLI::App* study)
     cmd->add_option("--doc", e->doc, "Also write the tables into this Markdown file, between its marker lines")
         ->check(kNonEmpty);
     cmd->add_flag("--report-only", e->report_only, "Run nothing: compare the ensembles already in --out");
+    add_repeatable(cmd, "--ensemble", e->ensembles,
+                   "With --report-only: LEVEL=DIR reads the level's ensemble from DIR (an ensemble folder, or one "
+                   "kept in docs/ensembles/data) instead of --out (repeatable)");
     cmd->add_flag("--quiet", e->quiet, "No progress lines");
     return {cmd, [e] { return study_error_time_command(*e); }};
 }

@@ -12,6 +12,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -30,6 +31,7 @@ namespace {
 //! A level as given on the command line, checked against the scene.
 struct StudyLevel {
     std::string name, slug;  //!< "coarse:0.25:0.35", "coarse_0.25_0.35"; ":local:5", "_local_5" when set
+    fs::path ensemble_dir;   //!< --ensemble LEVEL=DIR; empty: OUT/levels/SLUG
     std::string resolution;
     double slip_rate = 0, safety = 0;
     StepEstimate estimate = StepEstimate::global;  //!< time.estimate
@@ -151,6 +153,17 @@ ExitStatus read_scene_and_levels(const ErrorTimeStudyRequest& o, StudyPlan& p)
             p.levels.push_back(l);
         }
         for (const std::string& m : o.metrics) p.metrics.push_back(parse_error_metric(m));
+        for (const std::string& e : o.ensembles) {
+            const auto eq = e.find('=');
+            if (eq == std::string::npos || eq + 1 == e.size())
+                throw std::invalid_argument("--ensemble '" + e + "': expected LEVEL=DIR");
+            const std::string name = parse_level(e.substr(0, eq), p.defaults).name;
+            auto it = std::find_if(p.levels.begin(), p.levels.end(), [&](const StudyLevel& l) { return l.name == name; });
+            if (it == p.levels.end()) throw std::invalid_argument("--ensemble '" + e + "': its level is not one of --levels");
+            it->ensemble_dir = e.substr(eq + 1);
+        }
+        if (!o.ensembles.empty() && !o.report_only)
+            throw std::invalid_argument("--ensemble reads existing ensembles: it needs --report-only");
     } catch (const std::exception& e) {
         return error_time_study_error(ExitStatus::bad_input, e.what());
     }
@@ -289,7 +302,7 @@ ErrorLevel read_level(const ErrorTimeStudyRequest& o, const StudyPlan& p, const 
     e.safety = l.safety;
     e.estimate = l.estimate;
     e.growth_settle_s = l.growth_settle_s;
-    const fs::path ld = p.dir / "levels" / l.slug;
+    const fs::path ld = l.ensemble_dir.empty() ? p.dir / "levels" / l.slug : l.ensemble_dir;
     e.ensemble = json::parse(read_text_file(ld / "ensemble.json"), nullptr, false);
     if (e.ensemble.is_discarded() || !e.ensemble.is_object()) {
         std::fprintf(stderr, "stratadem study error-vs-time: level %s has no ensemble.json in %s\n", l.name.c_str(),
@@ -301,7 +314,8 @@ ErrorLevel read_level(const ErrorTimeStudyRequest& o, const StudyPlan& p, const 
     }
     for (int k = 0; k < o.seeds; ++k) {
         double w = 0, steps = 0;
-        const fs::path run = ld / "members" / ("seed-" + std::to_string(o.first_seed + static_cast<std::uint64_t>(k)));
+        const std::string seed = "seed-" + std::to_string(o.first_seed + static_cast<std::uint64_t>(k));
+        const fs::path run = fs::exists(ld / "members" / seed) ? ld / "members" / seed : ld / seed;  // kept: seed-K/
         if (parse_done_line((run / "log.txt").string(), w, steps)) {
             e.wall_s.push_back(w);
             e.element_steps.push_back(steps);

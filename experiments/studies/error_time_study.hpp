@@ -33,6 +33,9 @@ struct ErrorTimeStudyRequest {
     std::string out;                     //!< "" = runs/<scene name>-error-vs-time
     std::string doc;                     //!< "" = none; else the Markdown file whose marked block gets the table
     bool report_only = false;            //!< run nothing: compare the ensembles already in OUT
+    //! "LEVEL=DIR" (with report_only): LEVEL's ensemble is read from DIR, an ensemble folder or one kept in
+    //! docs/ensembles/data (its members' logs in seed-K/), instead of OUT/levels/SLUG
+    std::vector<std::string> ensembles;
     bool quiet = false;
     std::string binary;  //!< the stratadem binary for the ensembles ("" = /proc/self/exe)
 };
