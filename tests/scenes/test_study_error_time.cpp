@@ -101,6 +101,27 @@ TEST(StudyErrorTime, RunsLevelsComparesAndResumes)
     auto [s3, text3] = run(study_args(out, {"--report-only", "--reference", "coarse:0.5"}), tmp);
     ASSERT_EQ(s3, 0) << text3;
     EXPECT_EQ(nlohmann::json::parse(read_text_file(out + "/error-vs-time.json"))["reference"], "coarse:0.5:0.35");
+
+    // --ensemble LEVEL=DIR: the levels read from elsewhere, one an ensemble folder, one kept as
+    // docs/ensembles/data keeps them (ensemble.json and seed-K/log.txt): the same comparison
+    const fs::path kept = tmp / "kept";
+    fs::create_directories(kept);
+    fs::copy_file(out + "/levels/coarse_0.5_0.35/ensemble.json", kept / "ensemble.json");
+    for (const char* seed : {"seed-1", "seed-2"}) {
+        fs::create_directories(kept / seed);
+        fs::copy_file(out + "/levels/coarse_0.5_0.35/members/" + seed + "/log.txt", kept / seed / "log.txt");
+    }
+    const std::string out2 = tmp / "study2";
+    auto [s4, text4] = run(study_args(out2, {"--report-only", "--reference", "coarse:0.5", "--ensemble",
+                                             "coarse:0.5=" + kept.string(), "--ensemble",
+                                             "coarse:0.25:0.35=" + out + "/levels/coarse_0.25_0.35"}),
+                           tmp);
+    ASSERT_EQ(s4, 0) << text4;
+    auto c3 = nlohmann::json::parse(read_text_file(out + "/error-vs-time.json"));
+    auto c4 = nlohmann::json::parse(read_text_file(out2 + "/error-vs-time.json"));
+    EXPECT_EQ(c4["rows"], c3["rows"]);
+    EXPECT_EQ(c4["levels"], c3["levels"]);  // the wall times too: both members read in either layout
+    EXPECT_FALSE(fs::exists(out2 + "/levels/coarse_0.5_0.35"));
 }
 
 // A level may also set the critical-step estimate and the growth settle; one written with the scene's own
@@ -177,6 +198,15 @@ TEST(StudyErrorTime, BadInputExitsTwo)
          "not found"},
         {{"study", "error-vs-time", scene, "--levels", "coarse:0.5", "coarse:0.25", "--seeds", "0", "--out", out},
          "--seeds must be at least 1"},
+        {{"study", "error-vs-time", scene, "--levels", "coarse:0.5", "coarse:0.25", "--ensemble", "coarse:0.5=" + out,
+          "--out", out},
+         "needs --report-only"},
+        {{"study", "error-vs-time", scene, "--levels", "coarse:0.5", "coarse:0.25", "--report-only", "--ensemble",
+          "medium:0.5=" + out, "--out", out},
+         "its level is not one of --levels"},
+        {{"study", "error-vs-time", scene, "--levels", "coarse:0.5", "coarse:0.25", "--report-only", "--ensemble",
+          "coarse:0.5", "--out", out},
+         "expected LEVEL=DIR"},
     };
     for (const auto& [args, fragment] : cases) {
         auto [s, text] = run(args, tmp);
