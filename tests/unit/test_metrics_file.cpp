@@ -143,6 +143,7 @@ RunMetrics run()
     m.options.min_elements = 2;
     m.options.strain_window_m = 50;
     m.entries = {entry(0), entry(250), entry(500)};
+    m.entries[2].horizons.push_back(horizon(4, 2, 0.125));  // a third growth horizon, deposited by 500 m: fanning
     RunSummary& s = m.summary;
     s.geometry = RunGeometry{6250, 2770, 3125, 70, "left", 3125, "mirrored"};
     s.bin_width_m = 11;
