@@ -164,7 +164,8 @@ Subcommand add_interface_slip(CLI::App& app)
     cmd->add_option("run_dir", o->run_dir, "Run directory (frames/ and snapshots/ of `stratadem run`)")->required();
     cmd->add_option("--bin", o->bin_width_m, "Width of the x bins of the profiles, m (default 100)");
     cmd->add_option("--threshold", o->threshold_m,
-                    "Least cumulative slip of an interface's slip zone, m (default 1; 3 x its far-field noise if larger)");
+                    "Least cumulative slip of an interface's slip zone, m (default 1; 1% of the fault slip or 3 x its "
+                    "far-field noise if larger)");
     cmd->add_option("--out", o->out, "Folder of interface_slip.json and figures/ (default RUN_DIR)")->check(kNonEmpty);
     cmd->add_flag("--quiet", o->quiet, "No progress lines");
     return {cmd, [o] { return interface_slip_command(*o); }};
