@@ -354,7 +354,8 @@ template <class Record> int record_near_slip(const std::vector<Record>& records,
 }
 
 //! True when some member that is ok has records of this kind.
-template <class Record> bool any_records(const std::vector<EnsembleMember>& members, std::vector<Record> EnsembleMember::*records)
+template <class Record>
+bool any_records(const std::vector<EnsembleMember>& members, std::vector<Record> EnsembleMember::*records)
 {
     for (const EnsembleMember& m : members)
         if (m.ok && !(m.*records).empty()) return true;
@@ -575,8 +576,8 @@ json aggregate_ensemble(const EnsembleDescription& d, const std::vector<Ensemble
         a["metrics"] = entry_block(
             members, [&](const RunMetrics& m) { return entry_near_slip(m, slip, d.slip_tolerance); }, d.confidence);
         if (trishear)
-            add_record_block(a["metrics"], members, &EnsembleMember::trishear, trishear_table(), slip,
-                             d.slip_tolerance, d.confidence);
+            add_record_block(a["metrics"], members, &EnsembleMember::trishear, trishear_table(), slip, d.slip_tolerance,
+                             d.confidence);
         if (interface_slip)
             add_record_block(a["metrics"], members, &EnsembleMember::interface_slip, interface_slip_table(), slip,
                              d.slip_tolerance, d.confidence);

@@ -24,7 +24,8 @@ struct Tracks {
 
 void check_lengths(const Frame& f)
 {
-    for (const std::size_t m : {f.y.size(), f.radius.size(), f.body.size(), f.id.size(), f.layer.size(), f.package.size()})
+    for (const std::size_t m :
+         {f.y.size(), f.radius.size(), f.body.size(), f.id.size(), f.layer.size(), f.package.size()})
         if (m != f.x.size()) throw std::invalid_argument("interface_slip: per-particle vectors differ in length");
 }
 
@@ -191,7 +192,8 @@ InterfaceSlipIncrement interface_slip_increment(const Frame& from, const Frame& 
                 }
             double tangent[2], u_low[2], u_up[2];
             if (!tls_tangent(near, tangent)) continue;
-            if (!side_displacement(t, grid, t.layer[p.lower], p.cx, p.cy, out.fit_radius, o.min_points, u_low)) continue;
+            if (!side_displacement(t, grid, t.layer[p.lower], p.cx, p.cy, out.fit_radius, o.min_points, u_low))
+                continue;
             if (!side_displacement(t, grid, t.layer[p.upper], p.cx, p.cy, out.fit_radius, o.min_points, u_up)) continue;
             const int bin = static_cast<int>(std::floor(p.cx / o.bin_width));
             if (bin < 0 || bin >= out.bins) continue;
@@ -270,8 +272,10 @@ InterfaceSlipFarField interface_slip_far_field(const std::vector<double>& slip, 
     for (std::size_t b = 0; b < slip.size(); ++b) {
         const double c = (b + 0.5) * bin_width;
         if (!std::isfinite(slip[b])) continue;
-        if (c <= far_field) side[0].push_back(slip[b]);
-        else if (c >= width - far_field) side[1].push_back(slip[b]);
+        if (c <= far_field)
+            side[0].push_back(slip[b]);
+        else if (c >= width - far_field)
+            side[1].push_back(slip[b]);
     }
     InterfaceSlipFarField f;
     double mean[2] = {0, 0}, ss = 0;

@@ -77,7 +77,7 @@ struct InterfaceSlipZone {
     double max_abs = 0.0, x_max = 0.0;  //!< m: the window's largest |slip| and its bin centre
     //! m: the window's most negative and most positive slip, 0 when none is (whatever the threshold)
     double most_negative = 0.0, most_positive = 0.0;
-    bool at_window_edge = false;        //!< the zone holds the window's first or last bin
+    bool at_window_edge = false;  //!< the zone holds the window's first or last bin
     double width() const { return first < 0 ? 0.0 : x1 - x0; }
 };
 InterfaceSlipZone interface_slip_zone(const std::vector<double>& slip, double bin_width, double threshold, double x_lo,

@@ -20,10 +20,10 @@ namespace {
 //! The keys of interface_slip.json's summaries, for its writer and its reader alike.
 namespace key {
 constexpr const char *format = "format", *snapshots = "snapshots", *slip = "slip_m", *summary = "summary",
-                     *interfaces = "interfaces", *up_dip = "up_dip_slip_median_m",
-                     *down_dip = "down_dip_slip_median_m", *zone_width = "zone_width_median_m",
-                     *widening = "zone_widening", *up_zone_width = "up_dip_zone_width_median_m",
-                     *up_widening = "up_dip_zone_widening", *footwall_slide = "footwall_slide_m";
+                     *interfaces = "interfaces", *up_dip = "up_dip_slip_median_m", *down_dip = "down_dip_slip_median_m",
+                     *zone_width = "zone_width_median_m", *widening = "zone_widening",
+                     *up_zone_width = "up_dip_zone_width_median_m", *up_widening = "up_dip_zone_widening",
+                     *footwall_slide = "footwall_slide_m";
 }  // namespace key
 
 //! NaN as null, as every stratadem JSON file writes it.
@@ -79,8 +79,9 @@ InterfaceReading read_interface(const InterfaceSlipProfile& p, double slip, cons
 
 json zone_json(const InterfaceSlipZone& z)
 {
-    return z.first < 0 ? json(nullptr)
-                       : json{{"x0_m", z.x0}, {"x1_m", z.x1}, {"width_m", z.width()}, {"at_window_edge", z.at_window_edge}};
+    return z.first < 0
+               ? json(nullptr)
+               : json{{"x0_m", z.x0}, {"x1_m", z.x1}, {"width_m", z.width()}, {"at_window_edge", z.at_window_edge}};
 }
 
 json reading_json(const InterfaceReading& i)
@@ -133,10 +134,14 @@ InterfaceSlipSummary summarise(double slip, const std::vector<InterfaceReading>&
 
 json summary_json(const InterfaceSlipSummary& s)
 {
-    return {{key::interfaces, s.interfaces},         {key::up_dip, length(s.up_dip_m)},
-            {key::down_dip, length(s.down_dip_m)},   {key::zone_width, length(s.zone_width_m)},
-            {key::widening, number(s.zone_widening)}, {key::up_zone_width, length(s.up_dip_zone_width_m)},
-            {key::up_widening, number(s.up_dip_zone_widening)}, {key::footwall_slide, length(s.footwall_slide_m)}};
+    return {{key::interfaces, s.interfaces},
+            {key::up_dip, length(s.up_dip_m)},
+            {key::down_dip, length(s.down_dip_m)},
+            {key::zone_width, length(s.zone_width_m)},
+            {key::widening, number(s.zone_widening)},
+            {key::up_zone_width, length(s.up_dip_zone_width_m)},
+            {key::up_widening, number(s.up_dip_zone_widening)},
+            {key::footwall_slide, length(s.footwall_slide_m)}};
 }
 
 }  // namespace
@@ -208,17 +213,20 @@ InterfaceSlipRunResult interface_slip_run(const InterfaceSlipRunRequest& r)
         }
         if (!cur) break;
         if (prev) {
-            const InterfaceSlipIncrement inc = interface_slip_increment(prev->frame, cur->frame, spec.fault_fold.width, o);
+            const InterfaceSlipIncrement inc =
+                interface_slip_increment(prev->frame, cur->frame, spec.fault_fold.width, o);
             fit_radius = inc.fit_radius;
             bins = inc.bins;
             acc.add(inc);
         }
         std::vector<InterfaceReading> readings;
-        for (const InterfaceSlipProfile& p : acc.profiles()) readings.push_back(read_interface(p, cur->frame.slip, r, geometry));
+        for (const InterfaceSlipProfile& p : acc.profiles())
+            readings.push_back(read_interface(p, cur->frame.slip, r, geometry));
         const std::string file = fs::relative(cur->path, run_dir).generic_string();
         json zones = json::array();
         for (const InterfaceReading& i : readings) zones.push_back(reading_json(i));
-        entries.push_back({{key::slip, cur->frame.slip}, {"snapshot", cur->snapshot}, {"file", file}, {key::interfaces, zones}});
+        entries.push_back(
+            {{key::slip, cur->frame.slip}, {"snapshot", cur->snapshot}, {"file", file}, {key::interfaces, zones}});
         if (cur->snapshot) {
             json profiles = json::array();
             for (const InterfaceReading& i : readings) {
@@ -251,9 +259,12 @@ InterfaceSlipRunResult interface_slip_run(const InterfaceSlipRunRequest& r)
                        {"tip_x_m", geometry.canonical_tip_x_m},
                        {"dip_deg", geometry.dip_deg},
                        {"x_frame", geometry.x_frame}};
-    doc["options"] = {{"bin_width_m", o.bin_width},        {"contact_tolerance", o.contact_tolerance},
-                      {"fit_radius_m", fit_radius},        {"min_points", o.min_points},
-                      {"far_field_m", o.far_field},        {"zone_threshold_m", r.zone_threshold_m},
+    doc["options"] = {{"bin_width_m", o.bin_width},
+                      {"contact_tolerance", o.contact_tolerance},
+                      {"fit_radius_m", fit_radius},
+                      {"min_points", o.min_points},
+                      {"far_field_m", o.far_field},
+                      {"zone_threshold_m", r.zone_threshold_m},
                       {"zone_slip_fraction", r.zone_slip_fraction},
                       {"zone_window_m", r.zone_window_m}};
     doc["bins"] = bins;

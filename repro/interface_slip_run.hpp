@@ -43,13 +43,14 @@ struct InterfaceSlipRunResult {
 struct InterfaceSlipSummary {
     double slip_m = 0.0;  //!< the snapshot's fault slip, m
     int interfaces = 0;
-    double up_dip_m = metrics_nan;        //!< median over the interfaces of the up-dip slip, m
-    double down_dip_m = metrics_nan;      //!< median over the interfaces of the down-dip slip, m
-    double zone_width_m = metrics_nan;    //!< median over the interfaces of the slip zone's width (0: none), m
-    double zone_widening = metrics_nan;   //!< least-squares slope of zone width against z_ref (interfaces with a zone), m/m
+    double up_dip_m = metrics_nan;      //!< median over the interfaces of the up-dip slip, m
+    double down_dip_m = metrics_nan;    //!< median over the interfaces of the down-dip slip, m
+    double zone_width_m = metrics_nan;  //!< median over the interfaces of the slip zone's width (0: none), m
+    double zone_widening =
+        metrics_nan;  //!< least-squares slope of zone width against z_ref (interfaces with a zone), m/m
     double up_dip_zone_width_m = metrics_nan;   //!< the same for the up-dip slip zone (SlipSense::up_dip), m
     double up_dip_zone_widening = metrics_nan;  //!< the same for the up-dip slip zone, m/m
-    double footwall_slide_m = metrics_nan;  //!< the largest |footwall far-field mean slip| of any interface, m
+    double footwall_slide_m = metrics_nan;      //!< the largest |footwall far-field mean slip| of any interface, m
 };
 
 //! The summaries of interface_slip.json's snapshots, in its order. Throws std::invalid_argument naming what is

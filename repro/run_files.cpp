@@ -56,7 +56,8 @@ SceneSpec read_run_scene(const fs::path& run_dir)
         throw AnalysisInputError(err.what());
     }
     if (!spec.fault_fold.enabled)
-        throw AnalysisInputError("'" + config.string() + "' has no [fault_fold] table: the analysis needs a fault-fold run");
+        throw AnalysisInputError("'" + config.string() +
+                                 "' has no [fault_fold] table: the analysis needs a fault-fold run");
     return spec;
 }
 

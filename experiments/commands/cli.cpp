@@ -48,7 +48,8 @@ const CLI::Validator kSeed(
     },
     "SEED");
 
-const char* const kSubcommands[] = {"run", "render", "analyse", "trishear", "interface-slip", "ensemble", "lab", "study"};
+const char* const kSubcommands[] = {"run",      "render", "analyse", "trishear", "interface-slip",
+                                    "ensemble", "lab",    "study"};
 
 //! An unknown first word is named, with the subcommands there are (CLI11 would only say that one is required).
 bool known_subcommand_or_option(const char* word)
@@ -94,7 +95,8 @@ Subcommand add_run(CLI::App& app, const std::string& command_line)
     return {cmd, [run, seed, seed_opt] {
                 if (*seed_opt) run->seed = *seed;
                 if (run->scene_file.empty() && run->resume.empty()) {
-                    std::fprintf(stderr, "stratadem run: error: scene is required (a scene file, or --resume RUN_DIR)\n");
+                    std::fprintf(stderr,
+                                 "stratadem run: error: scene is required (a scene file, or --resume RUN_DIR)\n");
                     return ExitStatus::bad_input;
                 }
                 return run_command(*run);
@@ -159,8 +161,9 @@ Subcommand add_trishear(CLI::App& app)
 Subcommand add_interface_slip(CLI::App& app)
 {
     auto o = std::make_shared<InterfaceSlipCommandOptions>();
-    auto* cmd = app.add_subcommand("interface-slip", "Slip on the pregrowth layer interfaces of a fault-fold run from "
-                                                     "its particle tracks (interface_slip.json, figure; docs/metrics.md)");
+    auto* cmd =
+        app.add_subcommand("interface-slip", "Slip on the pregrowth layer interfaces of a fault-fold run from "
+                                             "its particle tracks (interface_slip.json, figure; docs/metrics.md)");
     cmd->add_option("run_dir", o->run_dir, "Run directory (frames/ and snapshots/ of `stratadem run`)")->required();
     cmd->add_option("--bin", o->bin_width_m, "Width of the x bins of the profiles, m (default 100)");
     cmd->add_option("--threshold", o->threshold_m,
@@ -244,7 +247,8 @@ Subcommand add_lab(CLI::App& app, const std::string& command_line)
 Subcommand add_study_stability(CLI::App* study)
 {
     auto stability = std::make_shared<StudyStabilityOptions>();
-    auto* cmd = study->add_subcommand("stability", "Stiff and extreme cases, each checked against its expected outcome");
+    auto* cmd =
+        study->add_subcommand("stability", "Stiff and extreme cases, each checked against its expected outcome");
     cmd->add_option("--out", stability->out,
                     "Output folder: stability.md, .json, .csv, cases/ (default runs/stability-study)")
         ->check(kNonEmpty);
@@ -324,8 +328,9 @@ ExitStatus parse_and_run(int argc_all, char** argv_all)
         app.set_version_flag("--version", "stratadem " + p.git_revision + ", Kokkos " + p.kokkos_version + " (" +
                                               p.kokkos_backend + ", threads: " + std::to_string(p.threads) + ")");
     }
-    std::vector<Subcommand> subcommands{add_run(app, command_line), add_render(app), add_analyse(app),
-                                        add_trishear(app), add_interface_slip(app), add_ensemble(app), add_lab(app, command_line)};
+    std::vector<Subcommand> subcommands{add_run(app, command_line), add_render(app),         add_analyse(app),
+                                        add_trishear(app),          add_interface_slip(app), add_ensemble(app),
+                                        add_lab(app, command_line)};
     auto* study = app.add_subcommand("study", "Studies of the engine itself (docs/stability.md)");
     study->require_subcommand(1);
     subcommands.push_back(add_study_stability(study));

@@ -10,10 +10,10 @@ namespace stratadem {
 
 struct InterfaceSlipCommandOptions {
     std::string run_dir;
-    double bin_width_m = 100.0;     //!< m: x bins of the profiles
-    double threshold_m = 1.0;       //!< m: least cumulative slip of a zone (1% of the fault slip or 3 x the
-                                    //!< far-field noise if larger)
-    std::string out;                //!< folder of interface_slip.json and the figure; "" = RUN_DIR
+    double bin_width_m = 100.0;  //!< m: x bins of the profiles
+    double threshold_m = 1.0;    //!< m: least cumulative slip of a zone (1% of the fault slip or 3 x the
+                                 //!< far-field noise if larger)
+    std::string out;             //!< folder of interface_slip.json and the figure; "" = RUN_DIR
     bool quiet = false;
 };
 

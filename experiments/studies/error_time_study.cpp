@@ -158,8 +158,10 @@ ExitStatus read_scene_and_levels(const ErrorTimeStudyRequest& o, StudyPlan& p)
             if (eq == std::string::npos || eq + 1 == e.size())
                 throw std::invalid_argument("--ensemble '" + e + "': expected LEVEL=DIR");
             const std::string name = parse_level(e.substr(0, eq), p.defaults).name;
-            auto it = std::find_if(p.levels.begin(), p.levels.end(), [&](const StudyLevel& l) { return l.name == name; });
-            if (it == p.levels.end()) throw std::invalid_argument("--ensemble '" + e + "': its level is not one of --levels");
+            auto it =
+                std::find_if(p.levels.begin(), p.levels.end(), [&](const StudyLevel& l) { return l.name == name; });
+            if (it == p.levels.end())
+                throw std::invalid_argument("--ensemble '" + e + "': its level is not one of --levels");
             it->ensemble_dir = e.substr(eq + 1);
         }
         if (!o.ensembles.empty() && !o.report_only)

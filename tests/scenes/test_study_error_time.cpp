@@ -112,10 +112,10 @@ TEST(StudyErrorTime, RunsLevelsComparesAndResumes)
         fs::copy_file(out + "/levels/coarse_0.5_0.35/members/" + seed + "/log.txt", kept / seed / "log.txt");
     }
     const std::string out2 = tmp / "study2";
-    auto [s4, text4] = run(study_args(out2, {"--report-only", "--reference", "coarse:0.5", "--ensemble",
-                                             "coarse:0.5=" + kept.string(), "--ensemble",
-                                             "coarse:0.25:0.35=" + out + "/levels/coarse_0.25_0.35"}),
-                           tmp);
+    auto [s4, text4] =
+        run(study_args(out2, {"--report-only", "--reference", "coarse:0.5", "--ensemble", "coarse:0.5=" + kept.string(),
+                              "--ensemble", "coarse:0.25:0.35=" + out + "/levels/coarse_0.25_0.35"}),
+            tmp);
     ASSERT_EQ(s4, 0) << text4;
     auto c3 = nlohmann::json::parse(read_text_file(out + "/error-vs-time.json"));
     auto c4 = nlohmann::json::parse(read_text_file(out2 + "/error-vs-time.json"));

@@ -75,7 +75,9 @@ TEST(InterfaceSlip, LayersShiftedAlongTheirInterfaceGiveTheirRelativeShift)
     EXPECT_EQ(inc.bins, 20);
     EXPECT_DOUBLE_EQ(inc.fit_radius, 4 * kRadius);
     int bins = 0;
-    EXPECT_LT(worst_error(inc, [](int lower) { return lower == 0 ? 0.5 : 1.0; }, bins), 1e-9);
+    EXPECT_LT(worst_error(
+                  inc, [](int lower) { return lower == 0 ? 0.5 : 1.0; }, bins),
+              1e-9);
     EXPECT_EQ(bins, 40);  // every bin of both interfaces measured
     EXPECT_GT(inc.interfaces[0].pairs, 150);
     EXPECT_NEAR(inc.interfaces[0].z_ref, 100.0, kRadius);
@@ -87,17 +89,20 @@ TEST(InterfaceSlip, ContinuousMotionGivesNoSlip)
     const Frame f = layered_pack(kWidth, kHeight, kRadius, kLayer);
     const double a = 10 * kPi / 180, c = std::cos(a), s = std::sin(a);
     // a rigid rotation by 10 degrees about (1000, 150), and a simple shear of 0.2 with a stretch
-    for (const Frame& g : {moved(f, [&](double x, double y, int, double& ux, double& uy) {
-                               ux = c * (x - 1000) - s * (y - 150) + 1000 - x;
-                               uy = s * (x - 1000) + c * (y - 150) + 150 - y;
-                           }),
-                           moved(f, [](double x, double y, int, double& ux, double& uy) {
+    for (const Frame& g : {moved(f,
+                                 [&](double x, double y, int, double&ux, double&uy) {
+                                     ux = c * (x - 1000) - s * (y - 150) + 1000 - x;
+                                     uy = s * (x - 1000) + c * (y - 150) + 150 - y;
+                                 }),
+                           moved(f, [](double x, double y, int, double&ux, double&uy) {
                                ux = 0.2 * y + 0.01 * x;
                                uy = -0.005 * y;
                            })}) {
         const InterfaceSlipIncrement inc = interface_slip_increment(f, g, kWidth, InterfaceSlipOptions{});
         int bins = 0;
-        EXPECT_LT(worst_error(inc, [](int) { return 0.0; }, bins), 1e-9);
+        EXPECT_LT(worst_error(
+                      inc, [](int) { return 0.0; }, bins),
+                  1e-9);
         EXPECT_EQ(bins, 40);
     }
 }
@@ -120,14 +125,16 @@ TEST(InterfaceSlip, ADippingInterfaceSlipsAlongItsOwnTangent)
     const InterfaceSlipIncrement inc = interface_slip_increment(f, g, kWidth, InterfaceSlipOptions{});
     ASSERT_EQ(inc.interfaces.size(), 2u);
     int bins = 0;
-    EXPECT_LT(worst_error(inc, [](int) { return 0.8; }, bins), 1e-9);
+    EXPECT_LT(worst_error(
+                  inc, [](int) { return 0.8; }, bins),
+              1e-9);
     EXPECT_GT(bins, 20);
     // the same motion along x only: the tangential part, 0.8 cos 30
     const Frame h = moved(f, [&](double, double, int layer, double& ux, double&) {
         ux = layer == 2 ? 0.8 : layer == 0 ? -0.8 : 0.0;
     });
-    EXPECT_LT(worst_error(interface_slip_increment(f, h, kWidth, InterfaceSlipOptions{}),
-                          [&](int) { return 0.8 * c; }, bins),
+    EXPECT_LT(worst_error(
+                  interface_slip_increment(f, h, kWidth, InterfaceSlipOptions{}), [&](int) { return 0.8 * c; }, bins),
               1e-9);
 }
 
@@ -141,7 +148,9 @@ TEST(InterfaceSlip, OnlyPregrowthElementsPresentInBothFramesCount)
     const InterfaceSlipIncrement inc = interface_slip_increment(f, g, kWidth, InterfaceSlipOptions{});
     ASSERT_EQ(inc.interfaces.size(), 1u);
     int bins = 0;
-    EXPECT_LT(worst_error(inc, [](int) { return 0.25; }, bins), 1e-9);
+    EXPECT_LT(worst_error(
+                  inc, [](int) { return 0.25; }, bins),
+              1e-9);
     Frame bad = g;
     bad.layer.pop_back();
     EXPECT_THROW(interface_slip_increment(f, bad, kWidth, InterfaceSlipOptions{}), std::invalid_argument);
@@ -154,7 +163,8 @@ TEST(InterfaceSlip, IncrementsAddBinByBin)
 {
     const Frame f = layered_pack(kWidth, kHeight, kRadius, kLayer);
     // slip on 0|1 that grows to +x: 0.001 x m, then a uniform 0.3 m more
-    const Frame g = moved(f, [](double x, double, int layer, double& ux, double&) { ux = layer >= 1 ? 1e-3 * x : 0.0; });
+    const Frame g =
+        moved(f, [](double x, double, int layer, double& ux, double&) { ux = layer >= 1 ? 1e-3 * x : 0.0; });
     InterfaceSlipAccumulator acc;
     acc.add(interface_slip_increment(f, g, kWidth, InterfaceSlipOptions{}));
     const Frame h = moved(g, [](double, double, int layer, double& ux, double&) { ux = layer >= 1 ? 0.3 : 0.0; });
@@ -192,7 +202,7 @@ TEST(InterfaceSlip, ZoneFromTheFirstToTheLastBinAboveTheThresholdWithinTheWindow
     EXPECT_DOUBLE_EQ(z.x_max, 650.0);
     EXPECT_FALSE(z.at_window_edge);
     EXPECT_DOUBLE_EQ(z.most_negative, -5.0);
-    EXPECT_DOUBLE_EQ(z.most_positive, 3.0);  // bin 8 (2.5) is in, bin 0 (9) is not
+    EXPECT_DOUBLE_EQ(z.most_positive, 3.0);           // bin 8 (2.5) is in, bin 0 (9) is not
     z = interface_slip_zone(s, 100, 2.8, 200, 1000);  // only bins 5 and 6
     EXPECT_EQ(z.first, 5);
     EXPECT_EQ(z.last, 6);

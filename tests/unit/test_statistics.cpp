@@ -433,7 +433,8 @@ TEST(GrowthFanning, SlopeOfTheBedDipAtTheFaultAgainstTheDepositionSlip)
     EXPECT_EQ(f.horizons, 3);
     const double xm = (0.1 + 0.3 + 0.6) / 3, ym = 12;
     double sxy = 0, sxx = 0;
-    for (const auto& [x, y] : {std::pair{0.1, 20.0}, {0.3, 14.0}, {0.6, 2.0}}) sxy += (x - xm) * (y - ym), sxx += (x - xm) * (x - xm);
+    for (const auto& [x, y] : {std::pair{0.1, 20.0}, {0.3, 14.0}, {0.6, 2.0}})
+        sxy += (x - xm) * (y - ym), sxx += (x - xm) * (x - xm);
     EXPECT_NEAR(f.slope_deg_per_km, sxy / sxx, 1e-9);
     EXPECT_LT(f.r, -0.99);
     m.entries.back().horizons.pop_back();
