@@ -1,4 +1,5 @@
 //! \file ensemble.cpp  Member states and the aggregation of an ensemble's metrics (see ensemble.hpp).
+#include "repro/json_number.hpp"
 #include "repro/ensemble.hpp"
 
 #include "repro/horizons.hpp"
@@ -22,11 +23,6 @@ namespace stratadem {
 namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
-
-json num(double v)
-{
-    return std::isfinite(v) ? json(v) : json(nullptr);
-}
 
 std::vector<const HorizonRecord*> pregrowth(const MetricsEntry& entry)
 {
@@ -313,15 +309,15 @@ json stats_json(const std::vector<double>& values, double confidence)
     json j;
     j["n"] = s.n;
     j["missing"] = s.missing;
-    j["mean"] = num(s.mean);
-    j["sd"] = num(s.sd);
-    j["min"] = num(s.min);
-    j["max"] = num(s.max);
-    j["median"] = num(s.median);
+    j["mean"] = json_number(s.mean);
+    j["sd"] = json_number(s.sd);
+    j["min"] = json_number(s.min);
+    j["max"] = json_number(s.max);
+    j["median"] = json_number(s.median);
     j["ci95"] = std::isfinite(s.ci_low) ? json::array({s.ci_low, s.ci_high}) : json(nullptr);
-    j["ci95_half_width"] = num(s.ci_half_width);
+    j["ci95_half_width"] = json_number(s.ci_half_width);
     json v = json::array();
-    for (const double x : values) v.push_back(num(x));
+    for (const double x : values) v.push_back(json_number(x));
     j["values"] = v;
     return j;
 }

@@ -1,4 +1,5 @@
 //! \file error_vs_time.cpp  Levels of an error-vs-time study against their reference (see error_vs_time.hpp).
+#include "repro/json_number.hpp"
 #include "repro/error_vs_time.hpp"
 
 #include "core/spec/resolution.hpp"
@@ -21,11 +22,6 @@ namespace stratadem {
 namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
-
-json num(double v)
-{
-    return std::isfinite(v) ? json(v) : json(nullptr);
-}
 
 double number(const json& j, const char* key)
 {
@@ -181,9 +177,9 @@ json compare_error_levels(const std::vector<ErrorLevel>& levels, std::size_t ref
                       {"growth_settle_s", l.growth_settle_s},
                       {"members", l.wall_s.size()},
                       {"wall_s", l.wall_s},
-                      {"mean_wall_s", num(w)},
-                      {"mean_element_steps", num(mean_of(l.element_steps))},
-                      {"speedup_vs_reference", num(ref_wall / w)},
+                      {"mean_wall_s", json_number(w)},
+                      {"mean_element_steps", json_number(mean_of(l.element_steps))},
+                      {"speedup_vs_reference", json_number(ref_wall / w)},
                       {"reference", &l == &ref}});
     }
 
@@ -200,8 +196,8 @@ json compare_error_levels(const std::vector<ErrorLevel>& levels, std::size_t ref
         row["metric"] = m.key;
         row["slip_m"] = m.final ? json("final") : m.slip_m < 0 ? json("summary") : json(m.slip_m);
         row["unit"] = unit_of(m);
-        row["reference"] = {{"n", std::isfinite(rn) ? rn : 0.0}, {"mean", num(rmean)}, {"sd", num(rsd)}};
-        row["allowance"] = num(allowance);
+        row["reference"] = {{"n", std::isfinite(rn) ? rn : 0.0}, {"mean", json_number(rmean)}, {"sd", json_number(rsd)}};
+        row["allowance"] = json_number(allowance);
         row["scored"] = is_scored;
         json per = json::array();
         for (std::size_t i = 0; i < levels.size(); ++i) {
@@ -214,11 +210,11 @@ json compare_error_levels(const std::vector<ErrorLevel>& levels, std::size_t ref
             const bool ok = is_scored && std::isfinite(ratio) && ratio <= 1.0;
             json e = {{"level", levels[i].name},
                       {"n", std::isfinite(n) ? n : 0.0},
-                      {"mean", num(mean)},
-                      {"sd", num(sd)},
-                      {"error", num(err)},
-                      {"error_se", num(se)},
-                      {"error_over_allowance", num(ratio)},
+                      {"mean", json_number(mean)},
+                      {"sd", json_number(sd)},
+                      {"error", json_number(err)},
+                      {"error_se", json_number(se)},
+                      {"error_over_allowance", json_number(ratio)},
                       {"within", ok}};
             if (is_scored && i != reference) {
                 within[i] += ok;
@@ -256,7 +252,7 @@ json compare_error_levels(const std::vector<ErrorLevel>& levels, std::size_t ref
         const std::size_t n = r.size();
         const double score = n == 0 ? kNaN : n % 2 ? r[n / 2] : 0.5 * (r[n / 2 - 1] + r[n / 2]);
         const bool ok = std::isfinite(score) && score <= 1.0;
-        l["score"] = num(score);
+        l["score"] = json_number(score);
         l["rms"] = missing || n == 0 ? json(nullptr) : json(std::sqrt(sum_sq / static_cast<double>(n)));
         l["rows_scored"] = n;
         l["rows_within"] = within[i];
@@ -281,7 +277,7 @@ json compare_error_levels(const std::vector<ErrorLevel>& levels, std::size_t ref
               ", " + std::to_string(within[rec]) + " of " + std::to_string(ratios[rec].size()) + " rows within)" +
               (cheaper ? ", " + fmt(ref_wall / rec_wall, "%.2g") + " x faster than the reference" : "");
     out["recommendation"] = {
-        {"level", levels[rec].name}, {"is_reference", best < 0}, {"mean_wall_s", num(rec_wall)}, {"why", why}};
+        {"level", levels[rec].name}, {"is_reference", best < 0}, {"mean_wall_s", json_number(rec_wall)}, {"why", why}};
     return out;
 }
 

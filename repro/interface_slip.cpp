@@ -52,12 +52,12 @@ Tracks pregrowth_tracks(const Frame& from, const Frame& to)
     return t;
 }
 
-//! A uniform grid of cells `cell` m wide over the tracks' positions.
+//! A uniform grid of cells `cell` m wide over the points (x[a], y[a]) (tracks, pair midpoints).
 class CellGrid {
 public:
-    CellGrid(const Tracks& t, double cell) : cell_(cell)
+    CellGrid(const std::vector<double>& x, const std::vector<double>& y, double cell) : cell_(cell)
     {
-        for (std::size_t a = 0; a < t.size(); ++a) cells_[key_of(t.x[a], t.y[a])].push_back(static_cast<int>(a));
+        for (std::size_t a = 0; a < x.size(); ++a) cells_[key_of(x[a], y[a])].push_back(static_cast<int>(a));
     }
     //! Calls f(b) for every element of the 3 x 3 cells around (x, y) (radius <= cell).
     template <class F> void around(double x, double y, F&& f) const
@@ -143,7 +143,7 @@ InterfaceSlipIncrement interface_slip_increment(const Frame& from, const Frame& 
     for (const double r : t.r) rsum += r, rmax = std::max(rmax, r);
     out.fit_radius = o.fit_radius > 0 ? o.fit_radius : 4.0 * rsum / t.size();
     const double cell = std::max(2.0 * out.fit_radius, 2.0 * (1 + o.contact_tolerance) * rmax);
-    const CellGrid grid(t, cell);
+    const CellGrid grid(t.x, t.y, cell);
 
     std::vector<int> layers(t.layer);
     std::sort(layers.begin(), layers.end());
@@ -174,22 +174,17 @@ InterfaceSlipIncrement interface_slip_increment(const Frame& from, const Frame& 
         inc.count.assign(out.bins, 0);
         std::vector<double> far_heights, heights;
         // the interface's midpoints on a grid of their own, for the tangent
-        std::unordered_map<long long, std::vector<const CrossPair*>> trace_cells;
-        auto trace_coord = [&](double v) { return static_cast<long long>(std::floor(v / trace_radius)); };
-        for (const CrossPair& p : list) trace_cells[cell_key(trace_coord(p.cx), trace_coord(p.cy))].push_back(&p);
+        std::vector<double> mx, my;
+        for (const CrossPair& p : list) mx.push_back(p.cx), my.push_back(p.cy);
+        const CellGrid trace(mx, my, trace_radius);
         for (const CrossPair& p : list) {
             heights.push_back(p.cy);
             if (p.cx <= o.far_field) far_heights.push_back(p.cy);
             std::vector<const CrossPair*> near;
-            for (long long dx = -1; dx <= 1; ++dx)
-                for (long long dy = -1; dy <= 1; ++dy) {
-                    const auto it = trace_cells.find(cell_key(trace_coord(p.cx) + dx, trace_coord(p.cy) + dy));
-                    if (it == trace_cells.end()) continue;
-                    for (const CrossPair* q : it->second) {
-                        const double ddx = q->cx - p.cx, ddy = q->cy - p.cy;
-                        if (ddx * ddx + ddy * ddy <= trace_radius * trace_radius) near.push_back(q);
-                    }
-                }
+            trace.around(p.cx, p.cy, [&](int q) {
+                const double ddx = mx[q] - p.cx, ddy = my[q] - p.cy;
+                if (ddx * ddx + ddy * ddy <= trace_radius * trace_radius) near.push_back(&list[q]);
+            });
             double tangent[2], u_low[2], u_up[2];
             if (!tls_tangent(near, tangent)) continue;
             if (!side_displacement(t, grid, t.layer[p.lower], p.cx, p.cy, out.fit_radius, o.min_points, u_low))
@@ -237,15 +232,15 @@ InterfaceSlipZone interface_slip_zone(const std::vector<double>& slip, double bi
 {
     InterfaceSlipZone z;
     const int n = static_cast<int>(slip.size());
-    auto in_window = [&](int b) {
+    auto window_bin = [&](int b) {
         const double c = (b + 0.5) * bin_width;
-        return b >= 0 && b < n && c >= x_lo && c <= x_hi && std::isfinite(slip[b]);
+        return b >= 0 && b < n && c >= x_lo && c <= x_hi;
     };
     auto sensed = [&](int b) {
         return sense == SlipSense::either ? std::fabs(slip[b]) : sense == SlipSense::up_dip ? -slip[b] : slip[b];
     };
     for (int b = 0; b < n; ++b) {
-        if (!in_window(b)) continue;
+        if (!window_bin(b) || !std::isfinite(slip[b])) continue;
         z.most_negative = std::min(z.most_negative, slip[b]);
         z.most_positive = std::max(z.most_positive, slip[b]);
         if (std::fabs(slip[b]) > z.max_abs) z.max_abs = std::fabs(slip[b]), z.x_max = (b + 0.5) * bin_width;
@@ -255,10 +250,6 @@ InterfaceSlipZone interface_slip_zone(const std::vector<double>& slip, double bi
         }
     }
     if (z.first < 0) return z;
-    auto window_bin = [&](int b) {
-        const double c = (b + 0.5) * bin_width;
-        return b >= 0 && b < n && c >= x_lo && c <= x_hi;
-    };
     z.at_window_edge = !window_bin(z.first - 1) || !window_bin(z.last + 1);
     z.x0 = z.first * bin_width;
     z.x1 = (z.last + 1) * bin_width;

@@ -2,6 +2,7 @@
 #include "repro/interface_slip_run.hpp"
 
 #include "core/io/atomic_file.hpp"
+#include "repro/json_number.hpp"
 #include "repro/metrics.hpp"
 #include "repro/run_files.hpp"
 #include "repro/run_summary.hpp"
@@ -26,12 +27,6 @@ constexpr const char *format = "format", *snapshots = "snapshots", *slip = "slip
                      *footwall_slide = "footwall_slide_m";
 }  // namespace key
 
-//! NaN as null, as every stratadem JSON file writes it.
-json number(double v)
-{
-    return std::isfinite(v) ? json(v) : json(nullptr);
-}
-
 double number_of(const json& j, const char* name)
 {
     const auto it = j.find(name);
@@ -41,7 +36,7 @@ double number_of(const json& j, const char* name)
 //! A length of the file, m, to 0.1 mm (far below any slip it resolves; keeps the file small).
 json length(double v)
 {
-    return number(std::round(v * 1e4) / 1e4);
+    return json_number(std::round(v * 1e4) / 1e4);
 }
 
 json lengths(const std::vector<double>& v)
@@ -69,7 +64,10 @@ InterfaceReading read_interface(const InterfaceSlipProfile& p, double slip, cons
     const InterfaceSlipOptions& o = r.options;
     i.far = interface_slip_far_field(p.slip, o.bin_width, o.far_field);
     i.threshold = std::max({r.zone_threshold_m, r.zone_slip_fraction * slip, 3.0 * i.far.noise});
-    i.fault_x = g.canonical_tip_x_m - p.z_ref / std::tan(g.dip_deg * M_PI / 180.0);
+    FaultTrace fault;  // the basement fault's up-dip line in the canonical frame
+    fault.tip_x = g.canonical_tip_x_m;
+    fault.dip_deg = g.dip_deg;
+    i.fault_x = fault.x_at(p.z_ref);
     const double x_lo = i.fault_x - r.zone_window_m, x_hi = i.fault_x + r.zone_window_m;
     i.zone = interface_slip_zone(p.slip, o.bin_width, i.threshold, x_lo, x_hi);
     i.up_dip = interface_slip_zone(p.slip, o.bin_width, i.threshold, x_lo, x_hi, SlipSense::up_dip);
@@ -138,9 +136,9 @@ json summary_json(const InterfaceSlipSummary& s)
             {key::up_dip, length(s.up_dip_m)},
             {key::down_dip, length(s.down_dip_m)},
             {key::zone_width, length(s.zone_width_m)},
-            {key::widening, number(s.zone_widening)},
+            {key::widening, json_number(s.zone_widening)},
             {key::up_zone_width, length(s.up_dip_zone_width_m)},
-            {key::up_widening, number(s.up_dip_zone_widening)},
+            {key::up_widening, json_number(s.up_dip_zone_widening)},
             {key::footwall_slide, length(s.footwall_slide_m)}};
 }
 

@@ -1,5 +1,6 @@
 //! \file metrics_file.cpp  The keys of metrics.json (see metrics_file.hpp). Each record has one `fields`
 //! function that names its keys; the writer and the reader both go through it, so the two cannot drift.
+#include "repro/json_number.hpp"
 #include "repro/metrics_file.hpp"
 
 #include "core/io/atomic_file.hpp"
@@ -101,7 +102,7 @@ struct Reader {
 
 json put(double v)
 {
-    return std::isfinite(v) ? json(v) : json(nullptr);
+    return json_number(v);
 }
 json put(int v)
 {
