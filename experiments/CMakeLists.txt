@@ -29,7 +29,7 @@ target_link_libraries(stratadem_studies PUBLIC stratadem_scenes nlohmann_json::n
 add_library(stratadem_app STATIC
   commands/analyse.cpp commands/cli.cpp commands/ensemble.cpp commands/lab.cpp commands/render.cpp commands/run.cpp
   commands/study_error_time.cpp commands/study_stability.cpp commands/trishear.cpp
-  commands/interface_slip.cpp)
+  commands/interface_slip.cpp commands/cover_faults.cpp)
 target_link_libraries(stratadem_app PUBLIC stratadem_rocklab stratadem_studies nlohmann_json::nlohmann_json
   PRIVATE CLI11::CLI11)
 

@@ -208,6 +208,35 @@ const std::vector<RecordMetric<InterfaceSlipSummary>>& interface_slip_table()
     return table;
 }
 
+const std::vector<RecordMetric<CoverFaultsSummary>>& cover_fault_table()
+{
+    static const std::vector<RecordMetric<CoverFaultsSummary>> table{
+        {{"cover_faults_n", "1",
+          "cover faults (stratadem cover-faults, docs/metrics.md) at the snapshot nearest the slip: traces at least "
+          "300 m tall of the pregrowth's incremental strain over the last 50 m of slip"},
+         &CoverFaultsSummary::faults},
+        {{"cover_faults_synthetic_n", "1",
+          "cover faults: those dipping towards the hanging wall, like the basement fault"},
+         &CoverFaultsSummary::synthetic},
+        {{"cover_faults_antithetic_n", "1", "cover faults: those dipping towards the footwall"},
+         &CoverFaultsSummary::antithetic},
+        {{"cover_faults_reaching_top_n", "1",
+          "cover faults: those whose top lies within 200 m of the top of the pregrowth above it"},
+         &CoverFaultsSummary::reaching_top},
+        {{"cover_faults_antithetic_reaching_top_n", "1", "cover faults: antithetic ones reaching the top"},
+         &CoverFaultsSummary::antithetic_reaching_top},
+        {{"cover_fault_main_dip_deg", "deg",
+          "cover faults: dip of the main fault (the trace carrying most strain), total-least-squares line through "
+          "its points"},
+         &CoverFaultsSummary::main_dip_deg},
+        {{"cover_fault_main_near_surface_dip_deg", "deg",
+          "cover faults: the main fault's dip over its points within 500 m of the top of the pregrowth (undefined "
+          "where it does not come that near)"},
+         &CoverFaultsSummary::main_near_surface_dip_deg},
+    };
+    return table;
+}
+
 //! Index of the item nearest `slip` (the first of equals) if within `tolerance`, else -1.
 int nearest_within(std::size_t n, const std::function<double(std::size_t)>& slip_of, double slip, double tolerance)
 {
@@ -482,6 +511,12 @@ const std::vector<EnsembleMetricInfo>& ensemble_interface_slip_metrics()
     return v;
 }
 
+const std::vector<EnsembleMetricInfo>& ensemble_cover_fault_metrics()
+{
+    static const std::vector<EnsembleMetricInfo> v = infos_of(cover_fault_table());
+    return v;
+}
+
 double trishear_metric(const TrishearFitSummary& fit, const std::string& key)
 {
     for (const auto& m : trishear_table())
@@ -549,10 +584,11 @@ json aggregate_ensemble(const EnsembleDescription& d, const std::vector<Ensemble
          "order"},
         {"slip_tolerance_m", d.slip_tolerance},
     };
-    // the trishear and interface-slip rows only where some member has the file: an ensemble without them
-    // keeps its bytes
+    // the trishear, interface-slip and cover-fault rows only where some member has the file: an ensemble
+    // without them keeps its bytes
     const bool trishear = any_records(members, &EnsembleMember::trishear);
     const bool interface_slip = any_records(members, &EnsembleMember::interface_slip);
+    const bool cover_faults = any_records(members, &EnsembleMember::cover_faults);
     json defs = json::object();
     for (const auto& m : entry_table()) defs[m.info.key] = {{"unit", m.info.unit}, {"description", m.info.description}};
     for (const auto& m : summary_table())
@@ -562,6 +598,9 @@ json aggregate_ensemble(const EnsembleDescription& d, const std::vector<Ensemble
             defs[m.info.key] = {{"unit", m.info.unit}, {"description", m.info.description}};
     if (interface_slip)
         for (const auto& m : interface_slip_table())
+            defs[m.info.key] = {{"unit", m.info.unit}, {"description", m.info.description}};
+    if (cover_faults)
+        for (const auto& m : cover_fault_table())
             defs[m.info.key] = {{"unit", m.info.unit}, {"description", m.info.description}};
     out["definitions"] = defs;
 
@@ -576,6 +615,9 @@ json aggregate_ensemble(const EnsembleDescription& d, const std::vector<Ensemble
                              d.confidence);
         if (interface_slip)
             add_record_block(a["metrics"], members, &EnsembleMember::interface_slip, interface_slip_table(), slip,
+                             d.slip_tolerance, d.confidence);
+        if (cover_faults)
+            add_record_block(a["metrics"], members, &EnsembleMember::cover_faults, cover_fault_table(), slip,
                              d.slip_tolerance, d.confidence);
         at.push_back(a);
     }
@@ -624,7 +666,7 @@ std::string ensemble_markdown(const json& e)
     os << "## Summary metrics\n\n";
     markdown_table(os, e.value("summary", json::object()), ensemble_summary_metrics());
     std::vector<EnsembleMetricInfo> at_slip_keys = ensemble_entry_metrics();
-    for (const auto* extra : {&ensemble_trishear_metrics(), &ensemble_interface_slip_metrics()})
+    for (const auto* extra : {&ensemble_trishear_metrics(), &ensemble_interface_slip_metrics(), &ensemble_cover_fault_metrics()})
         at_slip_keys.insert(at_slip_keys.end(), extra->begin(), extra->end());
     if (e.contains("at_slip"))
         for (const auto& a : e["at_slip"]) {
@@ -640,7 +682,7 @@ std::string ensemble_markdown(const json& e)
         for (const EnsembleMetricInfo& k : *list)
             os << "* `" << k.key << "` (" << k.unit << "): " << k.description << "\n";
     const json& defs = e.contains("definitions") ? e["definitions"] : json::object();
-    for (const auto* extra : {&ensemble_trishear_metrics(), &ensemble_interface_slip_metrics()})
+    for (const auto* extra : {&ensemble_trishear_metrics(), &ensemble_interface_slip_metrics(), &ensemble_cover_fault_metrics()})
         for (const EnsembleMetricInfo& k : *extra)
             if (defs.contains(k.key)) os << "* `" << k.key << "` (" << k.unit << "): " << k.description << "\n";
     return os.str();

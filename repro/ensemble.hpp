@@ -7,6 +7,7 @@
 //! Aggregation is deterministic: members are taken in seed order, every statistic is
 //! repro/statistics.hpp's describe_sample, and nothing that depends on the machine, the time, the
 //! output folder or the number of parallel jobs is written.
+#include "repro/cover_faults_run.hpp"
 #include "repro/interface_slip_run.hpp"
 #include "repro/metrics_file.hpp"
 #include "repro/trishear_fit.hpp"
@@ -46,6 +47,8 @@ struct EnsembleMember {
     std::vector<TrishearFitSummary> trishear;  //!< its trishear.json's fits (read_trishear_file); none: no file
     //! its interface_slip.json's snapshot summaries (read_interface_slip_file); none: no file
     std::vector<InterfaceSlipSummary> interface_slip;
+    //! its cover_faults.json's snapshot summaries (read_cover_faults_file); none: no file
+    std::vector<CoverFaultsSummary> cover_faults;
 };
 
 //! What the ensemble was.
@@ -76,6 +79,10 @@ const std::vector<EnsembleMetricInfo>& ensemble_trishear_metrics();
 //! interface_slip_zone_widening, interface_up_dip_zone_width_m, interface_up_dip_zone_widening,
 //! interface_footwall_slide_m.
 const std::vector<EnsembleMetricInfo>& ensemble_interface_slip_metrics();
+//! Quantities taken from a member's cover_faults.json (its snapshot nearest each target slip): cover_faults_n,
+//! cover_faults_synthetic_n, cover_faults_antithetic_n, cover_faults_reaching_top_n,
+//! cover_faults_antithetic_reaching_top_n, cover_fault_main_dip_deg, cover_fault_main_near_surface_dip_deg.
+const std::vector<EnsembleMetricInfo>& ensemble_cover_fault_metrics();
 
 //! The value of an entry metric (ensemble_entry_metrics) in one metrics.json entry; NaN when undefined.
 double entry_metric(const MetricsEntry& entry, const std::string& key);
@@ -97,13 +104,14 @@ int trishear_fit_near_slip(const std::vector<TrishearFitSummary>& fits, double s
 //! (ensemble_trishear_metrics; a member without a fit within slip_tolerance of the target slip, or without
 //! trishear.json, gives null) and "definitions" defines them; otherwise neither has them, so an ensemble
 //! without trishear.json files gives the same bytes as before they existed. The same holds for the
-//! interface-slip metrics (ensemble_interface_slip_metrics) and interface_slip.json, after the trishear ones.
+//! interface-slip metrics (ensemble_interface_slip_metrics) and interface_slip.json, after the trishear ones, and
+//! for the cover-fault metrics (ensemble_cover_fault_metrics) and cover_faults.json, after those.
 //! `members` must be in seed order; failed members appear in "members" and as nulls in "values" only.
 nlohmann::json aggregate_ensemble(const EnsembleDescription& description, const std::vector<EnsembleMember>& members);
 
 //! A Markdown summary of an ensemble.json: members, the summary metrics, and one table per target slip
-//! (the trishear and interface-slip metrics after the entry metrics) and for the final entries (metrics with
-//! n = 0 left out); the definitions of the trishear and interface-slip metrics only when the file defines them.
+//! (the trishear, interface-slip and cover-fault metrics after the entry metrics) and for the final entries
+//! (metrics with n = 0 left out); the definitions of those three only when the file defines them.
 std::string ensemble_markdown(const nlohmann::json& ensemble);
 
 }  // namespace stratadem

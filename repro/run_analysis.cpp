@@ -96,19 +96,6 @@ std::string relative_to(const fs::path& p, const fs::path& root)
     return fs::relative(p, root).generic_string();
 }
 
-//! The entry of `history` whose slip is nearest strain_window below `slip`, within half a window; none if none.
-const RunEntry* strain_base(const std::deque<RunEntry>& history, double slip)
-{
-    const RunEntry* base = nullptr;
-    for (const RunEntry& h : history) {
-        const double ds = slip - h.frame.slip;
-        if (ds >= 0.5 * strain_window - 1e-6 && ds <= 1.5 * strain_window + 1e-6 &&
-            (!base || std::fabs(ds - strain_window) < std::fabs(slip - base->frame.slip - strain_window)))
-            base = &h;
-    }
-    return base;
-}
-
 //! The metrics of `cur` (its file relative to the run), with the fault tip from the incremental strain
 //! since the entry of `history` about strain_window of slip before it, when there is one.
 MetricsEntry entry_metrics(RunAnalysis& a, const RunEntry& cur, const std::deque<RunEntry>& history)
@@ -118,7 +105,7 @@ MetricsEntry entry_metrics(RunAnalysis& a, const RunEntry& cur, const std::deque
     const FrameMetrics fm = frame_metrics(cur.frame, a.fault, a.ho, a.mo);
     MetricsEntry e = metrics_entry(fm, cur.snapshot);
     e.file = relative_to(cur.path, a.run_dir);
-    if (const RunEntry* base = strain_base(history, cur.frame.slip)) {
+    if (const RunEntry* base = entry_about_before(history, cur.frame.slip, strain_window)) {
         const StrainField sf = particle_strain(base->frame, cur.frame, StrainOptions{});
         e.strain_tip = EntryStrainTip{strain_fault_tip(sf, a.fault), base->frame.slip};
     }

@@ -90,4 +90,16 @@ RunEntry EntriesBySlip::read(const fs::path& p, bool snapshot) const
     return s;
 }
 
+const RunEntry* entry_about_before(const std::deque<RunEntry>& history, double slip, double window)
+{
+    const RunEntry* base = nullptr;
+    for (const RunEntry& h : history) {
+        const double ds = slip - h.frame.slip;
+        if (ds >= 0.5 * window - 1e-6 && ds <= 1.5 * window + 1e-6 &&
+            (!base || std::fabs(ds - window) < std::fabs(slip - base->frame.slip - window)))
+            base = &h;
+    }
+    return base;
+}
+
 }  // namespace stratadem

@@ -6,6 +6,7 @@
 #include "core/io/snapshot_io.hpp"
 #include "core/spec/scene_spec.hpp"
 
+#include <deque>
 #include <filesystem>
 #include <optional>
 #include <stdexcept>
@@ -59,5 +60,9 @@ private:
     std::size_t next_snap_ = 0, next_frame_ = 0;
     std::optional<RunEntry> snap_, frame_;  //!< read, not yet returned
 };
+
+//! The entry of `history` whose slip is nearest `window` m below `slip`, within half a window either way; none
+//! if none: the start of an incremental strain over about `window` m of slip.
+const RunEntry* entry_about_before(const std::deque<RunEntry>& history, double slip, double window);
 
 }  // namespace stratadem

@@ -9,8 +9,8 @@ Welch's 95% confidence interval (unequal variances, Welch–Satterthwaite degree
 B ran the same seeds, the paired interval over the seeds where both have a value (members with one seed
 share their pregrowth pack, so the paired interval is the sharper test of what B changes); each says
 whether it excludes 0. The rows are named by their keys, with units and descriptions from the files'
-"definitions" (a key that a file does not define is an error, but for the interface-slip rows, which come from
-the members' interface_slip.json, and the growth fanning, newer than some kept files: they are shown where
+"definitions" (a key that a file does not define is an error, but for the interface-slip and cover-fault rows, which
+come from the members' interface_slip.json and cover_faults.json, and the growth fanning, newer than some kept files: they are shown where
 every file defines them). Only the Python standard
 library is used.
 """
@@ -49,10 +49,19 @@ ROWS = [
     ("at_slip", "interface_up_dip_zone_widening", 250),
     ("at_slip", "interface_up_dip_zone_widening", 750),
     ("at_slip", "interface_footwall_slide_m", 750),
+    # from the members' cover_faults.json: only where every ensemble has them (OPTIONAL)
+    ("at_slip", "cover_faults_synthetic_n", 250),
+    ("at_slip", "cover_faults_antithetic_n", 250),
+    ("at_slip", "cover_faults_synthetic_n", 750),
+    ("at_slip", "cover_faults_antithetic_n", 750),
+    ("at_slip", "cover_faults_reaching_top_n", 750),
+    ("at_slip", "cover_fault_main_dip_deg", 250),
+    ("at_slip", "cover_fault_main_dip_deg", 750),
+    ("at_slip", "cover_fault_main_near_surface_dip_deg", 750),
 ]
 
 # rows whose keys start so (newer than some kept ensembles) are shown only where every ensemble defines them
-OPTIONAL = ("interface_", "growth_fanning")
+OPTIONAL = ("interface_", "growth_fanning", "cover_fault")
 
 
 def incomplete_beta(a, b, x):

@@ -3,6 +3,7 @@
 
 #include "experiments/commands/analyse.hpp"
 #include "experiments/commands/ensemble.hpp"
+#include "experiments/commands/cover_faults.hpp"
 #include "experiments/commands/interface_slip.hpp"
 #include "experiments/commands/lab.hpp"
 #include "experiments/commands/render.hpp"
@@ -49,7 +50,7 @@ const CLI::Validator kSeed(
     "SEED");
 
 const char* const kSubcommands[] = {"run",      "render", "analyse", "trishear", "interface-slip",
-                                    "ensemble", "lab",    "study"};
+                                    "cover-faults", "ensemble", "lab",    "study"};
 
 //! An unknown first word is named, with the subcommands there are (CLI11 would only say that one is required).
 bool known_subcommand_or_option(const char* word)
@@ -158,6 +159,22 @@ Subcommand add_trishear(CLI::App& app)
     return {cmd, [o] { return trishear_command(*o); }};
 }
 
+Subcommand add_cover_faults(CLI::App& app)
+{
+    auto o = std::make_shared<CoverFaultsCommandOptions>();
+    auto* cmd = app.add_subcommand("cover-faults", "Faults of the pregrowth cover at each snapshot of a fault-fold "
+                                                   "run from its incremental strain (cover_faults.json, figure; "
+                                                   "docs/metrics.md)");
+    cmd->add_option("run_dir", o->run_dir, "Run directory (frames/ and snapshots/ of `stratadem run`)")->required();
+    cmd->add_option("--window", o->window_m, "Slip of the incremental strain before each snapshot, m (default 50)");
+    cmd->add_option("--min-height", o->min_height_m, "Least vertical extent of a fault trace, m (default 300)");
+    cmd->add_option("--max-run-width", o->max_run_width_m,
+                    "Widest strained run of a slab that a fault trace crosses, m (default 500)");
+    cmd->add_option("--out", o->out, "Folder of cover_faults.json and figures/ (default RUN_DIR)")->check(kNonEmpty);
+    cmd->add_flag("--quiet", o->quiet, "No progress lines");
+    return {cmd, [o] { return cover_faults_command(*o); }};
+}
+
 Subcommand add_interface_slip(CLI::App& app)
 {
     auto o = std::make_shared<InterfaceSlipCommandOptions>();
@@ -197,9 +214,14 @@ Subcommand add_ensemble(CLI::App& app)
     cmd->add_flag("--no-interface-slip", *no_interface_slip,
                   "Do not measure the slip on the members' layer interfaces (default: each analysed member without "
                   "interface_slip.json is measured; docs/ensembles.md)");
-    return {cmd, [ensemble, no_trishear, no_interface_slip] {
+    auto no_cover_faults = std::make_shared<bool>(false);
+    cmd->add_flag("--no-cover-faults", *no_cover_faults,
+                  "Do not trace the faults of the members' pregrowth cover (default: each analysed member without "
+                  "cover_faults.json is measured; docs/ensembles.md)");
+    return {cmd, [ensemble, no_trishear, no_interface_slip, no_cover_faults] {
                 ensemble->trishear = !*no_trishear;
                 ensemble->interface_slip = !*no_interface_slip;
+                ensemble->cover_faults = !*no_cover_faults;
                 return ensemble_command(*ensemble);
             }};
 }
@@ -329,8 +351,8 @@ ExitStatus parse_and_run(int argc_all, char** argv_all)
                                               p.kokkos_backend + ", threads: " + std::to_string(p.threads) + ")");
     }
     std::vector<Subcommand> subcommands{add_run(app, command_line), add_render(app),         add_analyse(app),
-                                        add_trishear(app),          add_interface_slip(app), add_ensemble(app),
-                                        add_lab(app, command_line)};
+                                        add_trishear(app),          add_interface_slip(app), add_cover_faults(app),
+                                        add_ensemble(app),          add_lab(app, command_line)};
     auto* study = app.add_subcommand("study", "Studies of the engine itself (docs/stability.md)");
     study->require_subcommand(1);
     subcommands.push_back(add_study_stability(study));

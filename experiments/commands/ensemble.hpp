@@ -1,8 +1,8 @@
 #pragma once
 //! \file ensemble.hpp  `stratadem ensemble SCENE.toml --seeds N [--first-seed S] [-j J] [--set k=v]...
-//! [--out DIR] [--wait-timeout SECONDS] [--quiet] [--no-trishear] [--no-interface-slip]`: N runs of a fault-fold
-//! scene that differ only in their seed, their metrics, trishear fits and interface slip, and the ensemble
-//! statistics. The options are an
+//! [--out DIR] [--wait-timeout SECONDS] [--quiet] [--no-trishear] [--no-interface-slip] [--no-cover-faults]`: N
+//! runs of a fault-fold scene that differ only in their seed, their metrics, trishear fits, interface slip and
+//! cover faults, and the ensemble statistics. The options are an
 //! EnsembleRequest (experiments/studies/ensemble_runner.hpp, which says what the ensemble writes, how it
 //! resumes, runs under mpirun, and its exit status).
 #include "experiments/studies/ensemble_runner.hpp"

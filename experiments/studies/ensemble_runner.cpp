@@ -11,6 +11,7 @@
 #include "experiments/studies/ensemble_ranks.hpp"
 #include "experiments/studies/ensemble_scheduler.hpp"
 #include "repro/ensemble.hpp"
+#include "repro/cover_faults_run.hpp"
 #include "repro/interface_slip_run.hpp"
 #include "repro/run_files.hpp"
 #include "repro/trishear_fit.hpp"
@@ -298,6 +299,8 @@ EnsembleMember member_of(const Ensemble& e, std::uint64_t seed, const EnsembleFa
         if (m.ok)
             m.interface_slip =
                 read_member_file(seed, fs::path(run_dir) / interface_slip_file_name, read_interface_slip_file);
+        if (m.ok)
+            m.cover_faults = read_member_file(seed, fs::path(run_dir) / cover_faults_file_name, read_cover_faults_file);
     } else if (const auto it = failures.find(seed); it != failures.end()) {
         m.failed_step = it->second.failed_step;
         m.exit_status = it->second.exit_status;
@@ -375,6 +378,32 @@ void measure_interface_slip_members(const Ensemble& e, const std::vector<Job>& j
             if (!e.o.quiet) std::fprintf(stderr, "ensemble: seed %llu: no interface slip: %s\n", seed, err.what());
         } catch (const std::exception& err) {
             std::fprintf(stderr, "stratadem ensemble: warning: seed %llu: interface slip not written: %s\n", seed,
+                         err.what());
+        }
+        std::fflush(stderr);
+    }
+}
+
+//! The cover faults (cover_faults_run, as `stratadem cover-faults` without its figure) of each of this rank's
+//! analysed members that has no cover_faults.json yet; noted and warned about as the interface slip.
+void measure_cover_fault_members(const Ensemble& e, const std::vector<Job>& jobs)
+{
+    std::error_code ec;
+    for (const Job& j : jobs) {
+        if (j.step != Job::done || member_state(j.dir) != MemberState::analysed ||
+            fs::exists(fs::path(j.dir) / cover_faults_file_name, ec))
+            continue;
+        const auto seed = static_cast<unsigned long long>(j.seed);
+        CoverFaultsRunRequest r;
+        r.run_dir = j.dir;
+        try {
+            const CoverFaultsRunResult m = cover_faults_run(r);
+            if (!e.o.quiet)
+                std::fprintf(stderr, "ensemble: seed %llu: cover faults at %d snapshots\n", seed, m.measured);
+        } catch (const AnalysisInputError& err) {
+            if (!e.o.quiet) std::fprintf(stderr, "ensemble: seed %llu: no cover faults: %s\n", seed, err.what());
+        } catch (const std::exception& err) {
+            std::fprintf(stderr, "stratadem ensemble: warning: seed %llu: cover faults not written: %s\n", seed,
                          err.what());
         }
         std::fflush(stderr);
@@ -471,6 +500,7 @@ ExitStatus run_ensemble(const EnsembleRequest& o)
     sched.run(jobs);
     if (o.trishear) fit_trishear_members(e, jobs);
     if (o.interface_slip) measure_interface_slip_members(e, jobs);
+    if (o.cover_faults) measure_cover_fault_members(e, jobs);
     EnsembleFailures failures = failures_of(jobs);  // own, then (rank 0) the other ranks'
     std::printf("ensemble: ran %d, analysed %d, reused %d of %zu members%s\n", sched.ran(), sched.analysed(), reused,
                 jobs.size(), e.mpi ? (" (rank " + std::to_string(e.rank.rank) + ")").c_str() : "");

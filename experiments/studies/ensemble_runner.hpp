@@ -30,7 +30,8 @@
 //! --no-trishear too, which only skips the fits) into the trishear rows of ensemble.json (repro/ensemble.hpp).
 //! Interface slip likewise: each analysed member without interface_slip.json gets `stratadem interface-slip`'s
 //! measurement (repro/interface_slip_run.hpp; default options, no figure), and every member's file there is
-//! gives the interface-slip rows (--no-interface-slip only skips the measurement).
+//! gives the interface-slip rows (--no-interface-slip only skips the measurement). Cover faults likewise
+//! (repro/cover_faults_run.hpp, cover_faults.json, the cover-fault rows; --no-cover-faults).
 //!
 //! MPI (no MPI library; ensemble_ranks.hpp): when OMPI_COMM_WORLD_SIZE / OMPI_COMM_WORLD_RANK (else
 //! PMI_SIZE / PMI_RANK) are set, rank r of size s handles the members with index % s == r (index = seed -
@@ -68,6 +69,7 @@ struct EnsembleRequest {
     bool quiet = false;                       //!< no progress lines on stderr
     bool trishear = true;                     //!< fit trishear to members without trishear.json (--no-trishear)
     bool interface_slip = true;  //!< measure members without interface_slip.json (--no-interface-slip)
+    bool cover_faults = true;    //!< measure members without cover_faults.json (--no-cover-faults)
     std::string binary;                       //!< the stratadem binary for members ("" = /proc/self/exe)
     std::string python = "/usr/bin/python3";  //!< for scripts/plot_ensemble.py
 };

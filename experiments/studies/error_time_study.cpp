@@ -249,7 +249,8 @@ std::vector<std::string> ensemble_args(const ErrorTimeStudyRequest& o, const Stu
     // the study compares metrics.json's metrics: no trishear fits or interface slip, so its levels cost and
     // write what they did before
     args.insert(args.end(),
-                {"--out", (p.dir / "levels" / l.slug).string(), "--quiet", "--no-trishear", "--no-interface-slip"});
+                {"--out", (p.dir / "levels" / l.slug).string(), "--quiet", "--no-trishear", "--no-interface-slip",
+                 "--no-cover-faults"});
     return args;
 }
 

@@ -402,6 +402,37 @@ TEST(EnsembleAggregation, InterfaceSlipRowsFromTheSnapshotNearestEachTargetSlip)
     EXPECT_EQ(aggregate_ensemble(d, members).dump().find("interface_"), std::string::npos);
 }
 
+TEST(EnsembleAggregation, CoverFaultRowsFromTheSnapshotNearestEachTargetSlip)
+{
+    std::vector<EnsembleMember> members(2);
+    for (int i = 0; i < 2; ++i) {
+        members[i].seed = 1 + i;
+        members[i].dir = "members/seed-" + std::to_string(1 + i);
+        members[i].ok = true;
+        members[i].metrics = metrics(1.0 + i, kNaN);
+    }
+    CoverFaultsSummary a, b;
+    a.slip_m = 250.0005, a.faults = 3, a.synthetic = 2, a.antithetic = 1, a.main_dip_deg = 72;
+    b.slip_m = 249.99, b.faults = 1, b.synthetic = 1, b.main_dip_deg = 80;
+    members[0].cover_faults = {a};
+    members[1].cover_faults = {b};
+    EnsembleDescription d;
+    d.scene = "scene.toml";
+    d.scene_name = "test";
+    d.seeds = 2;
+    const json e = aggregate_ensemble(d, members);
+    for (const EnsembleMetricInfo& k : ensemble_cover_fault_metrics()) EXPECT_TRUE(e["definitions"].contains(k.key));
+    const json& at250 = e["at_slip"][0]["metrics"];
+    EXPECT_EQ(at250["cover_faults_synthetic_n"]["values"], json::array({2.0, 1.0}));
+    EXPECT_EQ(at250["cover_faults_antithetic_n"]["values"], json::array({1.0, 0.0}));
+    EXPECT_EQ(at250["cover_fault_main_dip_deg"]["values"], json::array({72.0, 80.0}));
+    EXPECT_EQ(e["at_slip"][1]["metrics"]["cover_faults_n"]["n"], 0);  // no snapshot near 500 m
+    EXPECT_NE(ensemble_markdown(e).find("| cover_fault_main_dip_deg | deg | 2 | 76 |"), std::string::npos)
+        << ensemble_markdown(e);
+    for (auto& m : members) m.cover_faults.clear();
+    EXPECT_EQ(aggregate_ensemble(d, members).dump().find("cover_fault"), std::string::npos);
+}
+
 HorizonRecord growth_horizon(int layer, double dip)
 {
     HorizonRecord h;
