@@ -25,7 +25,7 @@ constexpr const char *format = "format", *snapshots = "snapshots", *slip = "slip
                      *reaching = "reaching_top", *syn_reaching = "synthetic_reaching_top",
                      *anti_reaching = "antithetic_reaching_top", *main_dip = "main_dip_deg",
                      *main_near = "main_near_surface_dip_deg", *main_depth = "main_top_depth_m",
-                     *main_sense = "main_sense";
+                     *main_sense = "main_sense", *surface_dip = "surface_fault_dip_deg";
 }  // namespace key
 
 double number_of(const json& j, const char* name)
@@ -69,6 +69,7 @@ CoverFaultsSummary summarise(double slip, double from_slip, const CoverFaults& c
         ++s.faults;
         ++(syn ? s.synthetic : s.antithetic);
         if (reaches) ++s.reaching_top, ++(syn ? s.synthetic_reaching_top : s.antithetic_reaching_top);
+        if (reaches && std::isnan(s.surface_fault_dip_deg)) s.surface_fault_dip_deg = t.near_surface_dip_deg;
     }
     if (!cf.traces.empty()) {
         const CoverFaultTrace& m = cf.traces.front();
@@ -92,7 +93,8 @@ json summary_json(const CoverFaultsSummary& s)
             {key::main_dip, angle(s.main_dip_deg)},
             {key::main_near, angle(s.main_near_surface_dip_deg)},
             {key::main_depth, length(s.main_top_depth_m)},
-            {key::main_sense, s.main_sense.empty() ? json(nullptr) : json(s.main_sense)}};
+            {key::main_sense, s.main_sense.empty() ? json(nullptr) : json(s.main_sense)},
+            {key::surface_dip, angle(s.surface_fault_dip_deg)}};
 }
 
 json trace_json(const CoverFaultTrace& t)
@@ -139,6 +141,7 @@ std::vector<CoverFaultsSummary> cover_faults_summaries_from_json(const json& j)
         v.main_dip_deg = number_of(*sum, key::main_dip);
         v.main_near_surface_dip_deg = number_of(*sum, key::main_near);
         v.main_top_depth_m = number_of(*sum, key::main_depth);
+        v.surface_fault_dip_deg = number_of(*sum, key::surface_dip);
         const auto ms = sum->find(key::main_sense);
         if (ms != sum->end() && ms->is_string()) v.main_sense = ms->get<std::string>();
         out.push_back(v);

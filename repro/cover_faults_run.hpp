@@ -34,6 +34,8 @@ struct CoverFaultsSummary {
     //! the main fault: the trace carrying most strain
     double main_dip_deg = metrics_nan, main_near_surface_dip_deg = metrics_nan, main_top_depth_m = metrics_nan;
     std::string main_sense;  //!< "synthetic", "antithetic"; "" without a fault
+    //! the near-surface dip of the trace carrying most strain among those reaching the top (NaN: none)
+    double surface_fault_dip_deg = metrics_nan;
 };
 
 //! The summaries of cover_faults.json's snapshots, in its order; std::invalid_argument naming what is wrong

@@ -229,10 +229,10 @@ const std::vector<RecordMetric<CoverFaultsSummary>>& cover_fault_table()
           "cover faults: dip of the main fault (the trace carrying most strain), total-least-squares line through "
           "its points"},
          &CoverFaultsSummary::main_dip_deg},
-        {{"cover_fault_main_near_surface_dip_deg", "deg",
-          "cover faults: the main fault's dip over its points within 500 m of the top of the pregrowth (undefined "
-          "where it does not come that near)"},
-         &CoverFaultsSummary::main_near_surface_dip_deg},
+        {{"cover_fault_surface_dip_deg", "deg",
+          "cover faults: of the faults reaching the top, the one carrying most strain: its dip over its points "
+          "within 500 m of the top of the pregrowth"},
+         &CoverFaultsSummary::surface_fault_dip_deg},
     };
     return table;
 }

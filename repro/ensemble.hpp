@@ -81,7 +81,7 @@ const std::vector<EnsembleMetricInfo>& ensemble_trishear_metrics();
 const std::vector<EnsembleMetricInfo>& ensemble_interface_slip_metrics();
 //! Quantities taken from a member's cover_faults.json (its snapshot nearest each target slip): cover_faults_n,
 //! cover_faults_synthetic_n, cover_faults_antithetic_n, cover_faults_reaching_top_n,
-//! cover_faults_antithetic_reaching_top_n, cover_fault_main_dip_deg, cover_fault_main_near_surface_dip_deg.
+//! cover_faults_antithetic_reaching_top_n, cover_fault_main_dip_deg, cover_fault_surface_dip_deg.
 const std::vector<EnsembleMetricInfo>& ensemble_cover_fault_metrics();
 
 //! The value of an entry metric (ensemble_entry_metrics) in one metrics.json entry; NaN when undefined.

@@ -57,7 +57,8 @@ ROWS = [
     ("at_slip", "cover_faults_reaching_top_n", 750),
     ("at_slip", "cover_fault_main_dip_deg", 250),
     ("at_slip", "cover_fault_main_dip_deg", 750),
-    ("at_slip", "cover_fault_main_near_surface_dip_deg", 750),
+    ("at_slip", "cover_fault_surface_dip_deg", 250),
+    ("at_slip", "cover_fault_surface_dip_deg", 750),
 ]
 
 # rows whose keys start so (newer than some kept ensembles) are shown only where every ensemble defines them

@@ -161,6 +161,7 @@ TEST(CoverFaults, CommandFindsTheFaultOfABlockSlidingDownAPlane)
     EXPECT_EQ(sums[0].main_sense, "synthetic");
     EXPECT_NEAR(sums[0].main_dip_deg, 60.0, 3.0);
     EXPECT_GE(sums[0].reaching_top, 1);
+    EXPECT_NEAR(sums[0].surface_fault_dip_deg, 60.0, 3.0);  // the main fault reaches the top
     EXPECT_THROW(cover_faults_summaries_from_json(nlohmann::json{{"format", "other"}}), std::invalid_argument);
     EXPECT_THROW(read_cover_faults_file((run / "absent.json").string()), std::runtime_error);
 }
