@@ -325,6 +325,14 @@ const std::vector<SummaryMetric>& summary_table()
             "fanning of the growth strata at the last entry: slope of each growth horizon's bed dip at the fault "
             "(HW side, + = upturn) against the slip at its deposition (-: older horizons more upturned)",
             [](const RunMetrics& m) { return growth_fanning(m).slope_deg_per_km; });
+        add("pregrowth_early_growth_angle_deg", "deg",
+            "at the last entry, the bed dip at the fault (HW side) of the top pregrowth horizon minus that of the "
+            "oldest growth horizon with one (0: the early growth parallel to the pregrowth)",
+            [](const RunMetrics& m) { return growth_angles(m).to_oldest_deg; });
+        add("pregrowth_growth_angle_deg", "deg",
+            "at the last entry, the bed dip at the fault (HW side) of the top pregrowth horizon minus that of the "
+            "youngest growth horizon with one: the angular discordance between pregrowth and growth strata",
+            [](const RunMetrics& m) { return growth_angles(m).to_youngest_deg; });
         add("final_slip_m", "m", "slip of the last entry",
             [](const RunMetrics& m) { return m.entries.empty() ? kNaN : m.entries.back().slip_m; });
         return t;

@@ -306,6 +306,30 @@ RunSummary summarise_run(std::vector<MetricsEntry>& entries, const RunGeometry& 
     return s;
 }
 
+GrowthAngles growth_angles(const RunMetrics& m)
+{
+    GrowthAngles a;
+    if (m.entries.empty()) return a;
+    const MetricsEntry& last = m.entries.back();
+    double top = metrics_nan;
+    for (const HorizonRecord& h : last.horizons)
+        if (h.package == 0 && h.layer == last.top_pregrowth_layer) top = h.hw_fault_dip_deg;
+    if (!std::isfinite(top)) return a;
+    std::map<int, double> deposited;  // growth layer -> the slip of the first entry with its horizon
+    for (const MetricsEntry& e : m.entries)
+        for (const HorizonRecord& h : e.horizons)
+            if (h.package > 0) deposited.emplace(h.layer, e.slip_m);
+    std::vector<std::pair<std::pair<double, int>, double>> growth;  // ((deposition slip, layer), dip)
+    for (const HorizonRecord& h : last.horizons)
+        if (h.package > 0 && std::isfinite(h.hw_fault_dip_deg))
+            growth.push_back({{deposited.at(h.layer), h.layer}, h.hw_fault_dip_deg});
+    if (growth.empty()) return a;
+    std::sort(growth.begin(), growth.end());
+    a.to_oldest_deg = top - growth.front().second;
+    a.to_youngest_deg = top - growth.back().second;
+    return a;
+}
+
 GrowthFanning growth_fanning(const RunMetrics& m)
 {
     GrowthFanning f;

@@ -38,4 +38,14 @@ struct GrowthFanning {
 };
 GrowthFanning growth_fanning(const RunMetrics& metrics);
 
+//! The angle between the pregrowth and the growth strata at the fault at the last entry (docs/metrics.md,
+//! "Growth strata"): the top pregrowth horizon's bed dip at the fault (hw_fault_dip_deg, + = upturn) minus
+//! that of the oldest growth horizon with one (to_oldest_deg: is the early growth parallel to the pregrowth?)
+//! and minus that of the youngest (to_youngest_deg: the whole discordance). Growth horizons in order of
+//! deposition (the slip of the first entry that has each, then its layer id). NaN where either dip is missing.
+struct GrowthAngles {
+    double to_oldest_deg = metrics_nan, to_youngest_deg = metrics_nan;
+};
+GrowthAngles growth_angles(const RunMetrics& metrics);
+
 }  // namespace stratadem

@@ -10,7 +10,7 @@ B ran the same seeds, the paired interval over the seeds where both have a value
 share their pregrowth pack, so the paired interval is the sharper test of what B changes); each says
 whether it excludes 0. The rows are named by their keys, with units and descriptions from the files'
 "definitions" (a key that a file does not define is an error, but for the interface-slip and cover-fault rows, which
-come from the members' interface_slip.json and cover_faults.json, and the growth fanning, newer than some kept files: they are shown where
+come from the members' interface_slip.json and cover_faults.json, and the growth fanning and angles, newer than some kept files: they are shown where
 every file defines them). Only the Python standard
 library is used.
 """
@@ -38,6 +38,8 @@ ROWS = [
     ("at_slip", "growth1_hw_fault_dip_deg", 1500),
     ("at_slip", "growth2_hw_fault_dip_deg", 1500),
     ("summary", "growth_fanning_deg_per_km", None),  # OPTIONAL
+    ("summary", "pregrowth_early_growth_angle_deg", None),  # OPTIONAL
+    ("summary", "pregrowth_growth_angle_deg", None),  # OPTIONAL
     # from the members' interface_slip.json: only where every ensemble has them (OPTIONAL)
     ("at_slip", "interface_up_dip_slip_m", 250),
     ("at_slip", "interface_up_dip_slip_m", 750),
@@ -62,7 +64,7 @@ ROWS = [
 ]
 
 # rows whose keys start so (newer than some kept ensembles) are shown only where every ensemble defines them
-OPTIONAL = ("interface_", "growth_fanning", "cover_fault")
+OPTIONAL = ("interface_", "growth_fanning", "cover_fault", "pregrowth_early_growth_angle", "pregrowth_growth_angle")
 
 
 def incomplete_beta(a, b, x):

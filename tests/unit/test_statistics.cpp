@@ -474,4 +474,30 @@ TEST(GrowthFanning, SlopeOfTheBedDipAtTheFaultAgainstTheDepositionSlip)
     EXPECT_TRUE(std::isnan(growth_fanning(RunMetrics{}).slope_deg_per_km));
 }
 
+TEST(GrowthAngles, TopPregrowthDipAtTheFaultMinusTheOldestAndTheYoungestGrowthHorizons)
+{
+    // the top pregrowth horizon (layer 5) dips 40 deg at the fault; growth layers 10, 11, 12 appear at 100, 300,
+    // 600 m and dip 35, 14, 2 deg at the last entry; layer 13 (the youngest) has no dip there
+    RunMetrics m;
+    for (const double slip : {0.0, 100.0, 300.0, 600.0}) {
+        MetricsEntry e;
+        e.slip_m = slip;
+        e.top_pregrowth_layer = 5;
+        m.entries.push_back(e);
+    }
+    m.entries[1].horizons = {growth_horizon(10, kNaN)};
+    m.entries[2].horizons = {growth_horizon(11, kNaN), growth_horizon(10, kNaN)};
+    HorizonRecord below, top;
+    below.layer = 4, below.hw_fault_dip_deg = 60;  // a lower pregrowth horizon: not the top one
+    top.layer = 5, top.hw_fault_dip_deg = 40;
+    m.entries[3].horizons = {below, top, growth_horizon(12, 2), growth_horizon(10, 35), growth_horizon(11, 14),
+                             growth_horizon(13, kNaN)};
+    const GrowthAngles a = growth_angles(m);
+    EXPECT_DOUBLE_EQ(a.to_oldest_deg, 40.0 - 35.0);
+    EXPECT_DOUBLE_EQ(a.to_youngest_deg, 40.0 - 2.0);
+    m.entries[3].horizons[1].hw_fault_dip_deg = kNaN;
+    EXPECT_TRUE(std::isnan(growth_angles(m).to_youngest_deg));
+    EXPECT_TRUE(std::isnan(growth_angles(RunMetrics{}).to_oldest_deg));
+}
+
 }  // namespace
