@@ -153,11 +153,13 @@ CoverFaults cover_fault_traces(const StrainField& f, const CoverFaultOptions& o)
             if (!run_used[k]) traces.push_back({{s}, {runs[s][k].x}, runs[s][k].strain});
     }
 
-    auto top_at = [&](double x) {  // the highest element edge of the bin of x and its neighbours
+    // the cover's top at x: the lowest of the highest element edges of the bins within 2 of x's that have
+    // elements (at a fault scarp, the hanging wall's: a fault ending at the scarp reaches the top)
+    auto top_at = [&](double x) {
         const int b = std::clamp(static_cast<int>((x - x_lo) / out.bin_width), 0, bins - 1);
-        double t = top[b];
-        if (b > 0) t = std::max(t, top[b - 1]);
-        if (b + 1 < bins) t = std::max(t, top[b + 1]);
+        double t = std::numeric_limits<double>::infinity();
+        for (int c = std::max(0, b - 2); c <= std::min(bins - 1, b + 2); ++c)
+            if (std::isfinite(top[c])) t = std::min(t, top[c]);
         return t;
     };
     for (const Open& t : traces) {

@@ -39,7 +39,9 @@ struct CoverFaultTrace {
     FaultSense sense = FaultSense::synthetic;  //!< synthetic: the line descends towards +x (the hanging wall)
     double near_surface_dip_deg = metrics_nan;  //!< the same over its points within near_surface_depth of the
                                                 //!< cover's top (NaN: fewer than 3)
-    double top_depth_m = metrics_nan;  //!< the cover's top at x_top (highest element edge of the bin) - y_top
+    //! the cover's top at x_top - y_top: the lowest of the highest element edges of the bins within two bins of
+    //! x_top (at a fault scarp, the hanging wall's top)
+    double top_depth_m = metrics_nan;
     double strain = 0.0;               //!< m: Σ over its runs of γ x run width: how much the trace carries
 };
 
