@@ -21,8 +21,8 @@ struct StrainedRun {
 };
 
 //! Dip in [0, 90] degrees and sense of the total-least-squares line through (x, y) (points indexed by `use`).
-template <class Use> bool dip_of(const std::vector<double>& x, const std::vector<double>& y, Use use, double& dip,
-                                 FaultSense& sense)
+template <class Use>
+bool dip_of(const std::vector<double>& x, const std::vector<double>& y, Use use, double& dip, FaultSense& sense)
 {
     double mx = 0, my = 0;
     int n = 0;
@@ -32,7 +32,8 @@ template <class Use> bool dip_of(const std::vector<double>& x, const std::vector
     mx /= n, my /= n;
     double sxx = 0, syy = 0, sxy = 0;
     for (std::size_t k = 0; k < x.size(); ++k)
-        if (use(k)) sxx += (x[k] - mx) * (x[k] - mx), syy += (y[k] - my) * (y[k] - my), sxy += (x[k] - mx) * (y[k] - my);
+        if (use(k))
+            sxx += (x[k] - mx) * (x[k] - mx), syy += (y[k] - my) * (y[k] - my), sxy += (x[k] - mx) * (y[k] - my);
     const TlsLine l = tls_line(sxx, syy, sxy);
     dip = std::atan2(std::fabs(l.dir_y), l.dir_x) * 180.0 / kPi;
     sense = l.dir_y <= 0 ? FaultSense::synthetic : FaultSense::antithetic;  // dir_x >= 0: descends towards +x
@@ -50,8 +51,9 @@ CoverFaults cover_fault_traces(const StrainField& f, const CoverFaultOptions& o)
 {
     if (!(o.gamma_min >= 0) || !(o.median_factor >= 0) || !(o.min_dip_deg > 0 && o.min_dip_deg < 90) ||
         o.max_gap_slabs < 0 || !(o.max_run_width > 0) || !(o.min_height >= 0) || !(o.near_surface_depth > 0))
-        throw std::invalid_argument("cover faults: gamma_min and median_factor must be >= 0, min_dip_deg in (0, 90), "
-                                    "max_gap_slabs >= 0, max_run_width > 0 m, min_height >= 0 m, near_surface_depth > 0 m");
+        throw std::invalid_argument(
+            "cover faults: gamma_min and median_factor must be >= 0, min_dip_deg in (0, 90), "
+            "max_gap_slabs >= 0, max_run_width > 0 m, min_height >= 0 m, near_surface_depth > 0 m");
     CoverFaults out;
     const int n = static_cast<int>(f.id.size());
     if (n == 0) return out;
@@ -92,9 +94,11 @@ CoverFaults cover_fault_traces(const StrainField& f, const CoverFaultOptions& o)
                 for (int db = -1; db <= 1; ++db) {
                     const int t = s + ds, u = b + db;
                     if (t < 0 || t >= slabs || u < 0 || u >= bins) continue;
-                    g += gsum[static_cast<std::size_t>(t) * bins + u], c += count[static_cast<std::size_t>(t) * bins + u];
+                    g += gsum[static_cast<std::size_t>(t) * bins + u],
+                        c += count[static_cast<std::size_t>(t) * bins + u];
                 }
-            if (count[static_cast<std::size_t>(s) * bins + b] > 0) gamma[static_cast<std::size_t>(s) * bins + b] = g / c;
+            if (count[static_cast<std::size_t>(s) * bins + b] > 0)
+                gamma[static_cast<std::size_t>(s) * bins + b] = g / c;
         }
     auto strained = [&](int s, int b) { return gamma[static_cast<std::size_t>(s) * bins + b] > out.threshold; };
     auto bin_x = [&](int b) { return x_lo + (b + 0.5) * out.bin_width; };
@@ -169,11 +173,13 @@ CoverFaults cover_fault_traces(const StrainField& f, const CoverFaultOptions& o)
         for (const int s : t.slab) c.y.push_back(slab_y(s));
         c.y_bottom = c.y.front(), c.y_top = c.y.back(), c.x_top = c.x.back();
         c.strain = t.strain;
-        dip_of(c.x, c.y, [](std::size_t) { return true; }, c.dip_deg, c.sense);
+        dip_of(
+            c.x, c.y, [](std::size_t) { return true; }, c.dip_deg, c.sense);
         c.top_depth_m = top_at(c.x_top) - c.y_top;
         FaultSense near_sense;
-        dip_of(c.x, c.y, [&](std::size_t k) { return top_at(c.x[k]) - c.y[k] <= o.near_surface_depth; },
-               c.near_surface_dip_deg, near_sense);
+        dip_of(
+            c.x, c.y, [&](std::size_t k) { return top_at(c.x[k]) - c.y[k] <= o.near_surface_depth; },
+            c.near_surface_dip_deg, near_sense);
         out.traces.push_back(std::move(c));
     }
     std::stable_sort(out.traces.begin(), out.traces.end(),

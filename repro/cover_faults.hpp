@@ -25,9 +25,9 @@ struct CoverFaultOptions {
     //! m: a run of strained bins wider than this is distributed shear (a layer-parallel zone, a
     //! collapsing crest), not the cut of a fault (or of a fault zone) through the slab
     double max_run_width = 500.0;
-    double min_dip_deg = 30.0;  //!< runs of consecutive slabs join a trace when its dip between them is steeper
-    int max_gap_slabs = 3;      //!< slabs a trace may skip without a strained run
-    double min_height = 300.0;  //!< m: least vertical extent of a trace that counts as a fault
+    double min_dip_deg = 30.0;          //!< runs of consecutive slabs join a trace when its dip between them is steeper
+    int max_gap_slabs = 3;              //!< slabs a trace may skip without a strained run
+    double min_height = 300.0;          //!< m: least vertical extent of a trace that counts as a fault
     double near_surface_depth = 500.0;  //!< m below the top of the cover: a trace's near-surface part
 };
 
@@ -36,18 +36,18 @@ struct CoverFaultTrace {
     double y_bottom = metrics_nan, y_top = metrics_nan, x_top = metrics_nan;  //!< m: lowest, highest point
     //! degrees in [0, 90]: the dip of the total-least-squares line through all its points
     double dip_deg = metrics_nan;
-    FaultSense sense = FaultSense::synthetic;  //!< synthetic: the line descends towards +x (the hanging wall)
+    FaultSense sense = FaultSense::synthetic;   //!< synthetic: the line descends towards +x (the hanging wall)
     double near_surface_dip_deg = metrics_nan;  //!< the same over its points within near_surface_depth of the
                                                 //!< cover's top (NaN: fewer than 3)
     //! the cover's top at x_top - y_top: the lowest of the highest element edges of the bins within two bins of
     //! x_top (at a fault scarp, the hanging wall's top)
     double top_depth_m = metrics_nan;
-    double strain = 0.0;               //!< m: Σ over its runs of γ x run width: how much the trace carries
+    double strain = 0.0;  //!< m: Σ over its runs of γ x run width: how much the trace carries
 };
 
 struct CoverFaults {
     double threshold = metrics_nan, slab_height = 0.0, bin_width = 0.0, max_run_width = 0.0;
-    int wide_runs = 0;  //!< runs left out as wider than max_run_width
+    int wide_runs = 0;                    //!< runs left out as wider than max_run_width
     std::vector<CoverFaultTrace> traces;  //!< at least min_height tall, the one carrying most strain first
 };
 

@@ -191,14 +191,14 @@ CoverFaultsRunResult cover_faults_run(const CoverFaultsRunRequest& r)
             slab = cf.slab_height, bin = cf.bin_width, run_width = cf.max_run_width;
             json traces = json::array();
             for (const CoverFaultTrace& t : cf.traces) traces.push_back(trace_json(t));
-            snapshots.push_back({{key::slip, cur->frame.slip},
-                                 {key::from_slip, base->frame.slip},
-                                 {"file", fs::relative(cur->path, run_dir).generic_string()},
-                                 {"threshold_gamma", json_number(cf.threshold)},
-                                 {"wide_runs", cf.wide_runs},
-                                 {key::summary, summary_json(summarise(cur->frame.slip, base->frame.slip, cf,
-                                                                       r.top_reach_m))},
-                                 {"traces", traces}});
+            snapshots.push_back(
+                {{key::slip, cur->frame.slip},
+                 {key::from_slip, base->frame.slip},
+                 {"file", fs::relative(cur->path, run_dir).generic_string()},
+                 {"threshold_gamma", json_number(cf.threshold)},
+                 {"wide_runs", cf.wide_runs},
+                 {key::summary, summary_json(summarise(cur->frame.slip, base->frame.slip, cf, r.top_reach_m))},
+                 {"traces", traces}});
             ++out.measured;
         }
         ++out.entries;
@@ -206,8 +206,7 @@ CoverFaultsRunResult cover_faults_run(const CoverFaultsRunRequest& r)
         history.push_back(std::move(*cur));
         while (history.size() > 4) history.pop_front();
     }
-    if (out.measured == 0)
-    {
+    if (out.measured == 0) {
         char window[32];
         std::snprintf(window, sizeof window, "%g", r.window_m);
         throw AnalysisInputError("run directory '" + run_dir.string() + "' has no snapshot with a frame or snapshot " +
@@ -224,16 +223,11 @@ CoverFaultsRunResult cover_faults_run(const CoverFaultsRunRequest& r)
                        {"tip_x_m", geometry.canonical_tip_x_m},
                        {"dip_deg", geometry.dip_deg},
                        {"x_frame", geometry.x_frame}};
-    doc["options"] = {{"window_m", r.window_m},
-                      {"slab_height_m", slab},
-                      {"bin_width_m", bin},
-                      {"max_run_width_m", run_width},
-                      {"gamma_min", o.gamma_min},
-                      {"median_factor", o.median_factor},
-                      {"min_dip_deg", o.min_dip_deg},
-                      {"max_gap_slabs", o.max_gap_slabs},
-                      {"min_height_m", o.min_height},
-                      {"near_surface_depth_m", o.near_surface_depth},
+    doc["options"] = {{"window_m", r.window_m},       {"slab_height_m", slab},
+                      {"bin_width_m", bin},           {"max_run_width_m", run_width},
+                      {"gamma_min", o.gamma_min},     {"median_factor", o.median_factor},
+                      {"min_dip_deg", o.min_dip_deg}, {"max_gap_slabs", o.max_gap_slabs},
+                      {"min_height_m", o.min_height}, {"near_surface_depth_m", o.near_surface_depth},
                       {"top_reach_m", r.top_reach_m}};
     doc[key::snapshots] = std::move(snapshots);
 

@@ -20,7 +20,7 @@ struct CoverFaultsRunRequest {
     std::string run_dir;  //!< a fault-fold run directory (config.resolved.toml, frames/, snapshots/)
     std::string out_dir;  //!< folder of cover_faults.json; "" = run_dir (created if missing)
     CoverFaultOptions options;
-    double window_m = 50.0;  //!< m of slip of the incremental strain (the strain tip's window)
+    double window_m = 50.0;      //!< m of slip of the incremental strain (the strain tip's window)
     double top_reach_m = 200.0;  //!< m: a trace whose top lies at most this far below the cover's top reaches it
     std::function<void(double slip_m, int entries)> progress;  //!< after each entry read
 };

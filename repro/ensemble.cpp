@@ -674,7 +674,8 @@ std::string ensemble_markdown(const json& e)
     os << "## Summary metrics\n\n";
     markdown_table(os, e.value("summary", json::object()), ensemble_summary_metrics());
     std::vector<EnsembleMetricInfo> at_slip_keys = ensemble_entry_metrics();
-    for (const auto* extra : {&ensemble_trishear_metrics(), &ensemble_interface_slip_metrics(), &ensemble_cover_fault_metrics()})
+    for (const auto* extra :
+         {&ensemble_trishear_metrics(), &ensemble_interface_slip_metrics(), &ensemble_cover_fault_metrics()})
         at_slip_keys.insert(at_slip_keys.end(), extra->begin(), extra->end());
     if (e.contains("at_slip"))
         for (const auto& a : e["at_slip"]) {
@@ -690,7 +691,8 @@ std::string ensemble_markdown(const json& e)
         for (const EnsembleMetricInfo& k : *list)
             os << "* `" << k.key << "` (" << k.unit << "): " << k.description << "\n";
     const json& defs = e.contains("definitions") ? e["definitions"] : json::object();
-    for (const auto* extra : {&ensemble_trishear_metrics(), &ensemble_interface_slip_metrics(), &ensemble_cover_fault_metrics()})
+    for (const auto* extra :
+         {&ensemble_trishear_metrics(), &ensemble_interface_slip_metrics(), &ensemble_cover_fault_metrics()})
         for (const EnsembleMetricInfo& k : *extra)
             if (defs.contains(k.key)) os << "* `" << k.key << "` (" << k.unit << "): " << k.description << "\n";
     return os.str();

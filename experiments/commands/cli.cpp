@@ -49,8 +49,8 @@ const CLI::Validator kSeed(
     },
     "SEED");
 
-const char* const kSubcommands[] = {"run",      "render", "analyse", "trishear", "interface-slip",
-                                    "cover-faults", "ensemble", "lab",    "study"};
+const char* const kSubcommands[] = {"run",          "render",   "analyse", "trishear", "interface-slip",
+                                    "cover-faults", "ensemble", "lab",     "study"};
 
 //! An unknown first word is named, with the subcommands there are (CLI11 would only say that one is required).
 bool known_subcommand_or_option(const char* word)
@@ -350,8 +350,8 @@ ExitStatus parse_and_run(int argc_all, char** argv_all)
         app.set_version_flag("--version", "stratadem " + p.git_revision + ", Kokkos " + p.kokkos_version + " (" +
                                               p.kokkos_backend + ", threads: " + std::to_string(p.threads) + ")");
     }
-    std::vector<Subcommand> subcommands{add_run(app, command_line), add_render(app),         add_analyse(app),
-                                        add_trishear(app),          add_interface_slip(app), add_cover_faults(app),
+    std::vector<Subcommand> subcommands{add_run(app, command_line), add_render(app),           add_analyse(app),
+                                        add_trishear(app),          add_interface_slip(app),   add_cover_faults(app),
                                         add_ensemble(app),          add_lab(app, command_line)};
     auto* study = app.add_subcommand("study", "Studies of the engine itself (docs/stability.md)");
     study->require_subcommand(1);

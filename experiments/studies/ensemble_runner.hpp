@@ -68,8 +68,8 @@ struct EnsembleRequest {
     double wait_timeout_s = 48 * 3600.0;      //!< MPI rank 0: longest wait for the other ranks
     bool quiet = false;                       //!< no progress lines on stderr
     bool trishear = true;                     //!< fit trishear to members without trishear.json (--no-trishear)
-    bool interface_slip = true;  //!< measure members without interface_slip.json (--no-interface-slip)
-    bool cover_faults = true;    //!< measure members without cover_faults.json (--no-cover-faults)
+    bool interface_slip = true;               //!< measure members without interface_slip.json (--no-interface-slip)
+    bool cover_faults = true;                 //!< measure members without cover_faults.json (--no-cover-faults)
     std::string binary;                       //!< the stratadem binary for members ("" = /proc/self/exe)
     std::string python = "/usr/bin/python3";  //!< for scripts/plot_ensemble.py
 };

@@ -248,9 +248,8 @@ std::vector<std::string> ensemble_args(const ErrorTimeStudyRequest& o, const Stu
         for (const std::string& s : *list) args.insert(args.end(), {"--set", s});
     // the study compares metrics.json's metrics: no trishear fits or interface slip, so its levels cost and
     // write what they did before
-    args.insert(args.end(),
-                {"--out", (p.dir / "levels" / l.slug).string(), "--quiet", "--no-trishear", "--no-interface-slip",
-                 "--no-cover-faults"});
+    args.insert(args.end(), {"--out", (p.dir / "levels" / l.slug).string(), "--quiet", "--no-trishear",
+                             "--no-interface-slip", "--no-cover-faults"});
     return args;
 }
 

@@ -52,7 +52,9 @@ TEST(Cli, AnUnknownSubcommandIsNamedWithTheOnesThereAre)
     auto [status, text] = testing::run_stratadem_capture({"rnu", "scene.toml"}, tmp / "out.txt");
     EXPECT_EQ(status, 2) << text;
     EXPECT_TRUE(testing::contains(text, "unknown subcommand 'rnu'")) << text;
-    EXPECT_TRUE(testing::contains(text, "run, render, analyse, trishear, interface-slip, cover-faults, ensemble, lab, study")) << text;
+    EXPECT_TRUE(
+        testing::contains(text, "run, render, analyse, trishear, interface-slip, cover-faults, ensemble, lab, study"))
+        << text;
 }
 
 TEST(Cli, SetTakesOnePairPerFlagSoTheSceneMayFollowIt)

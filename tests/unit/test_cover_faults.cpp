@@ -94,7 +94,8 @@ TEST(CoverFaults, LayerParallelWeakAndShortBandsAreNoFaults)
     const StrainField short_band = grid_field([](double x, double y) {
         return y > 1000 && y < 1150 && from_line(x, y, 3000, 1000, 70, true) < 30 ? 1.0 : 0.01;
     });
-    EXPECT_TRUE(cover_fault_traces(short_band, CoverFaultOptions{}).traces.empty());  // 150 m (250 m with the smoothing) < 300 m
+    EXPECT_TRUE(cover_fault_traces(short_band, CoverFaultOptions{})
+                    .traces.empty());  // 150 m (250 m with the smoothing) < 300 m
     CoverFaultOptions low;
     low.min_height = 150;
     EXPECT_EQ(cover_fault_traces(short_band, low).traces.size(), 1u);
@@ -127,7 +128,8 @@ TEST(CoverFaults, CommandFindsTheFaultOfABlockSlidingDownAPlane)
     auto moved = [&](double d, double slip) {
         Frame g = f;
         for (std::size_t i = 0; i < f.x.size(); ++i)
-            if (f.x[i] > 3000 + (1200 - f.y[i]) / std::tan(dip)) g.x[i] += d * std::cos(dip), g.y[i] -= d * std::sin(dip);
+            if (f.x[i] > 3000 + (1200 - f.y[i]) / std::tan(dip))
+                g.x[i] += d * std::cos(dip), g.y[i] -= d * std::sin(dip);
         g.slip = slip;
         return g;
     };

@@ -490,8 +490,8 @@ TEST(GrowthAngles, TopPregrowthDipAtTheFaultMinusTheOldestAndTheYoungestGrowthHo
     HorizonRecord below, top;
     below.layer = 4, below.hw_fault_dip_deg = 60;  // a lower pregrowth horizon: not the top one
     top.layer = 5, top.hw_fault_dip_deg = 40;
-    m.entries[3].horizons = {below, top, growth_horizon(12, 2), growth_horizon(10, 35), growth_horizon(11, 14),
-                             growth_horizon(13, kNaN)};
+    m.entries[3].horizons = {
+        below, top, growth_horizon(12, 2), growth_horizon(10, 35), growth_horizon(11, 14), growth_horizon(13, kNaN)};
     const GrowthAngles a = growth_angles(m);
     EXPECT_DOUBLE_EQ(a.to_oldest_deg, 40.0 - 35.0);
     EXPECT_DOUBLE_EQ(a.to_youngest_deg, 40.0 - 2.0);
