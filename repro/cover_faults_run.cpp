@@ -28,12 +28,6 @@ constexpr const char *format = "format", *snapshots = "snapshots", *slip = "slip
                      *main_sense = "main_sense", *surface_dip = "surface_fault_dip_deg";
 }  // namespace key
 
-double number_of(const json& j, const char* name)
-{
-    const auto it = j.find(name);
-    return it != j.end() && it->is_number() ? it->get<double>() : metrics_nan;
-}
-
 //! A length of the file, m, to 1 mm; an angle to 0.01 degree.
 json length(double v)
 {
@@ -131,17 +125,17 @@ std::vector<CoverFaultsSummary> cover_faults_summaries_from_json(const json& j)
                                         "\" or \"" + key::summary + "\"");
         CoverFaultsSummary v;
         v.slip_m = s[key::slip].get<double>();
-        v.from_slip_m = number_of(s, key::from_slip);
+        v.from_slip_m = json_number_or_nan(s, key::from_slip);
         v.faults = sum->value(key::faults, 0.0);
         v.synthetic = sum->value(key::synthetic, 0.0);
         v.antithetic = sum->value(key::antithetic, 0.0);
         v.reaching_top = sum->value(key::reaching, 0.0);
         v.synthetic_reaching_top = sum->value(key::syn_reaching, 0.0);
         v.antithetic_reaching_top = sum->value(key::anti_reaching, 0.0);
-        v.main_dip_deg = number_of(*sum, key::main_dip);
-        v.main_near_surface_dip_deg = number_of(*sum, key::main_near);
-        v.main_top_depth_m = number_of(*sum, key::main_depth);
-        v.surface_fault_dip_deg = number_of(*sum, key::surface_dip);
+        v.main_dip_deg = json_number_or_nan(*sum, key::main_dip);
+        v.main_near_surface_dip_deg = json_number_or_nan(*sum, key::main_near);
+        v.main_top_depth_m = json_number_or_nan(*sum, key::main_depth);
+        v.surface_fault_dip_deg = json_number_or_nan(*sum, key::surface_dip);
         const auto ms = sum->find(key::main_sense);
         if (ms != sum->end() && ms->is_string()) v.main_sense = ms->get<std::string>();
         out.push_back(v);

@@ -27,12 +27,6 @@ constexpr const char *format = "format", *snapshots = "snapshots", *slip = "slip
                      *footwall_slide = "footwall_slide_m";
 }  // namespace key
 
-double number_of(const json& j, const char* name)
-{
-    const auto it = j.find(name);
-    return it != j.end() && it->is_number() ? it->get<double>() : metrics_nan;
-}
-
 //! A length of the file, m, to 0.1 mm (far below any slip it resolves; keeps the file small).
 json length(double v)
 {
@@ -161,13 +155,13 @@ std::vector<InterfaceSlipSummary> interface_slip_summaries_from_json(const json&
         InterfaceSlipSummary v;
         v.slip_m = s[key::slip].get<double>();
         v.interfaces = sum->value(key::interfaces, 0);
-        v.up_dip_m = number_of(*sum, key::up_dip);
-        v.down_dip_m = number_of(*sum, key::down_dip);
-        v.zone_width_m = number_of(*sum, key::zone_width);
-        v.zone_widening = number_of(*sum, key::widening);
-        v.up_dip_zone_width_m = number_of(*sum, key::up_zone_width);
-        v.up_dip_zone_widening = number_of(*sum, key::up_widening);
-        v.footwall_slide_m = number_of(*sum, key::footwall_slide);
+        v.up_dip_m = json_number_or_nan(*sum, key::up_dip);
+        v.down_dip_m = json_number_or_nan(*sum, key::down_dip);
+        v.zone_width_m = json_number_or_nan(*sum, key::zone_width);
+        v.zone_widening = json_number_or_nan(*sum, key::widening);
+        v.up_dip_zone_width_m = json_number_or_nan(*sum, key::up_zone_width);
+        v.up_dip_zone_widening = json_number_or_nan(*sum, key::up_widening);
+        v.footwall_slide_m = json_number_or_nan(*sum, key::footwall_slide);
         out.push_back(v);
     }
     return out;
