@@ -31,4 +31,15 @@ inline Frame layered_pack(double width = 6000.0, double height = 1000.0, double 
     return f;
 }
 
+//! `f` with the block right of a plane through (x_top, y_top) that dips `dip_deg` towards +x moved `d` down
+//! the plane: a synthetic normal fault cutting the pack.
+inline Frame slid_down_plane(const Frame& f, double x_top, double y_top, double dip_deg, double d)
+{
+    const double dip = dip_deg * 3.14159265358979323846 / 180.0;
+    Frame g = f;
+    for (std::size_t i = 0; i < f.x.size(); ++i)
+        if (f.x[i] > x_top + (y_top - f.y[i]) / std::tan(dip)) g.x[i] += d * std::cos(dip), g.y[i] -= d * std::sin(dip);
+    return g;
+}
+
 }  // namespace stratadem::testing

@@ -22,6 +22,7 @@
 namespace fs = std::filesystem;
 using namespace stratadem;
 using stratadem::testing::layered_pack;
+using stratadem::testing::slid_down_plane;
 using stratadem::testing::TempDir;
 
 namespace {
@@ -124,12 +125,8 @@ TEST(CoverFaults, CommandFindsTheFaultOfABlockSlidingDownAPlane)
     write_snapshot((run / "snapshots/snap_0000.h5").string(), f, p);
     EXPECT_EQ(cover_faults_command(o), ExitStatus::bad_input);  // no snapshot with an entry 50 m before it
     // the block right of a plane dipping 60 degrees towards +x, from (3000, 1200) down, slides 20 m down it
-    const double dip = 60 * kPi / 180;
     auto moved = [&](double d, double slip) {
-        Frame g = f;
-        for (std::size_t i = 0; i < f.x.size(); ++i)
-            if (f.x[i] > 3000 + (1200 - f.y[i]) / std::tan(dip))
-                g.x[i] += d * std::cos(dip), g.y[i] -= d * std::sin(dip);
+        Frame g = slid_down_plane(f, 3000, 1200, 60, d);
         g.slip = slip;
         return g;
     };

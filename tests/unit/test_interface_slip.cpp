@@ -297,7 +297,8 @@ TEST(InterfaceSlip, CommandWritesTheRunsProfilesAndRefusesBadInput)
     ASSERT_EQ(s1.size(), 63u);
     for (std::size_t b = 0; b < s1.size(); ++b) {
         const double x0 = 100.0 * b, x1 = x0 + 100;
-        if (x1 <= 2500 - 40 || (x0 >= 2500 + 40 && x1 <= 3500 - 40) || x0 >= 3500 + 40)
+        if (x1 <= 2500 - 40 || (x0 >= 2500 + 40 && x1 <= 3500 - 40) || x0 >= 3500 + 40) {
             EXPECT_NEAR(s1[b].get<double>(), 0.0, 1e-9) << "bin " << b;
+        }
     }
 }
