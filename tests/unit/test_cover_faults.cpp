@@ -3,6 +3,7 @@
 // pack cut by a block sliding down a 60 degree plane gives one synthetic fault of that dip through the command.
 #include "core/io/atomic_file.hpp"
 #include "core/io/snapshot_io.hpp"
+#include "core/io/text_file.hpp"
 #include "core/scene/scene_reader.hpp"
 #include "experiments/commands/cover_faults.hpp"
 #include "repro/cover_faults.hpp"
@@ -15,6 +16,7 @@
 #include <nlohmann/json.hpp>
 
 #include <cmath>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <functional>
@@ -161,6 +163,11 @@ TEST(CoverFaults, CommandFindsTheFaultOfABlockSlidingDownAPlane)
     EXPECT_NEAR(sums[0].main_dip_deg, 60.0, 3.0);
     EXPECT_GE(sums[0].reaching_top, 1);
     EXPECT_NEAR(sums[0].surface_fault_dip_deg, 60.0, 3.0);  // the main fault reaches the top
+    // the figure, where a Python with matplotlib and h5py can draw it (the command only warns otherwise)
+    if (std::system("/usr/bin/python3 -c 'import matplotlib, h5py' >/dev/null 2>&1") == 0) {
+        EXPECT_TRUE(fs::is_regular_file(run / "figures/cover_faults.png"))
+            << read_text_file((run / "cover_faults.log").string());
+    }
     EXPECT_THROW(cover_faults_summaries_from_json(nlohmann::json{{"format", "other"}}), std::invalid_argument);
     EXPECT_THROW(read_cover_faults_file((run / "absent.json").string()), std::runtime_error);
 }
