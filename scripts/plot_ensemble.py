@@ -150,8 +150,10 @@ def main(argv):
     for ax in flat[n_panels:]:
         ax.axis("off")
     done = e.get("members_done", 0)
-    fig.suptitle(f"{e.get('scene_name', '?')}: {done} of {e.get('seeds', '?')} members"
-                 f" (seeds {e.get('first_seed', '?')}..)" + ("" if e.get("complete") else ", incomplete") +
+    first, n = e.get("first_seed"), e.get("seeds")
+    seeds = f"{first}–{first + n - 1}" if isinstance(first, int) and isinstance(n, int) and n > 1 else f"{first}"
+    fig.suptitle(f"{e.get('scene_name', '?')}: {done} of {n} members"
+                 f" (seeds {seeds})" + ("" if e.get("complete") else ", incomplete") +
                  "; boxes: quartiles, red: mean and 95% CI", fontsize=10)
     fig.tight_layout(rect=(0, 0, 1, 0.96))
     tmp = out + ".tmp.png"
