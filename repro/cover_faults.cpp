@@ -175,13 +175,18 @@ const char* fault_sense_name(FaultSense s)
     return s == FaultSense::synthetic ? "synthetic" : "antithetic";
 }
 
-CoverFaults cover_fault_traces(const StrainField& f, const CoverFaultOptions& o)
+void check_cover_fault_options(const CoverFaultOptions& o)
 {
     if (!(o.gamma_min >= 0) || !(o.median_factor >= 0) || !(o.min_dip_deg > 0 && o.min_dip_deg < 90) ||
         o.max_gap_slabs < 0 || !(o.max_run_width > 0) || !(o.min_height >= 0) || !(o.near_surface_depth > 0))
         throw std::invalid_argument(
             "cover faults: gamma_min and median_factor must be >= 0, min_dip_deg in (0, 90), "
             "max_gap_slabs >= 0, max_run_width > 0 m, min_height >= 0 m, near_surface_depth > 0 m");
+}
+
+CoverFaults cover_fault_traces(const StrainField& f, const CoverFaultOptions& o)
+{
+    check_cover_fault_options(o);
     CoverFaults out;
     if (f.id.empty()) return out;
     const CellGrid grid = strain_cells(f, o);

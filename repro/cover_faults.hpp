@@ -51,6 +51,9 @@ struct CoverFaults {
     std::vector<CoverFaultTrace> traces;  //!< at least min_height tall, the one carrying most strain first
 };
 
+//! Throws std::invalid_argument naming the ranges when `options` are out of them.
+void check_cover_fault_options(const CoverFaultOptions& options);
+
 //! The faults of `field` (its particles at their `to` positions, γ from repro/metrics.hpp's
 //! particle_strain; NaN γ ignored). Throws std::invalid_argument for options out of range.
 CoverFaults cover_fault_traces(const StrainField& field, const CoverFaultOptions& options);

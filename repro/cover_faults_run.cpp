@@ -1,16 +1,15 @@
 //! \file cover_faults_run.cpp  The cover faults of a run (cover_faults_run.hpp).
 #include "repro/cover_faults_run.hpp"
 
-#include "core/io/atomic_file.hpp"
 #include "repro/json_number.hpp"
 #include "repro/run_files.hpp"
 #include "repro/run_summary.hpp"
+#include "repro/track_file.hpp"
 
 #include <cmath>
 #include <cstdio>
 #include <deque>
 #include <filesystem>
-#include <fstream>
 
 namespace fs = std::filesystem;
 using nlohmann::json;
@@ -111,14 +110,8 @@ json trace_json(const CoverFaultTrace& t)
 
 std::vector<CoverFaultsSummary> cover_faults_summaries_from_json(const json& j)
 {
-    if (!j.is_object() || j.value(key::format, std::string()) != cover_faults_format)
-        throw std::invalid_argument(std::string("not a cover-faults file: no \"") + key::format + "\": \"" +
-                                    cover_faults_format + "\"");
-    const auto snaps = j.find(key::snapshots);
-    if (snaps == j.end() || !snaps->is_array())
-        throw std::invalid_argument(std::string("not a cover-faults file: no array \"") + key::snapshots + "\"");
     std::vector<CoverFaultsSummary> out;
-    for (const json& s : *snaps) {
+    for (const json& s : track_file_snapshots(j, cover_faults_format, "a cover-faults file")) {
         const auto sum = s.find(key::summary);
         if (!s.contains(key::slip) || !s[key::slip].is_number() || sum == s.end() || !sum->is_object())
             throw std::invalid_argument(std::string("cover-faults file: a snapshot without \"") + key::slip +
@@ -145,20 +138,14 @@ std::vector<CoverFaultsSummary> cover_faults_summaries_from_json(const json& j)
 
 std::vector<CoverFaultsSummary> read_cover_faults_file(const std::string& path)
 {
-    std::ifstream in(path);
-    if (!in) throw std::runtime_error("cannot read '" + path + "'");
-    try {
-        return cover_faults_summaries_from_json(json::parse(in));
-    } catch (const std::exception& e) {
-        throw std::runtime_error(path + ": " + e.what());
-    }
+    return read_track_file(path, cover_faults_summaries_from_json);
 }
 
 CoverFaultsRunResult cover_faults_run(const CoverFaultsRunRequest& r)
 {
     if (!(r.window_m > 0) || !(r.top_reach_m >= 0))
         throw std::invalid_argument("cover faults: the strain window must be > 0 m of slip, the top reach >= 0 m");
-    cover_fault_traces(StrainField{}, r.options);  // the options, checked before any file is read
+    check_cover_fault_options(r.options);  // before any file is read
     const fs::path run_dir(r.run_dir);
     const RunFiles files = list_run_files(run_dir);
     const SceneSpec spec = read_run_scene(run_dir);
@@ -212,11 +199,7 @@ CoverFaultsRunResult cover_faults_run(const CoverFaultsRunRequest& r)
     doc[key::format] = cover_faults_format;
     doc["run_dir"] = fs::absolute(run_dir).lexically_normal().string();
     doc["scene"] = spec.name;
-    doc["geometry"] = {{"width_m", geometry.width_m},
-                       {"height_m", geometry.height_m},
-                       {"tip_x_m", geometry.canonical_tip_x_m},
-                       {"dip_deg", geometry.dip_deg},
-                       {"x_frame", geometry.x_frame}};
+    doc["geometry"] = track_file_geometry(geometry);
     doc["options"] = {{"window_m", r.window_m},       {"slab_height_m", slab},
                       {"bin_width_m", bin},           {"max_run_width_m", run_width},
                       {"gamma_min", o.gamma_min},     {"median_factor", o.median_factor},
@@ -225,12 +208,7 @@ CoverFaultsRunResult cover_faults_run(const CoverFaultsRunRequest& r)
                       {"top_reach_m", r.top_reach_m}};
     doc[key::snapshots] = std::move(snapshots);
 
-    const fs::path dir = r.out_dir.empty() ? run_dir : fs::path(r.out_dir);
-    std::error_code ec;
-    fs::create_directories(dir, ec);
-    if (ec) throw std::runtime_error("cannot create '" + dir.string() + "': " + ec.message());
-    out.path = (dir / cover_faults_file_name).string();
-    write_file_atomically(out.path, doc.dump(1) + "\n");
+    out.path = write_track_file(r.run_dir, r.out_dir, cover_faults_file_name, doc);
     return out;
 }
 

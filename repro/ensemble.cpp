@@ -598,18 +598,14 @@ json aggregate_ensemble(const EnsembleDescription& d, const std::vector<Ensemble
     const bool interface_slip = any_records(members, &EnsembleMember::interface_slip);
     const bool cover_faults = any_records(members, &EnsembleMember::cover_faults);
     json defs = json::object();
-    for (const auto& m : entry_table()) defs[m.info.key] = {{"unit", m.info.unit}, {"description", m.info.description}};
-    for (const auto& m : summary_table())
-        defs[m.info.key] = {{"unit", m.info.unit}, {"description", m.info.description}};
-    if (trishear)
-        for (const auto& m : trishear_table())
-            defs[m.info.key] = {{"unit", m.info.unit}, {"description", m.info.description}};
-    if (interface_slip)
-        for (const auto& m : interface_slip_table())
-            defs[m.info.key] = {{"unit", m.info.unit}, {"description", m.info.description}};
-    if (cover_faults)
-        for (const auto& m : cover_fault_table())
-            defs[m.info.key] = {{"unit", m.info.unit}, {"description", m.info.description}};
+    auto define = [&defs](const auto& table) {
+        for (const auto& m : table) defs[m.info.key] = {{"unit", m.info.unit}, {"description", m.info.description}};
+    };
+    define(entry_table());
+    define(summary_table());
+    if (trishear) define(trishear_table());
+    if (interface_slip) define(interface_slip_table());
+    if (cover_faults) define(cover_fault_table());
     out["definitions"] = defs;
 
     json at = json::array();

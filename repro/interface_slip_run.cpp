@@ -1,16 +1,15 @@
 //! \file interface_slip_run.cpp  The interface slip of a run (interface_slip_run.hpp).
 #include "repro/interface_slip_run.hpp"
 
-#include "core/io/atomic_file.hpp"
 #include "repro/json_number.hpp"
 #include "repro/metrics.hpp"
 #include "repro/run_files.hpp"
 #include "repro/run_summary.hpp"
+#include "repro/track_file.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
-#include <fstream>
 
 namespace fs = std::filesystem;
 using nlohmann::json;
@@ -140,14 +139,8 @@ json summary_json(const InterfaceSlipSummary& s)
 
 std::vector<InterfaceSlipSummary> interface_slip_summaries_from_json(const json& j)
 {
-    if (!j.is_object() || j.value(key::format, std::string()) != interface_slip_format)
-        throw std::invalid_argument(std::string("not an interface-slip file: no \"") + key::format + "\": \"" +
-                                    interface_slip_format + "\"");
-    const auto snaps = j.find(key::snapshots);
-    if (snaps == j.end() || !snaps->is_array())
-        throw std::invalid_argument(std::string("not an interface-slip file: no array \"") + key::snapshots + "\"");
     std::vector<InterfaceSlipSummary> out;
-    for (const json& s : *snaps) {
+    for (const json& s : track_file_snapshots(j, interface_slip_format, "an interface-slip file")) {
         const auto sum = s.find(key::summary);
         if (!s.contains(key::slip) || !s[key::slip].is_number() || sum == s.end() || !sum->is_object())
             throw std::invalid_argument(std::string("interface-slip file: a snapshot without \"") + key::slip +
@@ -169,13 +162,7 @@ std::vector<InterfaceSlipSummary> interface_slip_summaries_from_json(const json&
 
 std::vector<InterfaceSlipSummary> read_interface_slip_file(const std::string& path)
 {
-    std::ifstream in(path);
-    if (!in) throw std::runtime_error("cannot read '" + path + "'");
-    try {
-        return interface_slip_summaries_from_json(json::parse(in));
-    } catch (const std::exception& e) {
-        throw std::runtime_error(path + ": " + e.what());
-    }
+    return read_track_file(path, interface_slip_summaries_from_json);
 }
 
 InterfaceSlipRunResult interface_slip_run(const InterfaceSlipRunRequest& r)
@@ -246,11 +233,7 @@ InterfaceSlipRunResult interface_slip_run(const InterfaceSlipRunRequest& r)
     doc[key::format] = interface_slip_format;
     doc["run_dir"] = fs::absolute(run_dir).lexically_normal().string();
     doc["scene"] = spec.name;
-    doc["geometry"] = {{"width_m", geometry.width_m},
-                       {"height_m", geometry.height_m},
-                       {"tip_x_m", geometry.canonical_tip_x_m},
-                       {"dip_deg", geometry.dip_deg},
-                       {"x_frame", geometry.x_frame}};
+    doc["geometry"] = track_file_geometry(geometry);
     doc["options"] = {{"bin_width_m", o.bin_width},
                       {"contact_tolerance", o.contact_tolerance},
                       {"fit_radius_m", fit_radius},
@@ -263,12 +246,7 @@ InterfaceSlipRunResult interface_slip_run(const InterfaceSlipRunRequest& r)
     doc["entries"] = std::move(entries);
     doc[key::snapshots] = std::move(snapshots);
 
-    const fs::path dir = r.out_dir.empty() ? run_dir : fs::path(r.out_dir);
-    std::error_code ec;
-    fs::create_directories(dir, ec);
-    if (ec) throw std::runtime_error("cannot create '" + dir.string() + "': " + ec.message());
-    out.path = (dir / interface_slip_file_name).string();
-    write_file_atomically(out.path, doc.dump(1) + "\n");
+    out.path = write_track_file(r.run_dir, r.out_dir, interface_slip_file_name, doc);
     return out;
 }
 

@@ -306,6 +306,20 @@ RunSummary summarise_run(std::vector<MetricsEntry>& entries, const RunGeometry& 
     return s;
 }
 
+namespace {
+
+//! Growth layer -> the slip of the first entry that has its horizon: its deposition, to within the frame spacing.
+std::map<int, double> growth_deposition_slips(const RunMetrics& m)
+{
+    std::map<int, double> deposited;
+    for (const MetricsEntry& e : m.entries)
+        for (const HorizonRecord& h : e.horizons)
+            if (h.package > 0) deposited.emplace(h.layer, e.slip_m);
+    return deposited;
+}
+
+}  // namespace
+
 GrowthAngles growth_angles(const RunMetrics& m)
 {
     GrowthAngles a;
@@ -315,10 +329,7 @@ GrowthAngles growth_angles(const RunMetrics& m)
     for (const HorizonRecord& h : last.horizons)
         if (h.package == 0 && h.layer == last.top_pregrowth_layer) top = h.hw_fault_dip_deg;
     if (!std::isfinite(top)) return a;
-    std::map<int, double> deposited;  // growth layer -> the slip of the first entry with its horizon
-    for (const MetricsEntry& e : m.entries)
-        for (const HorizonRecord& h : e.horizons)
-            if (h.package > 0) deposited.emplace(h.layer, e.slip_m);
+    const std::map<int, double> deposited = growth_deposition_slips(m);
     std::vector<std::pair<std::pair<double, int>, double>> growth;  // ((deposition slip, layer), dip)
     for (const HorizonRecord& h : last.horizons)
         if (h.package > 0 && std::isfinite(h.hw_fault_dip_deg))
@@ -334,10 +345,7 @@ GrowthFanning growth_fanning(const RunMetrics& m)
 {
     GrowthFanning f;
     if (m.entries.empty()) return f;
-    std::map<int, double> deposited;  // growth layer -> the slip of the first entry with its horizon
-    for (const MetricsEntry& e : m.entries)
-        for (const HorizonRecord& h : e.horizons)
-            if (h.package > 0) deposited.emplace(h.layer, e.slip_m);
+    const std::map<int, double> deposited = growth_deposition_slips(m);
     std::vector<double> age_km, dip;
     for (const HorizonRecord& h : m.entries.back().horizons)
         if (h.package > 0 && std::isfinite(h.hw_fault_dip_deg)) {

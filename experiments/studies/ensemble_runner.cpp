@@ -356,58 +356,51 @@ void fit_trishear_members(const Ensemble& e, const std::vector<Job>& jobs)
     }
 }
 
-//! The interface slip (interface_slip_run, as `stratadem interface-slip` without its figure) of each of this
-//! rank's analysed members that has no interface_slip.json yet. A member that cannot be measured is noted; a
-//! file that cannot be written is warned about; neither fails the member.
-void measure_interface_slip_members(const Ensemble& e, const std::vector<Job>& jobs)
+//! `measure` (returning its progress note) run on each of this rank's analysed members that has no `file`
+//! yet: the interface slip and the cover faults, as their commands measure them without a figure. A member
+//! that cannot be measured (AnalysisInputError) is noted as "no WHAT"; a file that cannot be written is
+//! warned about; neither fails the member.
+template <class Measure>
+void measure_members(const Ensemble& e, const std::vector<Job>& jobs, const char* file, const char* what,
+                     Measure measure)
 {
     std::error_code ec;
     for (const Job& j : jobs) {
         if (j.step != Job::done || member_state(j.dir) != MemberState::analysed ||
-            fs::exists(fs::path(j.dir) / interface_slip_file_name, ec))
+            fs::exists(fs::path(j.dir) / file, ec))
             continue;
         const auto seed = static_cast<unsigned long long>(j.seed);
-        InterfaceSlipRunRequest r;
-        r.run_dir = j.dir;
         try {
-            const InterfaceSlipRunResult m = interface_slip_run(r);
-            if (!e.o.quiet)
-                std::fprintf(stderr, "ensemble: seed %llu: interface slip of %d interfaces over %d entries\n", seed,
-                             m.interfaces, m.entries);
+            const std::string note = measure(j.dir);
+            if (!e.o.quiet) std::fprintf(stderr, "ensemble: seed %llu: %s\n", seed, note.c_str());
         } catch (const AnalysisInputError& err) {
-            if (!e.o.quiet) std::fprintf(stderr, "ensemble: seed %llu: no interface slip: %s\n", seed, err.what());
+            if (!e.o.quiet) std::fprintf(stderr, "ensemble: seed %llu: no %s: %s\n", seed, what, err.what());
         } catch (const std::exception& err) {
-            std::fprintf(stderr, "stratadem ensemble: warning: seed %llu: interface slip not written: %s\n", seed,
+            std::fprintf(stderr, "stratadem ensemble: warning: seed %llu: %s not written: %s\n", seed, what,
                          err.what());
         }
         std::fflush(stderr);
     }
 }
 
-//! The cover faults (cover_faults_run, as `stratadem cover-faults` without its figure) of each of this rank's
-//! analysed members that has no cover_faults.json yet; noted and warned about as the interface slip.
+void measure_interface_slip_members(const Ensemble& e, const std::vector<Job>& jobs)
+{
+    measure_members(e, jobs, interface_slip_file_name, "interface slip", [](const std::string& dir) {
+        InterfaceSlipRunRequest r;
+        r.run_dir = dir;
+        const InterfaceSlipRunResult m = interface_slip_run(r);
+        return "interface slip of " + std::to_string(m.interfaces) + " interfaces over " + std::to_string(m.entries) +
+               " entries";
+    });
+}
+
 void measure_cover_fault_members(const Ensemble& e, const std::vector<Job>& jobs)
 {
-    std::error_code ec;
-    for (const Job& j : jobs) {
-        if (j.step != Job::done || member_state(j.dir) != MemberState::analysed ||
-            fs::exists(fs::path(j.dir) / cover_faults_file_name, ec))
-            continue;
-        const auto seed = static_cast<unsigned long long>(j.seed);
+    measure_members(e, jobs, cover_faults_file_name, "cover faults", [](const std::string& dir) {
         CoverFaultsRunRequest r;
-        r.run_dir = j.dir;
-        try {
-            const CoverFaultsRunResult m = cover_faults_run(r);
-            if (!e.o.quiet)
-                std::fprintf(stderr, "ensemble: seed %llu: cover faults at %d snapshots\n", seed, m.measured);
-        } catch (const AnalysisInputError& err) {
-            if (!e.o.quiet) std::fprintf(stderr, "ensemble: seed %llu: no cover faults: %s\n", seed, err.what());
-        } catch (const std::exception& err) {
-            std::fprintf(stderr, "stratadem ensemble: warning: seed %llu: cover faults not written: %s\n", seed,
-                         err.what());
-        }
-        std::fflush(stderr);
-    }
+        r.run_dir = dir;
+        return "cover faults at " + std::to_string(cover_faults_run(r).measured) + " snapshots";
+    });
 }
 
 void run_plot(const Ensemble& e)
