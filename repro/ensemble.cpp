@@ -3,6 +3,7 @@
 #include "repro/ensemble.hpp"
 
 #include "repro/horizons.hpp"
+#include "repro/onlap.hpp"
 #include "repro/run_summary.hpp"
 #include "repro/statistics.hpp"
 
@@ -79,6 +80,17 @@ double median_over_package(const MetricsEntry& entry, int package, double Horizo
     return median_of(v);
 }
 
+//! Median over the horizons of one package of how far short of the fault (the top pregrowth horizon's split_x)
+//! each ends on the hanging-wall side (repro/onlap.hpp; NaN values skipped; NaN when none).
+double median_onlap_of_package(const MetricsEntry& entry, int package)
+{
+    const double fault_x = of_top(entry, &HorizonRecord::split_x_m);
+    std::vector<double> v;
+    for (const HorizonRecord& h : entry.horizons)
+        if (h.package == package) v.push_back(onlap_distance_m(h, fault_x));
+    return median_of(v);
+}
+
 using EntryFn = std::function<double(const MetricsEntry&)>;
 
 struct EntryMetric {
@@ -146,6 +158,10 @@ const std::vector<EntryMetric>& entry_table()
             t.push_back({{g + "hw_fault_dip_deg", "deg",
                           pkg + "median bed dip at the fault, HW side, of its horizons (+: upturn)"},
                          [p](E e) { return median_over_package(e, p, &HorizonRecord::hw_fault_dip_deg); }});
+            t.push_back({{g + "onlap_m", "m",
+                          pkg + "median over its horizons of how far into the HW short of the fault each ends (+: "
+                                "onlap onto the fold; ~0 or -: reaches the fault or runs onto the FW; snapshots only)"},
+                         [p](E e) { return median_onlap_of_package(e, p); }});
         }
         return t;
     }();

@@ -10,7 +10,7 @@ B ran the same seeds, the paired interval over the seeds where both have a value
 share their pregrowth pack, so the paired interval is the sharper test of what B changes); each says
 whether it excludes 0. The rows are named by their keys, with units and descriptions from the files'
 "definitions" (a key that a file does not define is an error, but for the interface-slip and cover-fault rows, which
-come from the members' interface_slip.json and cover_faults.json, and the growth fanning and angles, newer than some kept files: they are shown where
+come from the members' interface_slip.json and cover_faults.json, and the growth fanning, angles and onlap, newer than some kept files: they are shown where
 every file defines them). Only the Python standard
 library is used.
 """
@@ -40,6 +40,10 @@ ROWS = [
     ("summary", "growth_fanning_deg_per_km", None),  # OPTIONAL
     ("summary", "pregrowth_early_growth_angle_deg", None),  # OPTIONAL
     ("summary", "pregrowth_growth_angle_deg", None),  # OPTIONAL
+    ("at_slip", "growth1_onlap_m", 250),  # OPTIONAL
+    ("at_slip", "growth1_onlap_m", 750),  # OPTIONAL
+    ("at_slip", "growth1_onlap_m", 1500),  # OPTIONAL
+    ("at_slip", "growth2_onlap_m", 1500),  # OPTIONAL
     # from the members' interface_slip.json: only where every ensemble has them (OPTIONAL)
     ("at_slip", "interface_up_dip_slip_m", 250),
     ("at_slip", "interface_up_dip_slip_m", 750),
@@ -64,7 +68,8 @@ ROWS = [
 ]
 
 # rows whose keys start so (newer than some kept ensembles) are shown only where every ensemble defines them
-OPTIONAL = ("interface_", "growth_fanning", "cover_fault", "pregrowth_early_growth_angle", "pregrowth_growth_angle")
+OPTIONAL = ("interface_", "growth_fanning", "cover_fault", "pregrowth_early_growth_angle", "pregrowth_growth_angle",
+            "growth1_onlap", "growth2_onlap")
 
 
 def incomplete_beta(a, b, x):
