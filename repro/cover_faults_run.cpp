@@ -37,17 +37,17 @@ json angle(double v)
     return json_number(std::round(v * 1e2) / 1e2);
 }
 
-//! The free pregrowth elements of `f` (package 0): the cover whose faults are sought.
-Frame pregrowth_elements(const Frame& f)
+//! The free elements of `f` of the strata whose faults are sought.
+Frame strata_elements(const Frame& f, FaultStrata strata)
 {
     Frame g;
     g.step = f.step, g.time = f.time, g.slip = f.slip, g.label = f.label, g.sea_level = f.sea_level;
     g.material_names = f.material_names;
     for (std::size_t i = 0; i < f.x.size(); ++i) {
-        if (f.package[i] != 0 || f.body[i] >= 0) continue;
+        if ((f.package[i] == 0) != (strata == FaultStrata::pregrowth) || f.body[i] >= 0) continue;
         g.x.push_back(f.x[i]), g.y.push_back(f.y[i]), g.vx.push_back(f.vx[i]), g.vy.push_back(f.vy[i]);
         g.radius.push_back(f.radius[i]), g.material.push_back(f.material[i]), g.layer.push_back(f.layer[i]);
-        g.package.push_back(0), g.body.push_back(-1), g.id.push_back(f.id[i]);
+        g.package.push_back(f.package[i]), g.body.push_back(-1), g.id.push_back(f.id[i]);
     }
     return g;
 }
@@ -108,6 +108,16 @@ json trace_json(const CoverFaultTrace& t)
 
 }  // namespace
 
+const char* fault_strata_name(FaultStrata s)
+{
+    return s == FaultStrata::pregrowth ? "pregrowth" : "growth";
+}
+
+const char* faults_file_name(FaultStrata s)
+{
+    return s == FaultStrata::pregrowth ? cover_faults_file_name : growth_faults_file_name;
+}
+
 std::vector<CoverFaultsSummary> cover_faults_summaries_from_json(const json& j)
 {
     std::vector<CoverFaultsSummary> out;
@@ -154,7 +164,7 @@ CoverFaultsRunResult cover_faults_run(const CoverFaultsRunRequest& r)
     CoverFaultsRunResult out;
     json snapshots = json::array();
     EntriesBySlip by_slip(files, spec.fault_fold);
-    std::deque<RunEntry> history;  // recent entries, pregrowth only: the strain's starts
+    std::deque<RunEntry> history;  // recent entries, the strata's elements only: the strain's starts
     double slab = 0, bin = 0, run_width = 0;
     while (true) {
         std::optional<RunEntry> cur;
@@ -164,7 +174,7 @@ CoverFaultsRunResult cover_faults_run(const CoverFaultsRunRequest& r)
             throw AnalysisInputError(e.what());
         }
         if (!cur) break;
-        cur->frame = pregrowth_elements(cur->frame);
+        cur->frame = strata_elements(cur->frame, r.strata);
         const RunEntry* base = cur->snapshot ? entry_about_before(history, cur->frame.slip, r.window_m) : nullptr;
         if (base) {
             const StrainField sf = particle_strain(base->frame, cur->frame, StrainOptions{});
@@ -199,6 +209,7 @@ CoverFaultsRunResult cover_faults_run(const CoverFaultsRunRequest& r)
     doc[key::format] = cover_faults_format;
     doc["run_dir"] = fs::absolute(run_dir).lexically_normal().string();
     doc["scene"] = spec.name;
+    doc["strata"] = fault_strata_name(r.strata);
     doc["geometry"] = track_file_geometry(geometry);
     doc["options"] = {{"window_m", r.window_m},       {"slab_height_m", slab},
                       {"bin_width_m", bin},           {"max_run_width_m", run_width},
@@ -208,7 +219,7 @@ CoverFaultsRunResult cover_faults_run(const CoverFaultsRunRequest& r)
                       {"top_reach_m", r.top_reach_m}};
     doc[key::snapshots] = std::move(snapshots);
 
-    out.path = write_track_file(r.run_dir, r.out_dir, cover_faults_file_name, doc);
+    out.path = write_track_file(r.run_dir, r.out_dir, faults_file_name(r.strata), doc);
     return out;
 }
 

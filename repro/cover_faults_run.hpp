@@ -1,8 +1,8 @@
 #pragma once
 //! \file cover_faults_run.hpp  The cover faults of a whole fault-fold run (`stratadem cover-faults`,
-//! docs/metrics.md "Cover faults"): at every snapshot, the traces of the pregrowth cover's incremental strain
-//! since the entry about `window_m` of slip before it (frames are 25 m apart), written to
-//! RUN_DIR/cover_faults.json with a summary per snapshot. Host only.
+//! docs/metrics.md "Cover faults"): at every snapshot, the traces of the pregrowth cover's (or the growth
+//! strata's) incremental strain since the entry about `window_m` of slip before it (frames are 25 m apart),
+//! written to RUN_DIR/cover_faults.json (growth_faults.json) with a summary per snapshot. Host only.
 #include "repro/cover_faults.hpp"
 
 #include <nlohmann/json.hpp>
@@ -14,11 +14,22 @@
 namespace stratadem {
 
 inline constexpr const char* cover_faults_file_name = "cover_faults.json";
+inline constexpr const char* growth_faults_file_name = "growth_faults.json";
 inline constexpr const char* cover_faults_format = "stratadem-cover-faults-1";
+
+//! Whose faults are traced: the free pregrowth elements (package 0) or the free growth elements (packages >= 1).
+enum class FaultStrata { pregrowth, growth };
+
+//! "pregrowth", "growth": the file's "strata".
+const char* fault_strata_name(FaultStrata s);
+
+//! cover_faults.json for the pregrowth, growth_faults.json for the growth strata.
+const char* faults_file_name(FaultStrata s);
 
 struct CoverFaultsRunRequest {
     std::string run_dir;  //!< a fault-fold run directory (config.resolved.toml, frames/, snapshots/)
-    std::string out_dir;  //!< folder of cover_faults.json; "" = run_dir (created if missing)
+    std::string out_dir;  //!< folder of the file; "" = run_dir (created if missing)
+    FaultStrata strata = FaultStrata::pregrowth;
     CoverFaultOptions options;
     double window_m = 50.0;      //!< m of slip of the incremental strain (the strain tip's window)
     double top_reach_m = 200.0;  //!< m: a trace whose top lies at most this far below the cover's top reaches it
@@ -51,7 +62,7 @@ struct CoverFaultsRunResult {
     int measured = 0;  //!< snapshots with an entry about a window before them
 };
 
-//! Measures the run and writes OUT/cover_faults.json atomically. Throws AnalysisInputError
+//! Measures the run and writes OUT/faults_file_name(strata) atomically. Throws AnalysisInputError
 //! (repro/run_files.hpp: no frames, no usable configuration, an unreadable frame, no snapshot with an entry a
 //! window before it; nothing written), std::invalid_argument for options out of range, std::runtime_error when
 //! the folder or the file cannot be written.

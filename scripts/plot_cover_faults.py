@@ -1,14 +1,14 @@
 #!/usr/bin/python3
-"""Figure of the faults of a run's pregrowth cover (written by `stratadem cover-faults RUN_DIR`).
+"""Figure of the faults of a run's pregrowth cover or growth strata (`stratadem cover-faults RUN_DIR [--growth]`).
 
-usage: scripts/plot_cover_faults.py COVER_FAULTS_JSON OUT_PNG
+usage: scripts/plot_cover_faults.py COVER_FAULTS_JSON OUT_PNG     (cover_faults.json or growth_faults.json)
 
 One panel per measured snapshot, in the canonical frame (hanging wall on the right): the snapshot's pregrowth
-elements as dots in two alternating greys by layer, growth elements in pale green; each fault trace of
-cover_faults.json (docs/metrics.md, "Cover faults": the centres of the strained runs of the incremental strain
-since `from_slip_m`, linked upward) as a line, synthetic (dipping towards the hanging wall, like the basement
-fault) red, antithetic blue, labelled with its dip in degrees; the basement fault dashed. Prints the file
-written.
+elements as dots in two alternating greys by layer, growth elements in pale green; each fault trace of the
+file (docs/metrics.md, "Cover faults": the centres of the strained runs of the incremental strain of its
+"strata" since `from_slip_m`, linked upward) as a line, synthetic (dipping towards the hanging wall, like the
+basement fault) red, antithetic blue, labelled with its dip in degrees; the basement fault dashed. Prints the
+file written.
 """
 import json
 import math
@@ -96,7 +96,8 @@ def main(argv):
         ax.set_xlabel("x (km), hanging wall on the right", fontsize=8)
     for ax in axes[:, 0]:
         ax.set_ylabel("y (km)", fontsize=8)
-    fig.suptitle(f"{doc['scene']}: cover faults from the incremental strain of the pregrowth "
+    strata = doc.get("strata", "pregrowth")  # files from before the growth option have the pregrowth's
+    fig.suptitle(f"{doc['scene']}: faults from the incremental strain of the {strata} strata "
                  f"(red synthetic, blue antithetic, dip in degrees; dashed: the basement fault's up-dip line)", fontsize=9)
     fig.tight_layout()
     os.makedirs(os.path.dirname(os.path.abspath(argv[2])), exist_ok=True)

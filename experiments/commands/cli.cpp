@@ -171,6 +171,9 @@ Subcommand add_cover_faults(CLI::App& app)
     cmd->add_option("--max-run-width", o->max_run_width_m,
                     "Widest strained run of a slab that a fault trace crosses, m (default 500)");
     cmd->add_option("--out", o->out, "Folder of cover_faults.json and figures/ (default RUN_DIR)")->check(kNonEmpty);
+    cmd->add_flag("--growth", o->growth,
+                  "The faults of the growth strata instead of the pregrowth cover (growth_faults.json, "
+                  "figures/growth_faults.png)");
     cmd->add_flag("--quiet", o->quiet, "No progress lines");
     return {cmd, [o] { return cover_faults_command(*o); }};
 }

@@ -29,6 +29,7 @@ ExitStatus cover_faults_command(const CoverFaultsCommandOptions& o)
     CoverFaultsRunRequest r;
     r.run_dir = o.run_dir;
     r.out_dir = o.out;
+    r.strata = o.growth ? FaultStrata::growth : FaultStrata::pregrowth;
     r.window_m = o.window_m;
     r.options.min_height = o.min_height_m;
     r.options.max_run_width = o.max_run_width_m;
@@ -52,10 +53,9 @@ ExitStatus cover_faults_command(const CoverFaultsCommandOptions& o)
     std::printf("%s\n", result.path.c_str());
     if (!o.quiet)
         std::fprintf(stderr, "[cover-faults] %d entries, %d snapshots measured\n", result.entries, result.measured);
-    const fs::path out = fs::path(result.path).parent_path();
+    const fs::path file(result.path), out = file.parent_path(), stem = file.stem();
     run_python_script("stratadem cover-faults", "plot_cover_faults.py",
-                      {result.path, (out / "figures" / "cover_faults.png").string()},
-                      (out / "cover_faults.log").string());
+                      {result.path, (out / "figures" / stem).string() + ".png"}, (out / stem).string() + ".log");
     return ExitStatus::done;
 }
 

@@ -1,6 +1,7 @@
 // Cover faults from incremental strain (repro/cover_faults*): strain fields with bands of known dip and sense
 // are traced to their dips and senses; a layer-parallel band, a weak band and a short one are no faults; a
-// pack cut by a block sliding down a 60 degree plane gives one synthetic fault of that dip through the command.
+// pack cut by a block sliding down a 60 degree plane gives one synthetic fault of that dip through the command,
+// in the growth strata alone with --growth.
 #include "core/io/atomic_file.hpp"
 #include "core/io/snapshot_io.hpp"
 #include "core/io/text_file.hpp"
@@ -170,4 +171,60 @@ TEST(CoverFaults, CommandFindsTheFaultOfABlockSlidingDownAPlane)
     }
     EXPECT_THROW(cover_faults_summaries_from_json(nlohmann::json{{"format", "other"}}), std::invalid_argument);
     EXPECT_THROW(read_cover_faults_file((run / "absent.json").string()), std::runtime_error);
+    EXPECT_EQ(j["strata"], "pregrowth");
+    EXPECT_FALSE(fs::exists(run / growth_faults_file_name));
+}
+
+TEST(CoverFaults, GrowthOptionTracesTheGrowthStrataAlone)
+{
+    // the block of the test above, its elements above y = 700 m labelled growth (package 1): --growth traces
+    // the fault in them alone, the pregrowth run below them alone
+    TempDir dir;
+    const fs::path run = dir.path() / "run";
+    fs::create_directories(run / "snapshots");
+    fs::create_directories(run / "frames");
+    const SceneSpec spec =
+        read_scene(std::string(STRATADEM_SOURCE_DIR) + "/experiments/fault_fold/frictional_cohesive_weak_growth.toml");
+    write_file_atomically((run / "config.resolved.toml").string(), to_toml(spec));
+    Provenance p;
+    p.scene_name = "synthetic";
+    Frame f = layered_pack(spec.fault_fold.width, 1200, 10, 200);
+    for (std::size_t i = 0; i < f.x.size(); ++i)
+        if (f.y[i] > 700) f.package[i] = 1;
+    auto moved = [&](double d, double slip) {
+        Frame g = slid_down_plane(f, 3000, 1200, 60, d);
+        g.slip = slip;
+        return g;
+    };
+    write_snapshot((run / "snapshots/snap_0000.h5").string(), f, p);
+    write_snapshot((run / "frames/frame_0000.h5").string(), moved(10, 25), p);
+    write_snapshot((run / "snapshots/snap_0001.h5").string(), moved(20, 50), p);
+    CoverFaultsCommandOptions o;
+    o.quiet = true;
+    o.run_dir = run.string();
+    o.min_height_m = 300;
+    auto traces = [&](bool growth) {
+        o.growth = growth;
+        ::testing::internal::CaptureStdout();
+        EXPECT_EQ(cover_faults_command(o), ExitStatus::done);
+        ::testing::internal::GetCapturedStdout();
+        std::ifstream in(run / (growth ? growth_faults_file_name : cover_faults_file_name));
+        const auto j = nlohmann::json::parse(in);
+        EXPECT_EQ(j["strata"], growth ? "growth" : "pregrowth");
+        return j["snapshots"][0]["traces"];
+    };
+    const auto growth = traces(true);
+    ASSERT_GE(growth.size(), 1u);
+    EXPECT_EQ(growth[0]["sense"], "synthetic");
+    EXPECT_NEAR(growth[0]["dip_deg"].get<double>(), 60.0, 3.0);
+    EXPECT_GT(growth[0]["y_bottom_m"].get<double>(), 650.0);  // within the growth strata
+    EXPECT_LT(growth[0]["top_depth_m"].get<double>(), 200.0);
+    const auto pregrowth = traces(false);
+    ASSERT_GE(pregrowth.size(), 1u);
+    EXPECT_LT(pregrowth[0]["y_top_m"].get<double>(), 750.0);  // below the growth strata
+    EXPECT_NEAR(pregrowth[0]["dip_deg"].get<double>(), 60.0, 3.0);
+    if (std::system("/usr/bin/python3 -c 'import matplotlib, h5py' >/dev/null 2>&1") == 0) {
+        EXPECT_TRUE(fs::is_regular_file(run / "figures/growth_faults.png"))
+            << read_text_file((run / "growth_faults.log").string());
+    }
 }
