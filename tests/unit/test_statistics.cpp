@@ -202,6 +202,7 @@ TEST(EnsembleAggregation, EntryMetricsAndNearestEntry)
     const MetricsEntry& e = m.entries[3];
     EXPECT_EQ(entry_metric(e, "max_limb_dip_p95_deg"), 20.0);  // max over pregrowth (the growth 99 left out)
     EXPECT_EQ(entry_metric(e, "top_limb_dip_p95_deg"), 20.0);
+    EXPECT_EQ(entry_metric(e, "max_limb_dip_p95_height_m"), 450.0);  // layer 1's z_ref
     EXPECT_EQ(entry_metric(e, "max_monocline_width_m"), 400.0);
     EXPECT_EQ(entry_metric(e, "max_tanh_width_m"), 200.0);
     EXPECT_EQ(entry_metric(e, "top_pregrowth_offset"), 1.0);
