@@ -43,15 +43,22 @@ namespace {
 
 using Job = EnsembleJob;
 
-//! A resolved configuration without its comment lines: they are provenance (e.g. the absolute path an
-//! include was read from, which differs between checkouts), while every value is written on its own line.
-std::string without_comment_lines(const std::string& toml)
+//! A resolved configuration as members are compared: without its comment lines, which are provenance (e.g.
+//! the absolute path an include was read from, which differs between checkouts), and without the [output]
+//! keys of wall-clock cadence (progress_every, checkpoint_every_wall), which cannot change a result (a resumed
+//! run gives the same bits as one never stopped); every value is written on its own line.
+std::string comparable_configuration(const std::string& toml)
 {
     std::istringstream in(toml);
-    std::string out, line;
+    std::string out, line, table;
     while (std::getline(in, line)) {
         const auto first = line.find_first_not_of(" \t");
         if (first != std::string::npos && line[first] == '#') continue;
+        if (first != std::string::npos && line[first] == '[') table = line.substr(first);
+        if (table == "[output]" && first != std::string::npos) {
+            const std::string key = line.substr(first, line.find_first_of(" =", first) - first);
+            if (key == "progress_every" || key == "checkpoint_every_wall") continue;
+        }
         out += line;
         out += '\n';
     }
@@ -191,12 +198,12 @@ std::optional<ExitStatus> plan_members(const Ensemble& e, std::vector<Job>& jobs
             } catch (const std::exception& err) {
                 return ensemble_error(ExitStatus::bad_input, err.what());
             }
-            if (without_comment_lines(read_text_file(fs::path(j.dir) / "config.resolved.toml")) !=
-                without_comment_lines(expected))
+            if (comparable_configuration(read_text_file(fs::path(j.dir) / "config.resolved.toml")) !=
+                comparable_configuration(expected))
                 return ensemble_error(ExitStatus::bad_input,
                                       "member directory '" + j.dir + "' was run with a different configuration " +
                                           "(config.resolved.toml differs from this scene and --set, comment lines " +
-                                          "aside): use another --out");
+                                          "and wall-clock cadences aside): use another --out");
         }
         j.step = state == MemberState::analysed                                         ? Job::done
                  : state == MemberState::finished                                       ? Job::analyse

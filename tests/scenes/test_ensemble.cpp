@@ -173,6 +173,27 @@ TEST(Ensemble, ParallelAndMpiRanksAreBitIdenticalAndResume)
     auto [s4b, out4b] = run(ensemble_args(a, {"-j", "1"}), tmp);
     ASSERT_EQ(s4b, 0) << out4b;
     EXPECT_TRUE(contains(out4b, "ensemble: ran 0, analysed 0, reused 3 of 3 members")) << out4b;
+    // nor do the wall-clock cadences of [output] (a member checkpointed more often, its progress lines at
+    // another interval): the member is reused; a cadence of model time or slip is configuration
+    auto set_line = [&](const std::string& cfg, const std::string& key, const std::string& value) {
+        std::string text = read_text_file(cfg);
+        const auto at = text.find("\n" + key + " = ");
+        ASSERT_NE(at, std::string::npos) << key;
+        const auto end = text.find('\n', at + 1);
+        text.replace(at + 1, end - at - 1, key + " = " + value);
+        std::ofstream(cfg, std::ios::trunc) << text;
+    };
+    set_line(a + "/members/seed-2/config.resolved.toml", "checkpoint_every_wall", "600.0");
+    set_line(a + "/members/seed-3/config.resolved.toml", "progress_every", "1.0");
+    auto [s4c, out4c] = run(ensemble_args(a, {"-j", "1"}), tmp);
+    ASSERT_EQ(s4c, 0) << out4c;
+    EXPECT_TRUE(contains(out4c, "ensemble: ran 0, analysed 0, reused 3 of 3 members")) << out4c;
+    const std::string cfg1 = a + "/members/seed-1/config.resolved.toml", saved1 = read_text_file(cfg1);
+    set_line(cfg1, "checkpoint_every_slip", "7.0");
+    auto [s4d, out4d] = run(ensemble_args(a, {"-j", "1"}), tmp);
+    EXPECT_EQ(s4d, 2) << out4d;
+    EXPECT_TRUE(contains(out4d, "different configuration")) << out4d;
+    std::ofstream(cfg1, std::ios::trunc) << saved1;
 
     // another configuration in the same folder is refused, and nothing is touched
     const auto times2 = member_times(a);
