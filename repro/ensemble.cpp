@@ -58,15 +58,6 @@ double max_over_pregrowth(const MetricsEntry& entry, const std::function<double(
     return best;
 }
 
-//! z_ref of the pregrowth horizon with the largest p95 limb dip (the first of equals); NaN when none has one.
-double steepest_pregrowth_height(const MetricsEntry& entry)
-{
-    const HorizonRecord* best = nullptr;
-    for (const HorizonRecord* h : pregrowth(entry))
-        if (std::isfinite(h->limb_dip_p95_deg) && (!best || h->limb_dip_p95_deg > best->limb_dip_p95_deg)) best = h;
-    return best ? best->z_ref_m : kNaN;
-}
-
 //! A tanh-fit value of a horizon, only for a significant fit.
 double tanh_value(const HorizonRecord& h, double TanhFit::*value)
 {
@@ -122,7 +113,10 @@ const std::vector<EntryMetric>& entry_table()
         add("max_limb_dip_p95_height_m", "m",
             "regional height z_ref of the pregrowth horizon with the largest p95 limb dip (the first of equals): "
             "below the top horizon when the limb steepens downward",
-            [](E e) { return steepest_pregrowth_height(e); });
+            [](E e) {
+                const HorizonRecord* h = steepest_pregrowth(e);
+                return h ? h->z_ref_m : kNaN;
+            });
         add("max_limb_dip_max_deg", "deg", "max over pregrowth horizons of the maximum limb dip",
             [](E e) { return max_over_pregrowth(e, [](H h) { return h.limb_dip_max_deg; }); });
         add("top_limb_dip_p95_deg", "deg", "95th-percentile limb dip of the top pregrowth horizon",

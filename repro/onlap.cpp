@@ -10,7 +10,6 @@ double onlap_distance_m(const HorizonRecord& horizon, double fault_x_m)
     if (!horizon.profile || !std::isfinite(fault_x_m)) return metrics_nan;
     const HorizonProfile& p = *horizon.profile;
     const int n = static_cast<int>(p.z_m.size());
-    if (n == 0) return metrics_nan;
     const auto valid = [&](int i) { return std::isfinite(p.z_m[i]); };
     const auto x_of = [&](int i) { return p.x0_m + i * p.dx_m; };
     int end = n - 1;

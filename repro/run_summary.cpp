@@ -75,15 +75,16 @@ std::optional<DipProfileAt> dip_profile_at(const std::vector<MetricsEntry>& entr
     const MetricsEntry& e = entries[static_cast<std::size_t>(k)];
     DipProfileAt out;
     out.slip_m = e.slip_m;
-    double best_p95 = -1, best_max = -1;
+    double best_max = -1;
     for (const HorizonRecord& h : e.horizons) {
         if (h.package != 0) continue;
         out.pregrowth.push_back(h);
-        if (std::isfinite(h.limb_dip_p95_deg) && h.limb_dip_p95_deg > best_p95)
-            best_p95 = h.limb_dip_p95_deg, out.max_limb_dip_p95_layer = h.layer;
         if (std::isfinite(h.limb_dip_max_deg)) best_max = std::max(best_max, h.limb_dip_max_deg);
     }
-    out.max_limb_dip_p95_deg = best_p95 >= 0 ? best_p95 : metrics_nan;
+    if (const HorizonRecord* steepest = steepest_pregrowth(e)) {
+        out.max_limb_dip_p95_deg = steepest->limb_dip_p95_deg;
+        out.max_limb_dip_p95_layer = steepest->layer;
+    }
     out.max_limb_dip_max_deg = best_max >= 0 ? best_max : metrics_nan;
     out.widening = e.widening;
     out.widening_fit = e.widening_fit;
@@ -136,6 +137,16 @@ void first_entry(const MetricsEntry& first, RunSummary& s)
 }
 
 }  // namespace
+
+const HorizonRecord* steepest_pregrowth(const MetricsEntry& entry)
+{
+    const HorizonRecord* best = nullptr;
+    for (const HorizonRecord& h : entry.horizons)
+        if (h.package == 0 && std::isfinite(h.limb_dip_p95_deg) &&
+            (!best || h.limb_dip_p95_deg > best->limb_dip_p95_deg))
+            best = &h;
+    return best;
+}
 
 RunGeometry run_geometry(const FaultFoldSpec& ff)
 {

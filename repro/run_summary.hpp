@@ -27,6 +27,9 @@ MetricsEntry metrics_entry(const FrameMetrics& frame, bool snapshot);
 RunSummary summarise_run(std::vector<MetricsEntry>& entries, const RunGeometry& geometry, double bin_width_m,
                          double threshold_deg, const BreachCriterion& criterion);
 
+//! The pregrowth horizon of `entry` with the largest p95 limb dip (the first of equals); null when none has one.
+const HorizonRecord* steepest_pregrowth(const MetricsEntry& entry);
+
 //! Fanning of the growth strata at the last entry (docs/metrics.md, "Growth strata"): the least-squares slope
 //! of each growth horizon's bed dip at the fault (hw_fault_dip_deg) against the slip of the first entry that
 //! has it (its deposition, to within the frame spacing), in degrees per km of slip. Negative: the older

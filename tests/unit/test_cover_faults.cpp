@@ -54,6 +54,37 @@ double from_line(double x, double y, double x0, double y0, double dip, bool towa
     return std::fabs((x - x0) * dy - (y - y0) * dx);
 }
 
+//! A fault-fold run directory (frictional-cohesive scene) with empty snapshots/ and frames/; the scene.
+SceneSpec make_run_dir(const fs::path& run)
+{
+    fs::create_directories(run / "snapshots");
+    fs::create_directories(run / "frames");
+    const SceneSpec spec =
+        read_scene(std::string(STRATADEM_SOURCE_DIR) + "/experiments/fault_fold/frictional_cohesive_weak_growth.toml");
+    write_file_atomically((run / "config.resolved.toml").string(), to_toml(spec));
+    return spec;
+}
+
+Provenance synthetic_provenance()
+{
+    Provenance p;
+    p.scene_name = "synthetic";
+    return p;
+}
+
+//! `f` cut by the block right of a plane dipping 60 degrees towards +x from (3000, 1200) down, slid 10 m down it
+//! at 25 m of slip (frame 0) and 20 m at 50 m (snapshot 1).
+void write_slid_block(const fs::path& run, const Frame& f)
+{
+    auto moved = [&](double d, double slip) {
+        Frame g = slid_down_plane(f, 3000, 1200, 60, d);
+        g.slip = slip;
+        return g;
+    };
+    write_snapshot((run / "frames/frame_0000.h5").string(), moved(10, 25), synthetic_provenance());
+    write_snapshot((run / "snapshots/snap_0001.h5").string(), moved(20, 50), synthetic_provenance());
+}
+
 }  // namespace
 
 TEST(CoverFaults, BandsAreTracedToTheirDipAndSense)
@@ -116,25 +147,13 @@ TEST(CoverFaults, CommandFindsTheFaultOfABlockSlidingDownAPlane)
     o.run_dir = (dir.path() / "absent").string();
     EXPECT_EQ(cover_faults_command(o), ExitStatus::bad_input);
     const fs::path run = dir.path() / "run";
-    fs::create_directories(run / "snapshots");
-    fs::create_directories(run / "frames");
     o.run_dir = run.string();
-    const SceneSpec spec =
-        read_scene(std::string(STRATADEM_SOURCE_DIR) + "/experiments/fault_fold/frictional_cohesive_weak_growth.toml");
-    write_file_atomically((run / "config.resolved.toml").string(), to_toml(spec));
-    Provenance p;
-    p.scene_name = "synthetic";
+    const SceneSpec spec = make_run_dir(run);
     const Frame f = layered_pack(spec.fault_fold.width, 1200, 10, 200);
-    write_snapshot((run / "snapshots/snap_0000.h5").string(), f, p);
+    write_snapshot((run / "snapshots/snap_0000.h5").string(), f, synthetic_provenance());
     EXPECT_EQ(cover_faults_command(o), ExitStatus::bad_input);  // no snapshot with an entry 50 m before it
     // the block right of a plane dipping 60 degrees towards +x, from (3000, 1200) down, slides 20 m down it
-    auto moved = [&](double d, double slip) {
-        Frame g = slid_down_plane(f, 3000, 1200, 60, d);
-        g.slip = slip;
-        return g;
-    };
-    write_snapshot((run / "frames/frame_0000.h5").string(), moved(10, 25), p);
-    write_snapshot((run / "snapshots/snap_0001.h5").string(), moved(20, 50), p);
+    write_slid_block(run, f);
     o.window_m = 0;
     EXPECT_EQ(cover_faults_command(o), ExitStatus::bad_input);
     o.window_m = 50;
@@ -181,24 +200,12 @@ TEST(CoverFaults, GrowthOptionTracesTheGrowthStrataAlone)
     // the fault in them alone, the pregrowth run below them alone
     TempDir dir;
     const fs::path run = dir.path() / "run";
-    fs::create_directories(run / "snapshots");
-    fs::create_directories(run / "frames");
-    const SceneSpec spec =
-        read_scene(std::string(STRATADEM_SOURCE_DIR) + "/experiments/fault_fold/frictional_cohesive_weak_growth.toml");
-    write_file_atomically((run / "config.resolved.toml").string(), to_toml(spec));
-    Provenance p;
-    p.scene_name = "synthetic";
+    const SceneSpec spec = make_run_dir(run);
     Frame f = layered_pack(spec.fault_fold.width, 1200, 10, 200);
     for (std::size_t i = 0; i < f.x.size(); ++i)
         if (f.y[i] > 700) f.package[i] = 1;
-    auto moved = [&](double d, double slip) {
-        Frame g = slid_down_plane(f, 3000, 1200, 60, d);
-        g.slip = slip;
-        return g;
-    };
-    write_snapshot((run / "snapshots/snap_0000.h5").string(), f, p);
-    write_snapshot((run / "frames/frame_0000.h5").string(), moved(10, 25), p);
-    write_snapshot((run / "snapshots/snap_0001.h5").string(), moved(20, 50), p);
+    write_snapshot((run / "snapshots/snap_0000.h5").string(), f, synthetic_provenance());
+    write_slid_block(run, f);
     CoverFaultsCommandOptions o;
     o.quiet = true;
     o.run_dir = run.string();
