@@ -9,9 +9,13 @@ A small ratio says the loading is quasi-static (docs/error-vs-time.md, "Kinetic 
 usage: scripts/energy_ratio.py RUN_DIR_OR_THERMO_CSV ... [--from-slip M]
 """
 import argparse
-import csv
 import os
 import sys
+
+import numpy as np
+
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "python"))
+import stratadem  # noqa: E402  (scripts/python: the run readers)
 
 
 def thermo_path(path):
@@ -20,26 +24,16 @@ def thermo_path(path):
 
 def loading_ratios(path, from_slip_m):
     """The kinetic_to_elastic values of the fault-stage rows with slip_m >= from_slip_m."""
-    with open(path, newline="") as f:
-        rows = csv.DictReader(f)
-        missing = {"stage", "slip_m", "kinetic_to_elastic"} - set(rows.fieldnames or [])
-        if missing:
-            raise ValueError(f"{path}: no column {', '.join(sorted(missing))} (a stratadem thermo.csv was expected)")
-        return [float(r["kinetic_to_elastic"]) for r in rows
-                if r["stage"] == "fault" and float(r["slip_m"]) >= from_slip_m]
-
-
-def quantile(sorted_values, q):
-    """Linear interpolation between order statistics (numpy's default)."""
-    pos = q * (len(sorted_values) - 1)
-    lo = int(pos)
-    hi = min(lo + 1, len(sorted_values) - 1)
-    return sorted_values[lo] + (pos - lo) * (sorted_values[hi] - sorted_values[lo])
+    t = stratadem.thermo_file(path)
+    missing = {"stage", "slip_m", "kinetic_to_elastic"} - set(t)
+    if missing:
+        raise ValueError(f"{path}: no column {', '.join(sorted(missing))} (a stratadem thermo.csv was expected)")
+    return t["kinetic_to_elastic"][(t["stage"] == "fault") & (t["slip_m"] >= from_slip_m)].tolist()
 
 
 def summary(values):
-    v = sorted(values)
-    return {"rows": len(v), "median": quantile(v, 0.5), "p95": quantile(v, 0.95), "max": v[-1]}
+    v = np.asarray(values, dtype=float)
+    return {"rows": v.size, "median": float(np.median(v)), "p95": float(np.percentile(v, 95)), "max": float(v.max())}
 
 
 def main(argv):

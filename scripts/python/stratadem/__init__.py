@@ -10,6 +10,6 @@
 Every array is a numpy array in SI units (the files' own "units" attributes; docs/output-format.md).
 """
 
-from .reader import Run, Snapshot, load_frames, load_run, load_snapshot, metrics, thermo
+from .reader import Run, Snapshot, load_frames, load_run, load_snapshot, metrics, thermo, thermo_file
 
-__all__ = ["Run", "Snapshot", "load_run", "load_snapshot", "load_frames", "thermo", "metrics"]
+__all__ = ["Run", "Snapshot", "load_run", "load_snapshot", "load_frames", "thermo", "thermo_file", "metrics"]

@@ -110,7 +110,11 @@ def load_frames(run_dir):
 def thermo(run_dir):
     """thermo.csv as a dict of numpy arrays, one per column (float; 'stage' as strings; 'step' as int).
     Columns and units: docs/output-format.md."""
-    path = os.path.join(run_dir, "thermo.csv")
+    return thermo_file(os.path.join(run_dir, "thermo.csv"))
+
+
+def thermo_file(path):
+    """A thermo.csv given by its own path, read as thermo() reads a run's."""
     with open(path, newline="") as f:
         rows = list(csv.DictReader(f))
     if not rows:
