@@ -92,6 +92,7 @@ View1<int> bonds_of_pairs(const State& s, const NeighbourList& nl, const Bonds& 
     auto id = s.id;
     auto ba = bonds.a, bb = bonds.b;
     auto off = bonds.offset;
+    auto broken = bonds.broken;
     const std::int64_t limit = static_cast<std::int64_t>(off.extent(0)) - 1;
     Kokkos::parallel_for(
         "dem::bond::of_pair", RangePolicy(0, nl.npairs), KOKKOS_LAMBDA(int p) {
@@ -111,7 +112,7 @@ View1<int> bonds_of_pairs(const State& s, const NeighbourList& nl, const Bonds& 
                 else
                     last = mid;
             }
-            if (first < off(lo + 1) && bb(first) == hi && ba(first) == lo) pb(p) = first;
+            if (first < off(lo + 1) && bb(first) == hi && ba(first) == lo && !broken(first)) pb(p) = first;
         });
     return pb;
 }

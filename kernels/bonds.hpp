@@ -26,7 +26,7 @@ int create_bonds(const State& s, const NeighbourList& nl, const View1<PairRule>&
 void set_bonds(const std::vector<std::int64_t>& a, const std::vector<std::int64_t>& b, const std::vector<int>& broken,
                std::int64_t id_limit, Bonds& bonds);
 
-//! Index of the bond of every listed pair, or -1.
+//! Index of the intact bond of every listed pair, or -1 (none, or broken: the pair kernel reads no bond flag).
 View1<int> bonds_of_pairs(const State& s, const NeighbourList& nl, const Bonds& bonds);
 
 //! Mark broken every intact bond whose pair is no longer in the neighbour list (it is then

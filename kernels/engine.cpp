@@ -176,9 +176,17 @@ template <bool Bonded, bool Friction> void Engine::compute_forces(double dt_incr
     d.fpair = fpair_;
     d.dt = dt_increment;
     d.cohesion_in_cap = params_.cohesion_in_cap;
-    compute_pair_forces<Bonded, Friction>(d, nl_.npairs);
-    gather_forces(state_.f, state_.x, state_.radius, state_.mass, nl_, fpair_, walls_,
-                  static_cast<int>(walls_host_.size()), near_wall_, params_.gx, params_.gy, params_.portable_forces);
+    ForceSumData s;
+    s.f = state_.f;
+    s.x = state_.x;
+    s.radius = state_.radius;
+    s.mass = state_.mass;
+    s.walls = walls_;
+    s.nwalls = static_cast<int>(walls_host_.size());
+    s.near_wall = near_wall_;
+    s.gx = params_.gx;
+    s.gy = params_.gy;
+    stratadem::compute_forces<Bonded, Friction>(d, s, nl_, params_.portable_forces);
 }
 
 void Engine::dispatch_forces(double dt_increment)

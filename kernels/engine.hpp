@@ -90,6 +90,7 @@ public:
     const View1<double>& tangential_history() const { return history_; }
     //! Force on pair_i of each listed pair from the last evaluation, N.
     const VecView& pair_forces() const { return fpair_; }
+    //! Index of each listed pair's intact bond, or -1 (a bond that breaks is dropped at once).
     const View1<int>& pair_bond() const { return pair_bond_; }
 
     //! Replace all particles and rebuild everything that depends on them (history is reset).

@@ -200,6 +200,8 @@ void Engine::restore(const Checkpoint& c)
 
     restore_view(c, "engine.history", history_, "dem::tangential_history");
     restore_view(c, "engine.pair_bond", pair_bond_, "dem::bond::of_pair");
+    // a checkpoint of an older revision may list broken bonds there: the pair kernel now trusts it
+    if (bonds_.count > 0) pair_bond_ = bonds_of_pairs(state_, nl_, bonds_);
     restore_view(c, "engine.near_wall", near_wall_, "dem::near_wall");
     restore_view(c, "engine.pair_force", fpair_, "dem::pair_force");
     restore_view(c, "engine.body_velocity", body_velocity_, "dem::body_velocity");

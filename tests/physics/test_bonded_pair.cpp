@@ -48,12 +48,15 @@ TEST(BondedPair, PullApartBreaksAtR0ThenRepulsionOnly)
             if (r < r0) {
                 ASSERT_EQ(state, 0) << "bond broke early at r = " << r << " < r0 = " << r0 << ", step "
                                     << e.step_count();
+                ASSERT_GE(pair_bond_entry(e, pv.pair), 0)
+                    << "an intact bond must be its pair's, step " << e.step_count();
                 ASSERT_NEAR(pv.fn, kn * (R - r), ftol) << "bond force at step " << e.step_count() << ", r = " << r;
                 if (r > R) {
                     ASSERT_LT(pv.fn, 0.0) << "bond must be in tension";
                 }
             } else {
                 ASSERT_EQ(state, 1) << "bond must break in the step r first reaches r0 (r = " << r << ")";
+                ASSERT_EQ(pair_bond_entry(e, pv.pair), -1) << "the pair must drop its broken bond in that step";
                 ASSERT_EQ(pv.fn, 0.0) << "no tension in the breaking step";
                 ASSERT_EQ(pv.fs, 0.0);
                 break_step = e.step_count();
@@ -61,6 +64,7 @@ TEST(BondedPair, PullApartBreaksAtR0ThenRepulsionOnly)
         } else {
             ASSERT_EQ(state, 1) << "a broken bond must stay broken, step " << e.step_count();
             if (found) {
+                ASSERT_EQ(pair_bond_entry(e, pv.pair), -1) << "a listed pair must not list a broken bond";
                 ASSERT_EQ(pv.fn, 0.0) << "tension after breaking at r = " << r;
             }
         }

@@ -82,6 +82,13 @@ struct PairView {
     bool flipped = false;  //!< true when the engine stores the pair as (b, a)
 };
 
+//! Engine::pair_bond() of listed pair p: the index of its intact bond, or -1.
+inline int pair_bond_entry(const Engine& e, int p)
+{
+    auto pb = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), e.pair_bond());
+    return pb(p);
+}
+
 //! The listed pair between ids a and b (found = false when it is not listed).
 inline PairView pair_between(const Engine& e, std::int64_t a, std::int64_t b, bool& found)
 {
