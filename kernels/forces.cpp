@@ -26,9 +26,9 @@ void gather_forces(const ForceSumData& s, const NeighbourList& nl, const VecView
         });
 }
 
+#ifdef KOKKOS_ENABLE_SERIAL
 void scatter_forces_serial(const ForceSumData& s, const NeighbourList& nl, const VecView& fpair)
 {
-#ifdef KOKKOS_ENABLE_SERIAL
     const int n = nl.n, npairs = nl.npairs;
     const auto pi = nl.pair_i, pj = nl.pair_j;
     const auto f = s.f;
@@ -45,10 +45,8 @@ void scatter_forces_serial(const ForceSumData& s, const NeighbourList& nl, const
             }
             for (int i = 0; i < n; ++i) s.add_walls(i, f(i, 0), f(i, 1));
         });
-#else
-    gather_forces(s, nl, fpair);  // never called: compute_forces takes this path on Serial only
-#endif
 }
+#endif
 
 void flag_near_walls(const State& s, const View1<WallSegment>& walls, int nwalls, double reach, const View1<int>& near)
 {

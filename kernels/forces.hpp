@@ -137,17 +137,13 @@ template <bool Bonded, bool Friction, bool InCap> struct PairForceKernel {
 //! f(i) = sum of its pair forces (fixed CSR order) + walls + m g: the portable per-particle gather.
 void gather_forces(const ForceSumData& s, const NeighbourList& nl, const VecView& fpair);
 
-#ifdef KOKKOS_ENABLE_SERIAL
-constexpr bool exec_is_serial = std::is_same_v<ExecSpace, Kokkos::Serial>;
-#else
-constexpr bool exec_is_serial = false;  //!< a Kokkos built without Serial has no Kokkos::Serial to compare with
-#endif
-
 //! On the Serial backend (and unless `portable`) the same sums are formed by one serial scatter of
 //! the pair forces in pair order: m g, every pair force (+ on pair_i, - on pair_j), then the walls. A pair
 //! (i, j), i < j, lies in i's block of the half list and the blocks are in ascending i, so each particle
 //! gets its terms in exactly its CSR row order: the bits of the gather, without its data-dependent row loop.
+#ifdef KOKKOS_ENABLE_SERIAL
 void scatter_forces_serial(const ForceSumData& s, const NeighbourList& nl, const VecView& fpair);
+#endif
 
 //! Pair forces (into d.fpair, with history and bond state), then the force on every particle (into s.f).
 //! Kinematic particles get their force too (it is the reaction their body feels). Walls are tested only
@@ -158,10 +154,15 @@ void compute_forces(const PairForceData& d, const ForceSumData& s, const Neighbo
     const int nblocks = (nl.npairs + pair_block - 1) / pair_block;
     Kokkos::parallel_for("dem::contact::pair_forces", RangePolicy(0, nblocks),
                          PairForceKernel<Bonded, Friction, InCap>{d, nl.npairs});
-    if (exec_is_serial && !portable)
-        scatter_forces_serial(s, nl, d.fpair);
-    else
-        gather_forces(s, nl, d.fpair);
+#ifdef KOKKOS_ENABLE_SERIAL
+    if constexpr (std::is_same_v<ExecSpace, Kokkos::Serial>) {
+        if (!portable) {
+            scatter_forces_serial(s, nl, d.fpair);
+            return;
+        }
+    }
+#endif
+    gather_forces(s, nl, d.fpair);
 }
 
 template <bool Bonded, bool Friction>
