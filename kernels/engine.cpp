@@ -149,6 +149,7 @@ void Engine::rebuild()
         break_unlisted_bonds(nl_, pair_bond_, bonds_);
     }
     fpair_ = leading(fpair_store_, nl_.npairs, "dem::pair_force");  // every entry is written before use
+    refresh_block_rules();
     // walls are tested only for the particles near one: particles and walls each move less than
     // half the skin before the next rebuild, so r + skin is enough
     near_wall_ = leading(near_wall_store_, state_.n, "dem::near_wall");
@@ -157,6 +158,12 @@ void Engine::rebuild()
     ++rebuilds_;
     Kokkos::Profiling::popRegion();
     verify_time_step("neighbour-list rebuild");
+}
+
+void Engine::refresh_block_rules()
+{
+    block_rule_ = leading(block_rule_store_, pair_blocks(nl_.npairs), "dem::contact::block_rule");
+    block_rules(state_, nl_, nmat_, params_.portable_forces, block_rule_);
 }
 
 template <bool Bonded, bool Friction> void Engine::compute_forces(double dt_increment)
@@ -170,6 +177,7 @@ template <bool Bonded, bool Friction> void Engine::compute_forces(double dt_incr
     d.pair_j = nl_.pair_j;
     d.rules = rules_;
     d.nmat = nmat_;
+    d.block_rule = block_rule_;
     d.pair_bond = pair_bond_;
     d.bond_broken = bonds_.broken;
     d.history = history_;

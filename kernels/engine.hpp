@@ -30,8 +30,9 @@ struct EngineParams {
     double guard_max_speed = 1e3;  //!< m/s
     int guard_every = 100;         //!< steps
     DomainBox guard_domain;        //!< free particles must stay in it (kernels/guard_domain.hpp); default off
-    bool portable_forces = false;  //!< true: always the portable per-particle gather, never a backend's fast
-                                   //!< path (same bits either way; kernels/forces.hpp, for the test of that)
+    bool portable_forces = false;  //!< true: the reference force path, never a shortcut: each pair looks its
+                                   //!< rule up (no block-shared rule) and the portable per-particle gather
+                                   //!< sums (no backend fast path); same bits either way (kernels/forces.hpp)
 };
 
 //! A rigid body translating at a prescribed velocity (m/s); walls and kinematic particles follow it.
@@ -92,6 +93,8 @@ public:
     const VecView& pair_forces() const { return fpair_; }
     //! Index of each listed pair's intact bond, or -1 (a bond that breaks is dropped at once).
     const View1<int>& pair_bond() const { return pair_bond_; }
+    //! Per block of pair_block listed pairs: the rule table entry all its pairs share, or -1.
+    const View1<int>& block_rule() const { return block_rule_; }
 
     //! Replace all particles and rebuild everything that depends on them (history is reset).
     void set_particles(const HostState& particles);
@@ -115,6 +118,8 @@ private:
     template <bool Bonded, bool Friction> void compute_forces(double dt_increment);
     void dispatch_forces(double dt_increment);
     void rebuild();
+    //! block_rule_ for the current list (derived: recomputed at each rebuild and restore, never saved).
+    void refresh_block_rules();
     //! The re-estimate of step_check_ (a GuardError naming `when` if dt is above it).
     void verify_time_step(const char* when);
     StiffnessInput stiffness_input() const;
@@ -145,11 +150,13 @@ private:
     View1<int> near_wall_;                     //!< per slot: within r + skin of a wall at the last rebuild
     std::vector<WallSegment> walls_at_build_;  //!< wall positions at the last rebuild
     VecView fpair_;
-    // persistent buffers behind history_, fpair_ and near_wall_ (rebuild takes their leading part;
+    View1<int> block_rule_;  //!< per block of pairs: their shared rule or -1 (kernels/forces.hpp, block_rules)
+    // persistent buffers behind history_, fpair_, near_wall_ and block_rule_ (rebuild takes their leading part;
     // history is remapped from one buffer into the other), and the neighbour list's work arrays
     View1<double> history_store_, history_spare_;
     VecView fpair_store_;
     View1<int> near_wall_store_;
+    View1<int> block_rule_store_;
     NeighbourWorkspace nl_work_;
     long steps_ = 0;
     double time_ = 0;

@@ -1,5 +1,6 @@
 //! \file engine_checkpoint.cpp  Engine::save / Engine::restore: every array and counter that the next
-//! step reads, copied verbatim (nothing is recomputed), so a restored engine continues bit-identically.
+//! step reads, copied verbatim, so a restored engine continues bit-identically (only two lookups derived
+//! from what is saved are recomputed: pair_bond's intact bonds and the blocks' shared rules).
 #include "kernels/engine.hpp"
 
 #include <stdexcept>
@@ -204,6 +205,7 @@ void Engine::restore(const Checkpoint& c)
     if (bonds_.count > 0) pair_bond_ = bonds_of_pairs(state_, nl_, bonds_);
     restore_view(c, "engine.near_wall", near_wall_, "dem::near_wall");
     restore_view(c, "engine.pair_force", fpair_, "dem::pair_force");
+    refresh_block_rules();
     restore_view(c, "engine.body_velocity", body_velocity_, "dem::body_velocity");
     body_velocity_host_ = Kokkos::create_mirror_view(body_velocity_);
 

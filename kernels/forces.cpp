@@ -48,6 +48,22 @@ void scatter_forces_serial(const ForceSumData& s, const NeighbourList& nl, const
 }
 #endif
 
+void block_rules(const State& s, const NeighbourList& nl, int nmat, bool per_pair, const View1<int>& block_rule)
+{
+    const int npairs = nl.npairs;
+    const auto pi = nl.pair_i, pj = nl.pair_j;
+    const auto material = s.material;
+    Kokkos::parallel_for(
+        "dem::contact::block_rules", RangePolicy(0, pair_blocks(npairs)), KOKKOS_LAMBDA(int b) {
+            const int begin = b * pair_block;
+            const int end = pair_block_end(b, npairs);
+            const int first = material(pi(begin)) * nmat + material(pj(begin));
+            bool shared = !per_pair;
+            for (int p = begin + 1; p < end && shared; ++p) shared = material(pi(p)) * nmat + material(pj(p)) == first;
+            block_rule(b) = shared ? first : -1;
+        });
+}
+
 void flag_near_walls(const State& s, const View1<WallSegment>& walls, int nwalls, double reach, const View1<int>& near)
 {
     const auto x = s.x;

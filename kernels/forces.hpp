@@ -18,6 +18,7 @@ struct PairForceData {
     View1<int> pair_i, pair_j;
     View1<PairRule> rules;
     int nmat = 1;
+    View1<int> block_rule;   //!< per block of pair_block pairs: the rule all its pairs share, or -1 (block_rules)
     View1<int> pair_bond;    //!< index of a pair's intact bond or -1; set to -1 when it breaks (Bonded only)
     View1<int> bond_broken;  //!< per bond, written when one breaks (Bonded only)
     View1<double> history;   //!< tangential spring force per pair, N (Friction only)
@@ -55,6 +56,23 @@ struct ForceSumData {
 //! flag) can vectorise; one pair per work item on devices.
 constexpr int pair_block = std::is_same_v<MemSpace, Kokkos::HostSpace> ? 256 : 1;
 
+//! Blocks of pair_block pairs covering npairs; block b is pairs [b * pair_block, pair_block_end(b, npairs)).
+inline int pair_blocks(int npairs)
+{
+    return (npairs + pair_block - 1) / pair_block;
+}
+KOKKOS_INLINE_FUNCTION int pair_block_end(int block, int npairs)
+{
+    const int end = (block + 1) * pair_block;
+    return end < npairs ? end : npairs;
+}
+
+//! block_rule(b) = the index into the rule table (material(i) * nmat + material(j)) shared by every pair of
+//! block b (pairs [b * pair_block, (b + 1) * pair_block)), or -1 when the block mixes rules or `per_pair`.
+//! A shared rule is read once per block instead of gathered per pair (the same values, so the same bits).
+//! Valid until the next rebuild: materials change only with the particles, and that rebuilds the list.
+void block_rules(const State& s, const NeighbourList& nl, int nmat, bool per_pair, const View1<int>& block_rule);
+
 //! The force of one pair, as a functor (not a lambda: nvcc refuses a variable first captured inside an
 //! `if constexpr` branch of an extended lambda). Bonded / Friction / InCap select the instantiation
 //! on the host: a scene without bonds or friction never runs (or allocates) that code.
@@ -62,11 +80,23 @@ template <bool Bonded, bool Friction, bool InCap> struct PairForceKernel {
     PairForceData d;
     int npairs = 0;
 
+    //! The pair's rule: the block's shared one, or looked up from the two materials.
+    template <bool Shared>
+    KOKKOS_INLINE_FUNCTION static const PairRule& rule_of(const PairForceData& l, const PairRule& shared, int i, int j)
+    {
+        if constexpr (Shared)
+            return shared;
+        else
+            return l.rules(l.material(i) * l.nmat + l.material(j));
+    }
+
     //! Force on pair_i(p) from pair_j(p) into (fx, fy); updates the pair's history and bond entry.
     //! l is the caller's local copy of d, so that the compiler sees no store here can change a handle.
+    //! Shared: every pair of this block has the rule `shared` (block_rules), else each looks its own up.
     //! A bond that breaks is entered as -2 - b in pair_bond and any_broke set: record_breaks finishes it.
-    KOKKOS_INLINE_FUNCTION static void pair_force(const PairForceData& l, int p, double& fx_out, double& fy_out,
-                                                  int& any_broke)
+    template <bool Shared>
+    KOKKOS_INLINE_FUNCTION static void pair_force(const PairForceData& l, const PairRule& shared, int p, double& fx_out,
+                                                  double& fy_out, int& any_broke)
     {
         const int i = l.pair_i(p), j = l.pair_j(p);
         // geometry: n from i to j, t = (-n_y, n_x)
@@ -75,7 +105,7 @@ template <bool Bonded, bool Friction, bool InCap> struct PairForceKernel {
         const double inv_r = 1.0 / r;
         const double nx = dx * inv_r, ny = dy * inv_r;
         const double R = l.radius(i) + l.radius(j);
-        const PairRule& rule = l.rules(l.material(i) * l.nmat + l.material(j));
+        const PairRule& rule = rule_of<Shared>(l, shared, i, j);
         // bond state: an intact bond breaks irreversibly at r >= (1 + eps_b) R. pair_bond lists
         // intact bonds only, so the vector loop reads and writes pair_bond contiguously and touches
         // no bond flag (a gather and a scatter per pair otherwise)
@@ -125,10 +155,18 @@ template <bool Bonded, bool Friction, bool InCap> struct PairForceKernel {
     {
         const PairForceData l = d;
         const int begin = block * pair_block;
-        const int end = begin + pair_block < npairs ? begin + pair_block : npairs;
+        const int end = pair_block_end(block, npairs);
         int any_broke = 0;
+        const int k = l.block_rule(block);
+        if (k >= 0) {
+            const PairRule shared = l.rules(k);  // read once: the loop broadcasts it instead of gathering
 #pragma GCC ivdep
-        for (int p = begin; p < end; ++p) pair_force(l, p, l.fpair(p, 0), l.fpair(p, 1), any_broke);
+            for (int p = begin; p < end; ++p) pair_force<true>(l, shared, p, l.fpair(p, 0), l.fpair(p, 1), any_broke);
+        } else {
+#pragma GCC ivdep
+            for (int p = begin; p < end; ++p)
+                pair_force<false>(l, l.rules(0), p, l.fpair(p, 0), l.fpair(p, 1), any_broke);  // rules(0) unused
+        }
         if constexpr (Bonded)
             if (any_broke) record_breaks(l, begin, end);
     }
@@ -151,8 +189,7 @@ void scatter_forces_serial(const ForceSumData& s, const NeighbourList& nl, const
 template <bool Bonded, bool Friction, bool InCap>
 void compute_forces(const PairForceData& d, const ForceSumData& s, const NeighbourList& nl, bool portable)
 {
-    const int nblocks = (nl.npairs + pair_block - 1) / pair_block;
-    Kokkos::parallel_for("dem::contact::pair_forces", RangePolicy(0, nblocks),
+    Kokkos::parallel_for("dem::contact::pair_forces", RangePolicy(0, pair_blocks(nl.npairs)),
                          PairForceKernel<Bonded, Friction, InCap>{d, nl.npairs});
 #ifdef KOKKOS_ENABLE_SERIAL
     if constexpr (std::is_same_v<ExecSpace, Kokkos::Serial>) {
