@@ -57,9 +57,10 @@ void block_rules(const State& s, const NeighbourList& nl, int nmat, bool per_pai
         "dem::contact::block_rules", RangePolicy(0, pair_blocks(npairs)), KOKKOS_LAMBDA(int b) {
             const int begin = b * pair_block;
             const int end = pair_block_end(b, npairs);
-            const int first = material(pi(begin)) * nmat + material(pj(begin));
+            const int first = pair_rule_index(material, nmat, pi(begin), pj(begin));
             bool shared = !per_pair;
-            for (int p = begin + 1; p < end && shared; ++p) shared = material(pi(p)) * nmat + material(pj(p)) == first;
+            for (int p = begin + 1; p < end && shared; ++p)
+                shared = pair_rule_index(material, nmat, pi(p), pj(p)) == first;
             block_rule(b) = shared ? first : -1;
         });
 }

@@ -67,6 +67,12 @@ KOKKOS_INLINE_FUNCTION int pair_block_end(int block, int npairs)
     return end < npairs ? end : npairs;
 }
 
+//! The entry of the nmat x nmat rule table for the pair (i, j): one owner of the lookup.
+KOKKOS_INLINE_FUNCTION int pair_rule_index(const View1<int>& material, int nmat, int i, int j)
+{
+    return material(i) * nmat + material(j);
+}
+
 //! block_rule(b) = the index into the rule table (material(i) * nmat + material(j)) shared by every pair of
 //! block b (pairs [b * pair_block, (b + 1) * pair_block)), or -1 when the block mixes rules or `per_pair`.
 //! A shared rule is read once per block instead of gathered per pair (the same values, so the same bits).
@@ -87,7 +93,7 @@ template <bool Bonded, bool Friction, bool InCap> struct PairForceKernel {
         if constexpr (Shared)
             return shared;
         else
-            return l.rules(l.material(i) * l.nmat + l.material(j));
+            return l.rules(pair_rule_index(l.material, l.nmat, i, j));
     }
 
     //! Force on pair_i(p) from pair_j(p) into (fx, fy); updates the pair's history and bond entry.
@@ -158,14 +164,14 @@ template <bool Bonded, bool Friction, bool InCap> struct PairForceKernel {
         const int end = pair_block_end(block, npairs);
         int any_broke = 0;
         const int k = l.block_rule(block);
+        // read once: the loop broadcasts it instead of gathering (unused in a mixed block)
+        const PairRule shared = k >= 0 ? l.rules(k) : PairRule{};
         if (k >= 0) {
-            const PairRule shared = l.rules(k);  // read once: the loop broadcasts it instead of gathering
 #pragma GCC ivdep
             for (int p = begin; p < end; ++p) pair_force<true>(l, shared, p, l.fpair(p, 0), l.fpair(p, 1), any_broke);
         } else {
 #pragma GCC ivdep
-            for (int p = begin; p < end; ++p)
-                pair_force<false>(l, l.rules(0), p, l.fpair(p, 0), l.fpair(p, 1), any_broke);  // rules(0) unused
+            for (int p = begin; p < end; ++p) pair_force<false>(l, shared, p, l.fpair(p, 0), l.fpair(p, 1), any_broke);
         }
         if constexpr (Bonded)
             if (any_broke) record_breaks(l, begin, end);
