@@ -2,17 +2,46 @@
 #include "bench/bench_lammps.hpp"
 
 #include "bench/bench_models.hpp"
+#include "kernels/bonds.hpp"
+#include "kernels/contact_law.hpp"
 #include "kernels/diagnostics.hpp"
 #include "kernels/lammps_export.hpp"
 
 #include <Kokkos_Core.hpp>
 
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <stdexcept>
+#include <unordered_map>
+#include <vector>
 
 namespace stratadem::bench {
+namespace {
+
+//! The engine's intact bonds less those its first step breaks (r >= (1 + eps_b) R in the settled pack: the
+//! bench bonds every gap below 0.5 m): LAMMPS's bonds do not break, so it gets the ones stratadem keeps.
+std::vector<std::pair<std::int64_t, std::int64_t>> bonds_kept_at_first_step(const Engine& engine, const HostState& h,
+                                                                            double eps_b)
+{
+    const Bonds& bonds = engine.bonds();
+    const auto a = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), bonds.a);
+    const auto b = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), bonds.b);
+    const auto broken = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), bonds.broken);
+    std::unordered_map<std::int64_t, int> index;
+    for (int i = 0; i < h.n; ++i) index.emplace(h.id(i), i);
+    std::vector<std::pair<std::int64_t, std::int64_t>> kept;
+    for (int k = 0; k < bonds.count; ++k) {
+        if (broken(k)) continue;
+        const int i = index.at(a(k)), j = index.at(b(k));
+        const double r = std::hypot(h.x(j, 0) - h.x(i, 0), h.x(j, 1) - h.x(i, 1));
+        if (!NormalSpring::breaks(r, h.radius(i) + h.radius(j), eps_b)) kept.emplace_back(a(k), b(k));
+    }
+    return kept;
+}
+
+}  // namespace
 
 void write_lammps_case(const std::string& case_and_path)
 {
@@ -23,9 +52,6 @@ void write_lammps_case(const std::string& case_and_path)
     const Case c = parse_case(case_and_path.substr(0, colon));
     const std::string path =
         std::filesystem::absolute(case_and_path.substr(colon + 1)).string();  // read_data from any directory
-    if (c.model == Model::bonded)
-        throw std::invalid_argument("--stratadem_lammps_data: the bonded model has no LAMMPS counterpart here "
-                                    "(Debian's LAMMPS has no BPM package); use repulsion or frictional");
     const SettledPack& pack = settled_pack(c.n, kSeed, default_cache_dir());
     const auto engine = make_engine(c.model, pack);
     const PairRule rule = rule_of(c.model);
@@ -41,10 +67,11 @@ void write_lammps_case(const std::string& case_and_path)
     scene.damping = engine->params().damping;
     scene.skin = engine->params().skin;
     const HostState particles = pack_particles(pack, rc);
+    if (c.model == Model::bonded) scene.bonds = bonds_kept_at_first_step(*engine, particles, rule.eps_b);
     write_lammps_data(path, particles, scene);
     write_lammps_settings(path + ".in", path, particles, scene);
-    std::printf("wrote %s (%d discs) and %s (model %s, dt %.6g s)\n", path.c_str(), particles.n, (path + ".in").c_str(),
-                model_name(c.model), scene.dt);
+    std::printf("wrote %s (%d discs, %zu bonds) and %s (model %s, dt %.6g s)\n", path.c_str(), particles.n,
+                scene.bonds.size(), (path + ".in").c_str(), model_name(c.model), scene.dt);
 }
 
 void run_case(const std::string& case_name, long steps)
@@ -63,8 +90,9 @@ void run_case(const std::string& case_name, long steps)
         xsum += h.x(i, 0);
         ysum += h.x(i, 1);
     }
-    std::printf("stratadem_run case=%s steps=%ld loop_s=%.6f ke=%.15g xsum=%.15g ysum=%.15g\n", c.name().c_str(), steps,
-                loop, kinetic_energy(engine->state()), xsum, ysum);
+    std::printf("stratadem_run case=%s steps=%ld loop_s=%.6f ke=%.15g xsum=%.15g ysum=%.15g bonds_intact=%d\n",
+                c.name().c_str(), steps, loop, kinetic_energy(engine->state()), xsum, ysum,
+                engine->bonded() ? engine->bonds().count - count_broken(engine->bonds()) : 0);
     std::fflush(stdout);
 }
 

@@ -7,13 +7,15 @@ namespace stratadem::bench {
 
 //! --stratadem_lammps_data=<model>/<N>:PATH: writes the settled pack of the case (at rest) as a LAMMPS data
 //! file at PATH and the case's LAMMPS variables (dt, kn, ks, mu, box, skin, drag) at PATH.in, for
-//! `lmp -in bench/lammps/in.pack -var scene PATH.in`. Models repulsion and frictional only.
+//! `lmp -in bench/lammps/in.pack -var scene PATH.in`. Bonded: the intact bonds the first step does not break
+//! (LAMMPS's bonds never break), with their tables at PATH.bond_table (kernels/lammps_export.hpp).
 void write_lammps_case(const std::string& case_and_path);
 
 //! --stratadem_run=<model>/<N> --steps=S: the whole-process side of the comparison. Builds the case's
 //! engine on its pack at rest (no warm-up, as LAMMPS) and runs S steps; prints one line
-//! `stratadem_run case=... steps=S loop_s=... ke=... xsum=... ysum=...` (kinetic energy of translation, J,
-//! and the sums of the disc centres, m: the same as bench/lammps/in.pack's thermo line).
+//! `stratadem_run case=... steps=S loop_s=... ke=... xsum=... ysum=... bonds_intact=...` (kinetic energy of
+//! translation, J, and the sums of the disc centres, m: the same as bench/lammps/in.pack's thermo line; the
+//! intact bonds at the end, 0 without bonds).
 void run_case(const std::string& case_name, long steps);
 
 }  // namespace stratadem::bench
