@@ -168,7 +168,11 @@ void write_lammps_settings(const std::string& path, const std::string& data_path
         scale += (scale.empty() ? "" : " ") + ("scale " + std::to_string(t) + " " + num(mass));
     std::string s = "# LAMMPS variables of a stratadem scene (kernels/lammps_export.hpp); include before read_data\n";
     // in.pack's pair style: gran/hooke without friction, gran/hooke/history with it
-    const char* model = !scene.bonds.empty() ? "bonded" : scene.ks > 0 || scene.mu > 0 ? "frictional" : "repulsion";
+    const bool friction = scene.ks > 0 || scene.mu > 0;
+    if (!scene.bonds.empty() && friction)
+        throw std::invalid_argument("LAMMPS export: bonds with friction (ks " + num(scene.ks) + " N/m, mu " +
+                                    num(scene.mu) + "): bench/lammps/in.pack's bonded model is frictionless");
+    const char* model = !scene.bonds.empty() ? "bonded" : friction ? "frictional" : "repulsion";
     s += std::string("variable model string ") + model + "\n";
     s += "variable data_file string \"" + data_path + "\"\n";
     s += "variable dt equal " + num(scene.dt) + "\n";

@@ -55,7 +55,8 @@ void write_lammps_data(const std::string& path, const HostState& h, const Lammps
 //! Writes the scene's LAMMPS variables to `path`, for `include` by bench/lammps/in.pack: model (bonded with
 //! bonds, else frictional when ks or mu > 0, else repulsion), data_file, dt, kn, ks, mu, g, g_dir, width,
 //! skin, damping, viscous_scale (the per-type drag scale) and comm_cutoff (m: beyond the longest bond a
-//! table allows, so that a rank sees both discs of its bonds).
+//! table allows, so that a rank sees both discs of its bonds). Throws std::invalid_argument for bonds with
+//! friction (in.pack has no such model).
 void write_lammps_settings(const std::string& path, const std::string& data_path, const HostState& h,
                            const LammpsScene& scene);
 

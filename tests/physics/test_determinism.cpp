@@ -141,7 +141,9 @@ TEST(Determinism, FastForcePathGivesTheBitsOfThePortableGather)
                 a.mixed_blocks, static_cast<unsigned long long>(a.hash), static_cast<unsigned long long>(b.hash));
     // both kinds of block are exercised (blocks hold pair_block pairs: one each on a device)
     EXPECT_GT(a.shared_blocks, 0);
-    if (pair_block > 1) EXPECT_GT(a.mixed_blocks, 0);
+    if (pair_block > 1) {
+        EXPECT_GT(a.mixed_blocks, 0);
+    }
     EXPECT_EQ(b.shared_blocks, 0) << "the reference path looks every pair's rule up";
     EXPECT_GE(a.rebuilds, 8);
     EXPECT_GT(a.bonds, 20);
