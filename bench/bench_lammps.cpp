@@ -3,45 +3,17 @@
 
 #include "bench/bench_models.hpp"
 #include "kernels/bonds.hpp"
-#include "kernels/contact_law.hpp"
 #include "kernels/diagnostics.hpp"
 #include "kernels/lammps_export.hpp"
 
 #include <Kokkos_Core.hpp>
 
 #include <chrono>
-#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <stdexcept>
-#include <unordered_map>
-#include <vector>
 
 namespace stratadem::bench {
-namespace {
-
-//! The engine's intact bonds less those its first step breaks (r >= (1 + eps_b) R in the settled pack: the
-//! bench bonds every gap below 0.5 m): LAMMPS's bonds do not break, so it gets the ones stratadem keeps.
-std::vector<std::pair<std::int64_t, std::int64_t>> bonds_kept_at_first_step(const Engine& engine, const HostState& h,
-                                                                            double eps_b)
-{
-    const Bonds& bonds = engine.bonds();
-    const auto a = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), bonds.a);
-    const auto b = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), bonds.b);
-    const auto broken = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), bonds.broken);
-    std::unordered_map<std::int64_t, int> index;
-    for (int i = 0; i < h.n; ++i) index.emplace(h.id(i), i);
-    std::vector<std::pair<std::int64_t, std::int64_t>> kept;
-    for (int k = 0; k < bonds.count; ++k) {
-        if (broken(k)) continue;
-        const int i = index.at(a(k)), j = index.at(b(k));
-        const double r = std::hypot(h.x(j, 0) - h.x(i, 0), h.x(j, 1) - h.x(i, 1));
-        if (!NormalSpring::breaks(r, h.radius(i) + h.radius(j), eps_b)) kept.emplace_back(a(k), b(k));
-    }
-    return kept;
-}
-
-}  // namespace
 
 void write_lammps_case(const std::string& case_and_path)
 {
@@ -67,7 +39,9 @@ void write_lammps_case(const std::string& case_and_path)
     scene.damping = engine->params().damping;
     scene.skin = engine->params().skin;
     const HostState particles = pack_particles(pack, rc);
-    if (c.model == Model::bonded) scene.bonds = bonds_kept_at_first_step(*engine, particles, rule.eps_b);
+    // the engine's intact bonds: those stretched past (1 + eps_b) R broke when bonding computed the forces,
+    // as stratadem's first step would see them; LAMMPS's bonds never break
+    scene.bonds = intact_bond_ids(engine->bonds());
     write_lammps_data(path, particles, scene);
     write_lammps_settings(path + ".in", path, particles, scene);
     std::printf("wrote %s (%d discs, %zu bonds) and %s (model %s, dt %.6g s)\n", path.c_str(), particles.n,

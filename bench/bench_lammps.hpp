@@ -7,8 +7,8 @@ namespace stratadem::bench {
 
 //! --stratadem_lammps_data=<model>/<N>:PATH: writes the settled pack of the case (at rest) as a LAMMPS data
 //! file at PATH and the case's LAMMPS variables (dt, kn, ks, mu, box, skin, drag) at PATH.in, for
-//! `lmp -in bench/lammps/in.pack -var scene PATH.in`. Bonded: the intact bonds the first step does not break
-//! (LAMMPS's bonds never break), with their tables at PATH.bond_table (kernels/lammps_export.hpp).
+//! `lmp -in bench/lammps/in.pack -var scene PATH.in`. Bonded: the engine's intact bonds after bonding (LAMMPS's
+//! never break), with their tables at PATH.bond_table (kernels/lammps_export.hpp).
 void write_lammps_case(const std::string& case_and_path);
 
 //! --stratadem_run=<model>/<N> --steps=S: the whole-process side of the comparison. Builds the case's

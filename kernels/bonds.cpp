@@ -141,4 +141,16 @@ int count_broken(const Bonds& bonds)
     return n;
 }
 
+std::vector<std::pair<std::int64_t, std::int64_t>> intact_bond_ids(const Bonds& bonds)
+{
+    std::vector<std::pair<std::int64_t, std::int64_t>> ids;
+    if (bonds.count == 0) return ids;
+    const auto a = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), bonds.a);
+    const auto b = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), bonds.b);
+    const auto broken = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), bonds.broken);
+    for (int k = 0; k < bonds.count; ++k)
+        if (!broken(k)) ids.emplace_back(a(k), b(k));
+    return ids;
+}
+
 }  // namespace stratadem

@@ -4,6 +4,7 @@
 #include "kernels/contact_law.hpp"
 #include "kernels/neighbour_list.hpp"
 
+#include <utility>
 #include <vector>
 
 namespace stratadem {
@@ -34,5 +35,8 @@ View1<int> bonds_of_pairs(const State& s, const NeighbourList& nl, const Bonds& 
 void break_unlisted_bonds(const NeighbourList& nl, const View1<int>& pair_bond, Bonds& bonds);
 
 int count_broken(const Bonds& bonds);
+
+//! The intact bonds as (a, b) id pairs, in the list's order (host copies: for exporters and checks).
+std::vector<std::pair<std::int64_t, std::int64_t>> intact_bond_ids(const Bonds& bonds);
 
 }  // namespace stratadem

@@ -41,6 +41,14 @@ std::map<double, int> types_by_mass(const HostState& h)
     return types;
 }
 
+//! The largest disc radius of h, m.
+double largest_radius(const HostState& h)
+{
+    double rmax = 0;
+    for (int i = 0; i < h.n; ++i) rmax = std::max(rmax, h.radius(i));
+    return rmax;
+}
+
 //! Index in h of every permanent id.
 std::unordered_map<std::int64_t, int> index_of_ids(const HostState& h)
 {
@@ -52,8 +60,9 @@ std::unordered_map<std::int64_t, int> index_of_ids(const HostState& h)
 //! Rest length R = r_a + r_b of each bond (as the pair kernel sums it), in the scene's order.
 std::vector<double> bond_rest_lengths(const HostState& h, const LammpsScene& scene)
 {
-    const auto index = index_of_ids(h);
     std::vector<double> rest;
+    if (scene.bonds.empty()) return rest;
+    const auto index = index_of_ids(h);
     rest.reserve(scene.bonds.size());
     for (const auto& [a, b] : scene.bonds) {
         const auto ia = index.find(a), ib = index.find(b);
@@ -117,9 +126,7 @@ void write_lammps_data(const std::string& path, const HostState& h, const Lammps
         throw std::invalid_argument("LAMMPS export: the path '" + path +
                                     "' has white space; LAMMPS reads a bond table's path as one word");
     // The box only has to hold the discs: the walls are fixes at x = 0, x = width and y = 0.
-    double rmax = 0;
-    for (int i = 0; i < h.n; ++i) rmax = std::max(rmax, h.radius(i));
-    const double margin = 2 * rmax;
+    const double margin = 2 * largest_radius(h);
     std::string s = std::string("stratadem state for LAMMPS (2D, units si, atom_style ") +
                     (bonded ? "hybrid sphere bond" : "sphere") + ")\n\n";
     s += std::to_string(h.n) + " atoms\n" + std::to_string(types.size()) + " atom types\n";
@@ -186,9 +193,7 @@ void write_lammps_settings(const std::string& path, const std::string& data_path
     s += "variable damping equal " + num(scene.damping) + "\n";
     s += "variable viscous_scale string \"" + scale + "\"\n";
     // a bond table reaches 3R/2 <= 3 r_max: a rank must see that far beyond its domain, plus the skin
-    double rmax = 0;
-    for (int i = 0; i < h.n; ++i) rmax = std::max(rmax, h.radius(i));
-    s += "variable comm_cutoff equal " + num(3 * rmax + scene.skin) + "\n";
+    s += "variable comm_cutoff equal " + num(3 * largest_radius(h) + scene.skin) + "\n";
     write_file_atomically(path, s);
 }
 

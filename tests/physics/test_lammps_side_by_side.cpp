@@ -193,15 +193,13 @@ TEST(LammpsSideBySide, BondedPackAgreesWithLammpsFor200Steps)
     engine.set_time_step(0.35 * engine.critical_step(6).dt);  // bonds count in Z
     ASSERT_GT(nbonds, b.start.n) << "too few bonds for the comparison to test them";
     LammpsScene scene = scene_of(engine, b);
-    const auto a = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), engine.bonds().a);
-    const auto c = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), engine.bonds().b);
+    scene.bonds = intact_bond_ids(engine.bonds());
     // bonds in tension are what the table adds: some must start stretched
     const auto s = testing::by_id(b.start);
     int stretched = 0;
-    for (int k = 0; k < nbonds; ++k) {
-        scene.bonds.emplace_back(a(k), c(k));
-        const auto i = static_cast<std::size_t>(a(k)), j = static_cast<std::size_t>(c(k));
-        stretched += std::hypot(s.x[j] - s.x[i], s.y[j] - s.y[i]) > s.r[i] + s.r[j];
+    for (const auto& [i, j] : scene.bonds) {
+        const auto ui = static_cast<std::size_t>(i), uj = static_cast<std::size_t>(j);
+        stretched += std::hypot(s.x[uj] - s.x[ui], s.y[uj] - s.y[ui]) > s.r[ui] + s.r[uj];
     }
     ASSERT_GT(stretched, 50) << "of " << nbonds << " bonds";
     expect_same_trajectories(lmp, engine, b, scene, kSteps, "bonded");
